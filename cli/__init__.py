@@ -1,0 +1,1 @@
+"""Command-line interfaces (installed as ``playful.cli``): ``playc`` and ``playful``."""

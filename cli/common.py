@@ -1,0 +1,61 @@
+"""What ``playc`` and ``playful`` share: exit codes, the internal-error guard, output helpers."""
+
+from __future__ import annotations
+
+import functools
+import os
+import sys
+import traceback
+
+import click
+
+EXIT_OK = 0
+EXIT_FAILED = 1
+EXIT_USAGE = 2
+EXIT_FAULT_STOP = 3
+
+
+def fail_internal(exc: BaseException) -> "NoReturn":  # noqa: F821 - typing only
+    """Report a bug of the toolchain itself (exit 2); the traceback only with PLAYFUL_DEBUG=1."""
+    click.echo(f"internal error: {type(exc).__name__}: {exc}", err=True)
+    if os.environ.get("PLAYFUL_DEBUG"):
+        traceback.print_exception(exc, file=sys.stderr)
+    else:
+        click.echo("This is a bug in Playful, not in your script. Set PLAYFUL_DEBUG=1 to see "
+                   "the traceback, and please report it.", err=True)
+    sys.exit(EXIT_USAGE)
+
+
+def guarded(fn):
+    """Run a command body; anything unexpected becomes an internal error, never a traceback."""
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except (click.exceptions.Exit, click.ClickException, click.Abort, SystemExit):
+            raise
+        except KeyboardInterrupt:
+            click.echo("interrupted", err=True)
+            sys.exit(130)
+        except Exception as exc:  # noqa: BLE001 - the last line of defence
+            fail_internal(exc)
+
+    return wrapper
+
+
+def default_format() -> str:
+    """``github`` inside GitHub Actions, else ``text``."""
+    return "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
+
+
+def use_color(stream) -> bool:
+    if os.environ.get("NO_COLOR"):
+        return False
+    if os.environ.get("FORCE_COLOR"):
+        return True
+    return hasattr(stream, "isatty") and stream.isatty()
+
+
+def plural(n: int, word: str) -> str:
+    return f"{n} {word}{'' if n == 1 else 's'}"

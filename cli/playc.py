@@ -1,0 +1,199 @@
+"""``playc``: check and compile Playful scripts.
+
+Thin: parse arguments, call one library function, render, choose the exit code.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from playful import __version__
+
+from .common import EXIT_FAILED, EXIT_OK, EXIT_USAGE, default_format, guarded, plural, use_color
+
+FORMATS = ("text", "json", "github", "sarif")
+
+CHECK_HELP = """Check Playful scripts: parse, resolve, type-check; print diagnostics.
+
+Each FILE is checked as its own program (with everything it includes). The exit
+code is 0 when no error was found, 1 when at least one was (warnings too, with
+--warnings-as-errors), 2 for bad usage, an unreadable FILE or an internal error.
+
+\b
+Examples:
+  playc check examples/algorithm2.play
+  playc check -I nao behaviors/*.play
+  playc check --format sarif chase.play > playc.sarif
+  playc check --format github chase.play      # annotations in GitHub Actions
+"""
+
+COMPILE_HELP = """Check FILE, then write its JSON IR (SPEC §6).
+
+Writes nothing when there are errors (exit 1). Without -o, the IR goes to stdout.
+
+\b
+Examples:
+  playc compile examples/algorithm2.play -o build/algorithm2.json
+  playful run build/algorithm2.json --fast --duration 10
+"""
+
+
+def _import_option(fn):
+    return click.option(
+        "-I", "--import", "imports", multiple=True, metavar="VOCAB",
+        help="Vocabulary visible to the script, as if it said `import VOCAB` (repeatable).")(fn)
+
+
+def _format_option(fn):
+    return click.option(
+        "--format", "fmt", type=click.Choice(FORMATS), default=None,
+        help="Diagnostics format [default: text; github when GITHUB_ACTIONS=true].")(fn)
+
+
+def _warnings_option(fn):
+    return click.option(
+        "--warnings-as-errors", is_flag=True,
+        help="Warnings count for the exit code too (their severity is unchanged).")(fn)
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, "--version", prog_name="playc")
+def main() -> None:
+    """playc: the Playful compiler and static checker.
+
+    \b
+    playc check FILE...             diagnostics for each program
+    playc compile FILE -o OUT.json  the JSON IR of a checked program
+    playc explain CODE              what a diagnostic code means, with an example
+
+    It reads Python vocabularies statically and never runs user code.
+    """
+
+
+def _report(results, fmt: str, stream) -> None:
+    from playful.diagnostics.render import render
+    from playful.source import SourceMap
+
+    diagnostics = [d for r in results for d in r.diagnostics]
+    merged = SourceMap()
+    for r in results:
+        for source in r.sources:
+            merged.add(source)
+    if fmt == "text":
+        if diagnostics:
+            stream.write(render(diagnostics, merged, "text", color=use_color(stream)))
+        errors = sum(d.is_error for d in diagnostics)
+        warnings = len(diagnostics) - errors
+        files = plural(len(results), "file")
+        if diagnostics:
+            stream.write(f"{plural(errors, 'error')}, {plural(warnings, 'warning')} in {files}\n")
+        else:
+            stream.write(f"no problems in {files}\n")
+    elif fmt in ("github",) and not diagnostics:
+        return
+    else:
+        stream.write(render(diagnostics, merged, fmt))
+
+
+def _check_each(files, imports):
+    """Check each file; unreadable files are reported and make the exit code 2."""
+    from playful.check import SourceReadError, check_file
+
+    results, unreadable = [], False
+    for name in files:
+        try:
+            results.append(check_file(Path(name), display=name, imports=tuple(imports)))
+        except SourceReadError as exc:
+            click.echo(f"playc: {exc}", err=True)
+            unreadable = True
+    return results, unreadable
+
+
+@main.command("check", help=CHECK_HELP)
+@click.argument("files", nargs=-1, required=True, metavar="FILE...")
+@_import_option
+@_format_option
+@_warnings_option
+@guarded
+def check_command(files, imports, fmt, warnings_as_errors) -> None:
+    results, unreadable = _check_each(files, imports)
+    if results:
+        _report(results, fmt or default_format(), sys.stdout)
+    failed = any(r.failed(warnings_as_errors) for r in results)
+    sys.exit(EXIT_USAGE if unreadable else EXIT_FAILED if failed else EXIT_OK)
+
+
+@main.command("compile", help=COMPILE_HELP)
+@click.argument("file", metavar="FILE")
+@click.option("-o", "--output", type=click.Path(dir_okay=False, writable=True), default=None,
+              metavar="OUT.json", help="Where to write the IR [default: stdout].")
+@_import_option
+@_format_option
+@_warnings_option
+@guarded
+def compile_command(file, output, imports, fmt, warnings_as_errors) -> None:
+    from playful.check import SourceReadError, compile_file
+    from playful.ir.serialize import dump
+
+    try:
+        result = compile_file(Path(file), display=file, imports=tuple(imports))
+    except SourceReadError as exc:
+        click.echo(f"playc: {exc}", err=True)
+        sys.exit(EXIT_USAGE)
+    if result.diagnostics or output is None:
+        # With the IR on stdout, diagnostics go to stderr so the document stays valid JSON.
+        _report([result], fmt or default_format(), sys.stderr if output is None else sys.stdout)
+    if result.failed(warnings_as_errors) or result.ir is None:
+        sys.exit(EXIT_FAILED)
+    text = dump(result.ir)
+    if output is None:
+        sys.stdout.write(text)
+    else:
+        try:
+            _write_atomically(Path(output), text)
+        except OSError as exc:
+            click.echo(f"playc: cannot write {output}: {exc.strerror or exc}", err=True)
+            sys.exit(EXIT_USAGE)
+    sys.exit(EXIT_OK)
+
+
+def _write_atomically(path: Path, text: str) -> None:
+    """Write via a temporary file so an interrupted compile never leaves half an IR."""
+    import os
+    import tempfile
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as out:
+            out.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+@main.command("explain")
+@click.argument("code")
+@guarded
+def explain_command(code) -> None:
+    """Explain a diagnostic CODE (e.g. PF301): what it means, why, and an example."""
+    from playful.diagnostics.codes import REGISTRY, lookup
+
+    entry = lookup(code)
+    if entry is None:
+        known = ", ".join(REGISTRY)
+        click.echo(f"playc: unknown code {code!r}; known codes: {known}", err=True)
+        sys.exit(EXIT_USAGE)
+    click.echo(f"{entry.code} {entry.name} ({entry.severity.value})\n")
+    click.echo(entry.explanation)
+    if entry.example:
+        click.echo("\nExample:\n")
+        click.echo("\n".join("    " + line for line in entry.example.splitlines()))
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,3 @@
+"""Playful: a toolchain for the Playful reactive scripting language for robot behavior."""
+
+__version__ = "0.1.0"

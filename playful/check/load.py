@@ -1,0 +1,205 @@
+"""Loading a program: the root file, its includes (PF003, PF004), and the program's parts.
+
+A program is the root file plus every file it includes, transitively. Each
+file is parsed once (a file reached twice without a cycle is the same file);
+an included file's root becomes a node named by the file's stem, and its
+definitions join the program.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+from ..config import ProjectConfig, load_config
+from ..diagnostics import codes
+from ..diagnostics.model import Diagnostic, Label, make
+from ..source import SourceFile, SourceMap, Span, display_path
+from ..syntax import ast, decode, parse_source
+
+
+class SourceReadError(Exception):
+    """A file named on the command line cannot be read by the OS (a usage error)."""
+
+
+@dataclass(slots=True)
+class LoadedFile:
+    """One parsed file of the program."""
+
+    path: str
+    real_path: Path
+    source: SourceFile
+    module: ast.Module
+
+    @property
+    def root_statements(self) -> tuple[ast.Statement, ...]:
+        """The file's root children: top-level statements, else its ``program:`` body."""
+        if self.module.statements:
+            return self.module.statements
+        for definition in self.module.definitions:
+            if definition.name.text == "program":
+                return definition.body
+        return ()
+
+    @property
+    def definitions(self) -> tuple[ast.Definition, ...]:
+        return tuple(d for d in self.module.definitions if d.name.text != "program")
+
+
+@dataclass(frozen=True, slots=True)
+class IncludedRoot:
+    """The root of an included file, usable as a node named by the file's stem."""
+
+    name: str
+    file: LoadedFile
+    directive: ast.Include
+
+    @property
+    def span(self) -> Span:
+        return self.directive.path_span
+
+
+@dataclass(slots=True)
+class Program:
+    """Everything the checker and the lowering need about one program."""
+
+    root: LoadedFile
+    files: list[LoadedFile]
+    sources: SourceMap
+    config: ProjectConfig
+    included_roots: dict[str, IncludedRoot] = field(default_factory=dict)
+
+    @property
+    def imports(self) -> list[ast.Import]:
+        return [imp for f in self.files for imp in f.module.imports]
+
+    def all_definitions(self):
+        """Every definition of every file, in load order (duplicates included)."""
+        for f in self.files:
+            yield from f.definitions
+
+
+def stdlib_dir() -> Path:
+    """The package's ``stdlib`` directory (on the include and vocabulary search path)."""
+    return Path(str(resources.files("playful.stdlib")))
+
+
+def include_search_path(config: ProjectConfig) -> list[Path]:
+    return [stdlib_dir(), *config.include_path]
+
+
+def read_root(path: Path, display: str) -> tuple[SourceFile, list[Diagnostic]]:
+    """Read a file named on the command line; OS errors are :class:`SourceReadError`."""
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise SourceReadError(f"{display}: cannot read: {exc.strerror or exc}") from exc
+    return decode(display, data, path.resolve())
+
+
+class _Loader:
+    def __init__(self, config: ProjectConfig, cwd: Path | None) -> None:
+        self.config = config
+        self.cwd = cwd
+        self.sources = SourceMap()
+        self.files: list[LoadedFile] = []
+        self.by_real: dict[Path, LoadedFile] = {}
+        self.stack: list[Path] = []
+        self.diagnostics: list[Diagnostic] = []
+        self.included_roots: dict[str, IncludedRoot] = {}
+
+    def add(self, source: SourceFile, real: Path, read_diagnostics: list[Diagnostic]) -> LoadedFile:
+        self.sources.add(source)
+        self.diagnostics.extend(read_diagnostics)
+        if read_diagnostics:  # not UTF-8: nothing to parse
+            module = ast.Module(source.path, (), (), (), (), (), source.span(0, len(source.text)))
+        else:
+            module, syntax = parse_source(source)
+            self.diagnostics.extend(syntax)
+        loaded = LoadedFile(source.path, real, source, module)
+        self.files.append(loaded)
+        self.by_real[real] = loaded
+        self.stack.append(real)
+        for directive in module.includes:
+            self.include(loaded, directive)
+        self.stack.pop()
+        return loaded
+
+    def include(self, parent: LoadedFile, directive: ast.Include) -> None:
+        candidates = [parent.real_path.parent, *include_search_path(self.config)]
+        target = _find(directive.path, candidates)
+        if target is None:
+            where = ", ".join(display_path(c, self.cwd) for c in _unique(candidates))
+            self.diagnostics.append(make(codes.PF003, directive.path_span,
+                                         path=directive.path, where=where))
+            return
+        if target in self.stack:
+            cycle = self.stack[self.stack.index(target):] + [target]
+            names = " -> ".join(p.name for p in cycle)
+            self.diagnostics.append(make(codes.PF004, directive.path_span, cycle=names))
+            return
+        loaded = self.by_real.get(target)
+        if loaded is None:
+            display = display_path(target, self.cwd)
+            try:
+                data = target.read_bytes()
+            except OSError as exc:
+                self.diagnostics.append(make(
+                    codes.PF003, directive.path_span, path=directive.path,
+                    where=f"{display}: {exc.strerror or exc}"))
+                return
+            source, problems = decode(display, data, target)
+            loaded = self.add(source, target, problems)
+        self.register_root(loaded, directive)
+
+    def register_root(self, loaded: LoadedFile, directive: ast.Include) -> None:
+        name = loaded.real_path.stem
+        known = self.included_roots.get(name)
+        if known is None:
+            self.included_roots[name] = IncludedRoot(name, loaded, directive)
+        elif known.file is not loaded:
+            self.diagnostics.append(make(
+                codes.PF103, directive.path_span, name=name,
+                labels=(Label(f"'{name}' is first the root of {known.file.path}", known.span),)))
+
+
+def _find(relative: str, folders: list[Path]) -> Path | None:
+    candidate = Path(relative)
+    if candidate.is_absolute():
+        return candidate.resolve() if candidate.is_file() else None
+    for folder in folders:
+        path = folder / candidate
+        if path.is_file():
+            return path.resolve()
+    return None
+
+
+def _unique(paths: list[Path]) -> list[Path]:
+    seen, out = set(), []
+    for p in paths:
+        key = p.resolve()
+        if key not in seen:
+            seen.add(key)
+            out.append(p)
+    return out
+
+
+def load_program(path: Path, display: str | None = None, *, cwd: Path | None = None,
+                 source: SourceFile | None = None) -> tuple[Program, list[Diagnostic]]:
+    """Load the program rooted at ``path`` with all its includes.
+
+    ``source`` may give the root's text directly (an editor buffer); otherwise
+    the file is read, and an OS error raises :class:`SourceReadError`.
+    """
+    display = display or str(path)
+    real = path.resolve()
+    config = load_config(real.parent)
+    loader = _Loader(config, cwd)
+    if source is None:
+        source, problems = read_root(path, display)
+    else:
+        problems = []
+    root = loader.add(source, real, problems)
+    program = Program(root, loader.files, loader.sources, config, loader.included_roots)
+    return program, loader.diagnostics

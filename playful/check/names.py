@@ -1,0 +1,77 @@
+"""The program's namespace: one name, one thing (PF103).
+
+Definitions of every file, included roots, vocabulary leaves and evaluations
+and the built-ins share one namespace. The first holder of a name keeps it; a
+later one is PF103, shown with the first as a label.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterable
+
+from ..diagnostics import codes
+from ..diagnostics.model import Diagnostic, Label, make
+from ..source import Span
+from ..syntax import ast
+from .load import Program
+
+DEFINITION = "definition"
+INCLUDED = "included root"
+LEAF = "leaf"
+EVALUATION = "evaluation"
+BUILTIN = "built-in"
+
+
+@dataclass(frozen=True, slots=True)
+class Symbol:
+    """What a name of the program means. ``span`` is None for vocabulary and built-in names."""
+
+    name: str
+    kind: str
+    span: Span | None
+    target: object = None
+    where: str = ""
+
+    def describe(self) -> str:
+        return f"{self.kind} '{self.name}'" + (f" ({self.where})" if self.where else "")
+
+
+def collect_names(program: Program, external: Iterable[Symbol] = ()) -> tuple[dict[str, Symbol], list[Diagnostic]]:
+    """Build the namespace; ``external`` are vocabulary and built-in symbols, which come first."""
+    table: dict[str, Symbol] = {}
+    diagnostics: list[Diagnostic] = []
+    for symbol in external:
+        table.setdefault(symbol.name, symbol)
+    for f in program.files:
+        diagnostics.extend(_program_beside_statements(f.module))
+        for definition in f.definitions:
+            _declare(table, diagnostics, Symbol(definition.name.text, DEFINITION,
+                                                definition.name.span, definition))
+    for root in program.included_roots.values():
+        _declare(table, diagnostics, Symbol(root.name, INCLUDED, root.span, root))
+    return table, diagnostics
+
+
+def _declare(table: dict[str, Symbol], diagnostics: list[Diagnostic], symbol: Symbol) -> None:
+    first = table.get(symbol.name)
+    if first is None:
+        table[symbol.name] = symbol
+        return
+    labels = (Label(f"first defined here as {first.describe()}", first.span),) if first.span else ()
+    hint = None if first.span else f"'{symbol.name}' is already a {first.describe()}"
+    diagnostics.append(make(codes.PF103, symbol.span, name=symbol.name, labels=labels, hint=hint))
+
+
+def _program_beside_statements(module: ast.Module) -> list[Diagnostic]:
+    programs = [d for d in module.definitions if d.name.text == "program"]
+    out = []
+    if programs and module.statements:
+        first = module.statements[0]
+        out.append(make(codes.PF103, programs[0].name.span, name="program",
+                        labels=(Label("top-level statements already form the program", first.span),),
+                        hint="write either top-level statements or one 'program:' definition"))
+    for extra in programs[1:]:
+        out.append(make(codes.PF103, extra.name.span, name="program",
+                        labels=(Label("first 'program:' here", programs[0].name.span),)))
+    return out

@@ -1,0 +1,68 @@
+"""Project configuration: ``[tool.playful]`` in the nearest ``pyproject.toml`` (SPEC §3).
+
+Keys: ``vocabularies`` (list of names, as if imported), ``include-path`` and
+``paths`` (lists of directories, relative to the pyproject.toml).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+
+
+@dataclass(frozen=True)
+class ProjectConfig:
+    """What ``[tool.playful]`` says, with directories made absolute."""
+
+    file: Path | None = None
+    vocabularies: tuple[str, ...] = ()
+    include_path: tuple[Path, ...] = ()
+    paths: tuple[Path, ...] = ()
+    problems: tuple[str, ...] = field(default=())
+
+
+def find_pyproject(start: Path) -> Path | None:
+    """The nearest ``pyproject.toml`` at or above ``start`` (a directory)."""
+    for folder in (start, *start.parents):
+        candidate = folder / "pyproject.toml"
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+@lru_cache(maxsize=64)
+def load_config(script_dir: Path) -> ProjectConfig:
+    """The configuration that applies to scripts in ``script_dir``.
+
+    A missing file or table gives the empty configuration; an unreadable one
+    gives it too, with the reason in ``problems``.
+    """
+    pyproject = find_pyproject(script_dir.resolve())
+    if pyproject is None:
+        return ProjectConfig()
+    try:
+        data = tomllib.loads(pyproject.read_text("utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        return ProjectConfig(pyproject, problems=(f"{pyproject}: {exc}",))
+    table = data.get("tool", {}).get("playful", {})
+    if not isinstance(table, dict):
+        return ProjectConfig(pyproject, problems=(f"{pyproject}: [tool.playful] is not a table",))
+    base = pyproject.parent
+    problems: list[str] = []
+
+    def strings(key: str) -> tuple[str, ...]:
+        value = table.get(key, [])
+        if isinstance(value, list) and all(isinstance(v, str) for v in value):
+            return tuple(value)
+        problems.append(f"{pyproject}: tool.playful.{key} must be a list of strings")
+        return ()
+
+    return ProjectConfig(
+        file=pyproject,
+        vocabularies=strings("vocabularies"),
+        include_path=tuple(base / p for p in strings("include-path")),
+        paths=tuple(base / p for p in strings("paths")),
+        problems=tuple(problems),
+    )

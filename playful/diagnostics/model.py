@@ -1,0 +1,71 @@
+"""Diagnostics as values: what the library returns, never prints."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..source import Span
+from .codes import REGISTRY, Code, Severity
+
+
+@dataclass(frozen=True, slots=True)
+class Label:
+    """A secondary location shown with a diagnostic ("first defined here")."""
+
+    message: str
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Diagnostic:
+    """One finding: a registry code, its formatted message, the culprit span."""
+
+    code: str
+    message: str
+    span: Span
+    hint: str | None = None
+    labels: tuple[Label, ...] = ()
+
+    @property
+    def entry(self) -> Code:
+        return REGISTRY[self.code]
+
+    @property
+    def severity(self) -> Severity:
+        return REGISTRY[self.code].severity
+
+    @property
+    def is_error(self) -> bool:
+        return self.severity is Severity.ERROR
+
+
+def make(code: Code, span: Span, *, hint: str | None = None,
+         labels: tuple[Label, ...] = (), **fields: object) -> Diagnostic:
+    """Build a diagnostic from a registry entry and its template's fields."""
+    return Diagnostic(code.code, code.format(**fields), span, hint, labels)
+
+
+@dataclass(slots=True)
+class DiagnosticBag:
+    """Collects diagnostics from passes; passes only append."""
+
+    items: list[Diagnostic] = field(default_factory=list)
+
+    def add(self, code: Code, span: Span, *, hint: str | None = None,
+            labels: tuple[Label, ...] = (), **fields: object) -> Diagnostic:
+        diagnostic = make(code, span, hint=hint, labels=labels, **fields)
+        self.items.append(diagnostic)
+        return diagnostic
+
+    def extend(self, diagnostics) -> None:
+        self.items.extend(diagnostics)
+
+    @property
+    def has_errors(self) -> bool:
+        return any(d.is_error for d in self.items)
+
+    def __iter__(self):
+        return iter(self.items)
+
+    def __len__(self) -> int:
+        return len(self.items)

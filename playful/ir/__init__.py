@@ -1,0 +1,1 @@
+"""The JSON IR (SPEC §6): lowering, serialisation, schema."""

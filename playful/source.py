@@ -1,0 +1,126 @@
+"""Source files and spans.
+
+A :class:`Span` is a pair of code-point offsets into the decoded text of one
+:class:`SourceFile`; offsets are the truth, lines and columns are computed from
+them (1-based, columns in code points, a tab counts one) only when something is
+displayed or serialised.
+"""
+
+from __future__ import annotations
+
+import bisect
+from dataclasses import dataclass, field
+from pathlib import Path
+
+
+@dataclass(frozen=True, slots=True)
+class Span:
+    """A half-open range ``[start, end)`` of code points in the file named ``file``.
+
+    ``file`` is the display path of the source (see :func:`display_path`), which is
+    also the key under which the :class:`SourceFile` is registered.
+    """
+
+    file: str
+    start: int
+    end: int
+
+    def cover(self, other: "Span") -> "Span":
+        """The smallest span holding both ``self`` and ``other`` (same file)."""
+        return Span(self.file, min(self.start, other.start), max(self.end, other.end))
+
+
+@dataclass(frozen=True, slots=True)
+class Position:
+    """A resolved location: 1-based line and column, exclusive end column."""
+
+    line: int
+    column: int
+    end_line: int
+    end_column: int
+
+
+@dataclass(slots=True)
+class SourceFile:
+    """The decoded text of one ``.play`` (or vocabulary) file and its line index."""
+
+    path: str
+    text: str
+    real_path: Path | None = None
+    _line_starts: list[int] = field(default_factory=list, repr=False)
+
+    def __post_init__(self) -> None:
+        starts = [0]
+        find = self.text.find
+        i = find("\n")
+        while i != -1:
+            starts.append(i + 1)
+            i = find("\n", i + 1)
+        self._line_starts = starts
+
+    @property
+    def line_count(self) -> int:
+        return len(self._line_starts)
+
+    def line_col(self, offset: int) -> tuple[int, int]:
+        """1-based (line, column) of a code-point offset."""
+        offset = max(0, min(offset, len(self.text)))
+        line = bisect.bisect_right(self._line_starts, offset) - 1
+        return line + 1, offset - self._line_starts[line] + 1
+
+    def position(self, span: Span) -> Position:
+        line, col = self.line_col(span.start)
+        end_line, end_col = self.line_col(max(span.end, span.start))
+        return Position(line, col, end_line, end_col)
+
+    def line_text(self, line: int) -> str:
+        """The text of a 1-based line, without its line break."""
+        if not 1 <= line <= len(self._line_starts):
+            return ""
+        start = self._line_starts[line - 1]
+        end = self._line_starts[line] - 1 if line < len(self._line_starts) else len(self.text)
+        return self.text[start:end].rstrip("\r")
+
+    def offset_of(self, line: int, column: int) -> int:
+        """Code-point offset of a 1-based (line, column)."""
+        line = max(1, min(line, len(self._line_starts)))
+        return self._line_starts[line - 1] + column - 1
+
+    def span(self, start: int, end: int) -> Span:
+        return Span(self.path, start, end)
+
+
+def display_path(path: Path, cwd: Path | None = None) -> str:
+    """How a file reached through an include is named in diagnostics.
+
+    Relative to the current directory when below it, else absolute.
+    """
+    cwd = (cwd or Path.cwd()).resolve()
+    resolved = path.resolve()
+    try:
+        return str(resolved.relative_to(cwd))
+    except ValueError:
+        return str(resolved)
+
+
+class SourceMap:
+    """All source files of one check, by display path."""
+
+    def __init__(self) -> None:
+        self._files: dict[str, SourceFile] = {}
+
+    def add(self, source: SourceFile) -> SourceFile:
+        self._files[source.path] = source
+        return source
+
+    def get(self, path: str) -> SourceFile | None:
+        return self._files.get(path)
+
+    def __iter__(self):
+        return iter(self._files.values())
+
+    def position(self, span: Span) -> Position:
+        source = self._files.get(span.file)
+        if source is None:
+            return Position(1, 1, 1, 1)
+        return source.position(span)

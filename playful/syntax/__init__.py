@@ -1,0 +1,40 @@
+"""Syntax: text to AST (SPEC §2–3). ``parse_text`` and ``decode`` are the entry points."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..diagnostics import codes
+from ..diagnostics.model import Diagnostic, make
+from ..source import SourceFile
+from . import ast
+
+
+def decode(path: str, data: bytes, real_path: Path | None = None) -> tuple[SourceFile, list[Diagnostic]]:
+    """Decode a file's bytes as UTF-8; bytes that are not UTF-8 are PF001 at the first bad byte.
+
+    On a decoding error the returned source holds only the text before the bad
+    byte, so the diagnostic can be shown with its line.
+    """
+    if data.startswith(b"\xef\xbb\xbf"):
+        data = data[3:]
+    try:
+        return SourceFile(path, data.decode("utf-8"), real_path), []
+    except UnicodeDecodeError as exc:
+        good = data[: exc.start].decode("utf-8")
+        source = SourceFile(path, good, real_path)
+        span = source.span(len(good), len(good) + 1)
+        detail = f"this file is not UTF-8 text: byte 0x{data[exc.start]:02x} cannot be decoded"
+        return source, [make(codes.PF001, span, detail=detail)]
+
+
+def parse_source(source: SourceFile) -> tuple[ast.Module, list[Diagnostic]]:
+    """Parse a decoded source file into a module and its syntax diagnostics."""
+    from .parser import get_parser
+
+    return get_parser().parse(source)
+
+
+def parse_text(text: str, path: str = "<string>") -> tuple[ast.Module, list[Diagnostic]]:
+    """Parse text (for tests and tools)."""
+    return parse_source(SourceFile(path, text))

@@ -1,0 +1,261 @@
+"""The Playful abstract syntax tree.
+
+Frozen, slotted dataclasses; fields first, ``span`` last. The tree is never
+mutated: later passes keep their facts in side tables keyed by node identity.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Union
+
+from ..source import Span
+
+
+@dataclass(frozen=True, slots=True)
+class Name:
+    """An identifier as written, with the span of its token."""
+
+    text: str
+    span: Span
+
+
+# ----------------------------------------------------------------- expressions
+
+
+@dataclass(frozen=True, slots=True)
+class Number:
+    """A numeric literal: ``2``, ``0.5``, ``1e-3``."""
+
+    value: int | float
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Bool:
+    """``True``/``False`` (also ``true``/``false``)."""
+
+    value: bool
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Ref:
+    """A name in an expression: a parameter of the enclosing definition, else an evaluation."""
+
+    name: Name
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Unary:
+    """``not x`` or ``-x``; ``op_span`` is the operator token."""
+
+    op: str
+    operand: "Expr"
+    op_span: Span
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Binary:
+    """``left op right`` for ``or and < <= > >= == != + - * /``."""
+
+    op: str
+    left: "Expr"
+    right: "Expr"
+    op_span: Span
+    span: Span
+
+
+Expr = Union[Number, Bool, Ref, Unary, Binary]
+
+BOOLEAN_OPS = frozenset({"and", "or"})
+COMPARISON_OPS = frozenset({"<", "<=", ">", ">=", "==", "!="})
+ARITHMETIC_OPS = frozenset({"+", "-", "*", "/"})
+
+
+# ----------------------------------------------------------------- config
+
+
+@dataclass(frozen=True, slots=True)
+class NumberValue:
+    """A config value ``2``, ``-1``, ``0.5`` (a sign is allowed here)."""
+
+    value: int | float
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class StringValue:
+    value: str
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class BoolValue:
+    value: bool
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class NameValue:
+    """A bare name: a scheme type (``out=ball``) or an enclosing definition's parameter."""
+
+    name: Name
+    span: Span
+
+
+Value = Union[NumberValue, StringValue, BoolValue, NameValue]
+
+
+@dataclass(frozen=True, slots=True)
+class ConfigItem:
+    """``key = value`` in a statement's config or a definition's parameters."""
+
+    key: Name
+    value: Value
+    span: Span
+
+
+# ----------------------------------------------------------------- clauses
+
+
+@dataclass(frozen=True, slots=True)
+class Whenever:
+    """``whenever expr`` (``keyword`` keeps the spelling: ``whenever`` or ``while``)."""
+
+    condition: Expr
+    keyword: str
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Priority:
+    """``priority of value [if condition]``; one entry of a conditional priority list."""
+
+    value: Expr
+    condition: Expr | None
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class SwitchTo:
+    """``switch to target if condition``: a state machine transition."""
+
+    target: Name
+    condition: Expr
+    span: Span
+
+
+Clause = Union[Whenever, Priority, SwitchTo]
+
+
+# ----------------------------------------------------------------- structure
+
+
+@dataclass(frozen=True, slots=True)
+class Statement:
+    """``[targeting T:] node [clauses] [| config]``: one child of a composite."""
+
+    node: Name
+    targeting: Name | None
+    clauses: tuple[Clause, ...]
+    config: tuple[ConfigItem, ...]
+    span: Span
+
+    @property
+    def whenevers(self) -> tuple[Whenever, ...]:
+        return tuple(c for c in self.clauses if isinstance(c, Whenever))
+
+    @property
+    def priorities(self) -> tuple[Priority, ...]:
+        return tuple(c for c in self.clauses if isinstance(c, Priority))
+
+    @property
+    def transitions(self) -> tuple[SwitchTo, ...]:
+        return tuple(c for c in self.clauses if isinstance(c, SwitchTo))
+
+
+@dataclass(frozen=True, slots=True)
+class Definition:
+    """``name [| params]:`` followed by an indented block of statements."""
+
+    name: Name
+    params: tuple[ConfigItem, ...]
+    body: tuple[Statement, ...]
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Include:
+    """``include "file.play"``; ``path_span`` covers the string."""
+
+    path: str
+    path_span: Span
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Import:
+    """``import nao``, ``import my_pkg.nodes`` or ``import "nodes.py"`` (``is_file``)."""
+
+    target: str
+    is_file: bool
+    target_span: Span
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Comment:
+    """A ``# ...`` comment; kept for ``# noqa`` and tools."""
+
+    text: str
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Module:
+    """One parsed ``.play`` file.
+
+    ``statements`` are the top-level statements (children of the implicit
+    root); an explicit ``program:`` definition, if any, is among
+    ``definitions``.
+    """
+
+    path: str
+    includes: tuple[Include, ...]
+    imports: tuple[Import, ...]
+    definitions: tuple[Definition, ...]
+    statements: tuple[Statement, ...]
+    comments: tuple[Comment, ...]
+    span: Span
+
+
+Node = Union[Module, Definition, Statement, Include, Import, Clause, ConfigItem, Expr, Value, Name]
+
+
+def walk_expr(expr: Expr):
+    """Yield ``expr`` and every sub-expression, pre-order, without recursion."""
+    stack = [expr]
+    while stack:
+        node = stack.pop()
+        yield node
+        if isinstance(node, Binary):
+            stack.append(node.right)
+            stack.append(node.left)
+        elif isinstance(node, Unary):
+            stack.append(node.operand)
+
+
+def statement_expressions(statement: Statement):
+    """Every top-level expression of a statement, in evaluation order."""
+    for clause in statement.clauses:
+        if isinstance(clause, Whenever):
+            yield clause.condition
+        elif isinstance(clause, Priority):
+            if clause.condition is not None:
+                yield clause.condition
+            yield clause.value
+        else:
+            yield clause.condition

@@ -1,0 +1,160 @@
+"""Conversion of LALR reductions into AST nodes.
+
+:class:`AstBuilder` is handed to the parser as its callback object: each
+grammar rule (or alias) of ``grammar.lark`` has a method here receiving the
+rule's children (tokens and already-built nodes) and returning an AST node.
+Building during the parse means no intermediate parse tree is ever made.
+Tokens only need ``type``, ``value``, ``start_pos`` and ``end_pos``.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from ..source import Span
+from . import ast
+
+_ESCAPES = {"n": "\n", "t": "\t", "r": "\r", "\\": "\\", '"': '"', "'": "'", "0": "\0"}
+_ESCAPE_RE = re.compile(r"\\(.)")
+
+
+def unquote(text: str) -> str:
+    """The value of a string token (quotes removed, backslash escapes applied)."""
+    body = text[1:-1]
+    if "\\" not in body:
+        return body
+    return _ESCAPE_RE.sub(lambda m: _ESCAPES.get(m.group(1), m.group(0)), body)
+
+
+def number_of(text: str) -> int | float:
+    if any(c in text for c in ".eE"):
+        return float(text)
+    return int(text)
+
+
+@dataclass(frozen=True, slots=True)
+class Header:
+    """A definition header line (``name [| params]:``), before its block is known."""
+
+    name: ast.Name
+    params: tuple[ast.ConfigItem, ...]
+    span: Span
+
+
+class AstBuilder:
+    """Callbacks for the LALR parser; ``path`` is set per file by the parser."""
+
+    def __init__(self) -> None:
+        self.path = "<string>"
+
+    # -- helpers
+    def _span(self, tok) -> Span:
+        return Span(self.path, tok.start_pos, tok.end_pos)
+
+    def _name(self, tok) -> ast.Name:
+        return ast.Name(str(tok), self._span(tok))
+
+    def _cover(self, first, last) -> Span:
+        a = first if isinstance(first, Span) else (first.span if hasattr(first, "span") else self._span(first))
+        b = last if isinstance(last, Span) else (last.span if hasattr(last, "span") else self._span(last))
+        return Span(self.path, a.start, b.end)
+
+    # -- lines
+    def start(self, children):
+        return children[0]
+
+    def include(self, children):
+        kw, string = children
+        return ast.Include(unquote(str(string)), self._span(string), self._cover(kw, string))
+
+    def import_(self, children):
+        kw, target = children
+        if isinstance(target, tuple):
+            text, span = target
+            return ast.Import(text, False, span, self._cover(kw, span))
+        return ast.Import(unquote(str(target)), True, self._span(target), self._cover(kw, target))
+
+    def dotted(self, children):
+        return ".".join(str(t) for t in children), self._cover(children[0], children[-1])
+
+    def header(self, children):
+        name_tok, params = children
+        end = params[-1].span if params else self._span(name_tok)
+        return Header(self._name(name_tok), tuple(params or ()), self._cover(name_tok, end))
+
+    def statement(self, children):
+        targeting_kw, target_type, node, clauses, config = children
+        clauses = tuple(clauses or ())
+        config = tuple(config or ())
+        first = targeting_kw if targeting_kw is not None else node
+        last = config[-1] if config else (clauses[-1] if clauses else node)
+        return ast.Statement(
+            node=self._name(node),
+            targeting=self._name(target_type) if target_type is not None else None,
+            clauses=clauses,
+            config=config,
+            span=self._cover(first, last),
+        )
+
+    # -- clauses
+    def clauses(self, children):
+        return [c for c in children if c is not None]
+
+    def whenever(self, children):
+        kw, condition = children
+        return ast.Whenever(condition, str(kw), self._cover(kw, condition))
+
+    def priority(self, children):
+        kw, _of, value, _if, condition = children
+        return ast.Priority(value, condition, self._cover(kw, condition if condition is not None else value))
+
+    def switch(self, children):
+        kw, _to, target, _if, condition = children
+        return ast.SwitchTo(self._name(target), condition, self._cover(kw, condition))
+
+    # -- config
+    def kvlist(self, children):
+        return list(children)
+
+    def kv(self, children):
+        key, value = children
+        return ast.ConfigItem(self._name(key), value, self._cover(key, value))
+
+    def number_value(self, children):
+        if len(children) == 2:
+            sign, num = children
+            return ast.NumberValue(-number_of(str(num)), self._cover(sign, num))
+        return ast.NumberValue(number_of(str(children[0])), self._span(children[0]))
+
+    def string_value(self, children):
+        return ast.StringValue(unquote(str(children[0])), self._span(children[0]))
+
+    def bool_value(self, children):
+        return ast.BoolValue(str(children[0]) in ("True", "true"), self._span(children[0]))
+
+    def name_value(self, children):
+        name = self._name(children[0])
+        return ast.NameValue(name, name.span)
+
+    # -- expressions
+    def binary(self, children):
+        left, op, right = children
+        return ast.Binary(str(op), left, right, self._span(op), self._cover(left, right))
+
+    def unary(self, children):
+        op, operand = children
+        return ast.Unary(str(op), operand, self._span(op), self._cover(op, operand))
+
+    def number(self, children):
+        return ast.Number(number_of(str(children[0])), self._span(children[0]))
+
+    def boolean(self, children):
+        return ast.Bool(str(children[0]) in ("True", "true"), self._span(children[0]))
+
+    def ref(self, children):
+        name = self._name(children[0])
+        return ast.Ref(name, name.span)
+
+    def group(self, children):
+        return children[1]

@@ -1,0 +1,162 @@
+"""Layout: physical lines to logical lines, and logical lines to blocks.
+
+SPEC §2. Works on the token stream of the whole file (any objects with
+``type``, ``start_pos``, ``end_pos`` and ``line`` attributes) and knows nothing
+of lark. Two jobs:
+
+1. :func:`logical_lines` joins physical lines by the line-continuation rule.
+2. :func:`indentation_of` and :class:`BlockTracker` judge each logical line's
+   leading whitespace against the block it is in (PF002).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+# A line ending with one of these is unfinished and continues on the next line.
+CONTINUE_AFTER = frozenset({
+    "COMMA", "VBAR", "SEMICOLON", "EQUAL",
+    "WHENEVER", "WHILE", "PRIORITY", "OF", "SWITCH", "TO", "IF", "AND", "OR", "NOT",
+    "PLUS", "MINUS", "STAR", "SLASH", "COMPARE",
+})
+# A line continues when the next one begins with a binary operator.
+BINARY_OPERATORS = frozenset({"PLUS", "MINUS", "STAR", "SLASH", "COMPARE", "AND", "OR"})
+
+
+@dataclass(slots=True)
+class LogicalLine:
+    """The significant tokens of one statement, directive or header, and its comments."""
+
+    tokens: list = field(default_factory=list)
+    comments: list = field(default_factory=list)
+    max_paren_depth: int = 0
+
+
+def _is_unfinished(tokens: list, paren_depth: int) -> bool:
+    if paren_depth > 0:
+        return True
+    last = tokens[-1].type
+    if last in CONTINUE_AFTER:
+        return True
+    # `targeting T:` at the end of a line: the statement follows on the next.
+    return (len(tokens) == 3 and tokens[0].type == "TARGETING" and last == "COLON")
+
+
+def logical_lines(tokens: list) -> list[LogicalLine]:
+    """Split a file's tokens into logical lines (SPEC §2, line continuation).
+
+    Comment tokens are attached to the line they appear in (or the one that
+    follows, for comment-only lines) and never decide continuation.
+    """
+    lines: list[LogicalLine] = []
+    current = LogicalLine()
+    pending_comments: list = []
+    depth = 0
+    last_line_no = None
+
+    for tok in tokens:
+        if tok.type == "COMMENT":
+            (current.comments if current.tokens and tok.line == last_line_no
+             else pending_comments).append(tok)
+            continue
+        if current.tokens and tok.line != last_line_no:
+            if not (_is_unfinished(current.tokens, depth) or tok.type in BINARY_OPERATORS):
+                lines.append(current)
+                current = LogicalLine()
+                depth = 0
+        if not current.tokens and pending_comments:
+            current.comments.extend(pending_comments)
+            pending_comments = []
+        current.tokens.append(tok)
+        if tok.type == "LPAR":
+            depth += 1
+            current.max_paren_depth = max(current.max_paren_depth, depth)
+        elif tok.type == "RPAR" and depth > 0:
+            depth -= 1
+        last_line_no = tok.line
+    if current.tokens:
+        current.comments.extend(pending_comments)
+        lines.append(current)
+    elif pending_comments and lines:
+        lines[-1].comments.extend(pending_comments)
+    elif pending_comments:
+        lines.append(LogicalLine(comments=pending_comments))
+    return lines
+
+
+def indentation_of(text: str, offset: int) -> str:
+    """The leading whitespace of the physical line holding ``offset``."""
+    line_start = text.rfind("\n", 0, offset) + 1
+    return text[line_start:offset]
+
+
+@dataclass(slots=True)
+class IndentProblem:
+    """Why a line's indentation is wrong (for PF002)."""
+
+    message: str
+
+
+class BlockTracker:
+    """Tracks whether the current logical line is inside a definition's block.
+
+    Definitions only hold statements, so there is one level of blocks: the
+    top level (no indentation) and a definition's body (one indentation,
+    fixed by its first line, that every later line must repeat exactly).
+    """
+
+    def __init__(self) -> None:
+        self.in_header_block = False
+        self.block_indent: str | None = None
+
+    def open_block(self) -> None:
+        self.in_header_block = True
+        self.block_indent = None
+
+    def close_block(self) -> None:
+        self.in_header_block = False
+        self.block_indent = None
+
+    def judge(self, indent: str) -> IndentProblem | None:
+        """Check a line's indentation; returns the problem, or None if consistent."""
+        if indent == "":
+            return None
+        if not self.in_header_block:
+            return IndentProblem("unexpected indentation: this line follows no definition header")
+        if self.block_indent is None:
+            self.block_indent = indent
+            return None
+        if indent == self.block_indent:
+            return None
+        expected = self.block_indent
+        if indent.startswith(expected):
+            return IndentProblem(
+                "unexpected indentation: deeper than the block's "
+                f"{describe_whitespace(expected)}")
+        if expected.startswith(indent):
+            return IndentProblem(
+                "dedent to an unknown level: the block is indented with "
+                f"{describe_whitespace(expected)}")
+        if set(indent) != set(expected) or len(indent) == len(expected):
+            return IndentProblem(
+                f"inconsistent indentation: tabs and spaces mixed in a block "
+                f"(this line: {describe_whitespace(indent)}, the block: "
+                f"{describe_whitespace(expected)})")
+        return IndentProblem(
+            f"inconsistent indentation: {describe_whitespace(indent)} where the block "
+            f"uses {describe_whitespace(expected)}")
+
+
+def describe_whitespace(ws: str) -> str:
+    """`2 spaces`, `1 tab`, `1 tab + 2 spaces`: for indentation messages."""
+    parts = []
+    run_char, run_len = None, 0
+    for ch in ws + "\0":
+        if ch == run_char:
+            run_len += 1
+            continue
+        if run_char is not None:
+            word = "tab" if run_char == "\t" else "space"
+            parts.append(f"{run_len} {word}{'s' if run_len != 1 else ''}")
+        run_char, run_len = ch, 1
+    return " + ".join(parts) if parts else "no indentation"

@@ -1,0 +1,331 @@
+"""The Playful parser: the only module that touches lark.
+
+One lark lexer pass over the whole file, then :mod:`.layout` groups the tokens
+into logical lines and blocks, and each logical line is parsed on its own by
+the LALR parser, building AST nodes directly (:class:`.build.AstBuilder`).
+Parsing line by line is what makes error recovery exact: every broken line
+gets its PF001, every good line still parses.
+
+The LALR tables are cached in the user's cache directory (lark ``cache=``), so
+a cold ``playc`` does not rebuild them.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import threading
+from importlib import resources
+from pathlib import Path
+
+import lark
+from lark.exceptions import UnexpectedInput, UnexpectedToken
+
+from ..diagnostics import codes
+from ..diagnostics.model import Diagnostic, make
+from ..source import SourceFile, Span
+from . import ast
+from .build import AstBuilder, Header
+from .layout import BlockTracker, indentation_of, logical_lines
+
+KEYWORDS = {
+    "whenever": "WHENEVER", "while": "WHILE", "priority": "PRIORITY", "of": "OF",
+    "switch": "SWITCH", "to": "TO", "if": "IF", "targeting": "TARGETING", "not": "NOT",
+    "and": "AND", "or": "OR", "include": "INCLUDE", "import": "IMPORT", "program": "PROGRAM",
+    "True": "TRUE", "False": "FALSE", "true": "TRUE", "false": "FALSE",
+}
+
+# Parentheses deeper than this, or expression trees deeper than this, are PF001:
+# every later pass can then walk expressions without fear of the recursion limit.
+MAX_NESTING = 100
+
+_TOKEN_WORDS = {
+    "NAME": "a name", "NUMBER": "a number", "STRING": "a string",
+    "COMMA": "','", "VBAR": "'|'", "COLON": "':'", "SEMICOLON": "';'", "EQUAL": "'='",
+    "DOT": "'.'", "COMPARE": "a comparison", "PLUS": "'+'", "MINUS": "'-'", "STAR": "'*'",
+    "SLASH": "'/'", "LPAR": "'('", "RPAR": "')'", "$END": "the end of the line",
+    "TRUE": "True", "FALSE": "False",
+}
+_EXPRESSION_STARTS = frozenset({"NAME", "NUMBER", "TRUE", "FALSE", "LPAR", "MINUS", "NOT"})
+_CLAUSE_STARTS = frozenset({"WHENEVER", "WHILE", "PRIORITY", "SWITCH"})
+_OPERATORS = frozenset({"COMPARE", "PLUS", "MINUS", "STAR", "SLASH", "AND", "OR"})
+
+
+class _PassLayoutTokens:
+    """lark post-lexer that keeps COMMENT and BAD tokens in the stream for layout."""
+
+    always_accept = ("COMMENT", "BAD")
+
+    def process(self, stream):
+        return stream
+
+
+def _cache_path() -> str | bool:
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    folder = Path(base) / "playful"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return False
+    if not os.access(folder, os.W_OK):
+        return False
+    py = f"{sys.version_info[0]}{sys.version_info[1]}"
+    return str(folder / f"grammar-lark{lark.__version__}-py{py}.cache")
+
+
+class Parser:
+    """Parses ``.play`` source files into :class:`ast.Module` plus diagnostics.
+
+    Thread-safe; one instance per process is enough (see :func:`parse`).
+    """
+
+    def __init__(self) -> None:
+        grammar = resources.files(__package__).joinpath("grammar.lark").read_text("utf-8")
+        self._builder = AstBuilder()
+        self._lark = lark.Lark(
+            grammar,
+            parser="lalr",
+            lexer="basic",
+            postlex=_PassLayoutTokens(),
+            transformer=self._builder,
+            maybe_placeholders=True,
+            cache=_cache_path(),
+        )
+        self._lock = threading.Lock()
+
+    # ------------------------------------------------------------------ API
+
+    def parse(self, source: SourceFile) -> tuple[ast.Module, list[Diagnostic]]:
+        """Parse one file; never raises for any input text."""
+        with self._lock:
+            self._builder.path = source.path
+            return _FileParse(self, source).run()
+
+    # --------------------------------------------------------------- pieces
+
+    def tokens(self, text: str) -> list:
+        toks = []
+        for tok in self._lark.lex(text):
+            if tok.type == "NAME":
+                kw = KEYWORDS.get(tok.value)
+                if kw is not None:
+                    tok.type = kw
+            toks.append(tok)
+        return toks
+
+    def parse_line(self, tokens: list):
+        """Parse one logical line's tokens; raises lark's UnexpectedToken."""
+        interactive = self._lark.parse_interactive()
+        for tok in tokens:
+            interactive.feed_token(tok)
+        return interactive.feed_eof(tokens[-1])
+
+
+class _FileParse:
+    """The state of parsing one file: diagnostics so far, definitions, blocks."""
+
+    def __init__(self, parser: Parser, source: SourceFile) -> None:
+        self.parser = parser
+        self.source = source
+        self.path = source.path
+        self.diagnostics: list[Diagnostic] = []
+        self.includes: list[ast.Include] = []
+        self.imports: list[ast.Import] = []
+        self.definitions: list[ast.Definition] = []
+        self.statements: list[ast.Statement] = []
+        self.comments: list[ast.Comment] = []
+        self.blocks = BlockTracker()
+        self.header: Header | None = None
+        self.body: list[ast.Statement] = []
+
+    def span(self, start: int, end: int) -> Span:
+        return Span(self.path, start, end)
+
+    def error(self, code: codes.Code, start: int, end: int, **fields) -> None:
+        self.diagnostics.append(make(code, self.span(start, end), **fields))
+
+    def run(self) -> tuple[ast.Module, list[Diagnostic]]:
+        text = self.source.text
+        for line in logical_lines(self.parser.tokens(text)):
+            self.comments.extend(ast.Comment(str(c), self.span(c.start_pos, c.end_pos))
+                                 for c in line.comments)
+            if line.tokens:
+                self.line(line)
+        self.close_definition()
+        module = ast.Module(
+            path=self.path,
+            includes=tuple(self.includes),
+            imports=tuple(self.imports),
+            definitions=tuple(self.definitions),
+            statements=tuple(self.statements),
+            comments=tuple(self.comments),
+            span=self.span(0, len(text)),
+        )
+        return module, self.diagnostics
+
+    # ----------------------------------------------------------- per line
+
+    def line(self, line) -> None:
+        first = line.tokens[0]
+        indent = indentation_of(self.source.text, first.start_pos)
+        if indent == "":
+            self.close_definition()
+        else:
+            problem = self.blocks.judge(indent)
+            if problem is not None:
+                self.error(codes.PF002, first.start_pos - len(indent), first.start_pos,
+                           detail=problem.message)
+        item = self.parse_item(line)
+        if item is None:
+            return
+        if indent != "" and self.header is not None:
+            self.block_item(item)
+        else:
+            self.top_level_item(item)
+
+    def parse_item(self, line):
+        """The AST of one logical line, or None after reporting its PF001."""
+        for tok in line.tokens:
+            if tok.type == "BAD":
+                self.error(codes.PF001, tok.start_pos, tok.end_pos,
+                           detail=f"unexpected character {str(tok)!r}")
+                return None
+            if tok.type == "STRING" and (len(tok) < 2 or tok[-1] != tok[0]):
+                self.error(codes.PF001, tok.start_pos, tok.end_pos,
+                           detail="unterminated string: the closing quote is missing")
+                return None
+        if line.max_paren_depth > MAX_NESTING:
+            self.too_deep(line.tokens)
+            return None
+        try:
+            item = self.parser.parse_line(line.tokens)
+        except UnexpectedToken as exc:
+            self.syntax_error(exc, line.tokens)
+            return None
+        except UnexpectedInput as exc:  # pragma: no cover - lark's other shapes
+            tok = line.tokens[0]
+            self.error(codes.PF001, tok.start_pos, tok.end_pos, detail=str(exc).splitlines()[0])
+            return None
+        if isinstance(item, ast.Statement) and _statement_depth(item) > MAX_NESTING:
+            self.too_deep(line.tokens)
+            return None
+        return item
+
+    def too_deep(self, tokens) -> None:
+        self.error(codes.PF001, tokens[0].start_pos, tokens[-1].end_pos,
+                   detail=f"expression nested too deeply (more than {MAX_NESTING} levels)")
+
+    def top_level_item(self, item) -> None:
+        if isinstance(item, ast.Include):
+            self.includes.append(item)
+        elif isinstance(item, ast.Import):
+            self.imports.append(item)
+        elif isinstance(item, Header):
+            self.header = item
+            self.body = []
+            self.blocks.open_block()
+        else:
+            self.statements.append(item)
+
+    def block_item(self, item) -> None:
+        if isinstance(item, ast.Statement):
+            self.body.append(item)
+            return
+        if isinstance(item, Header):
+            what = "a definition cannot be nested in another; write it at the top level"
+        else:
+            word = "include" if isinstance(item, ast.Include) else "import"
+            what = f"'{word}' must be written at the top level, not inside a definition"
+        self.error(codes.PF001, item.span.start, item.span.end, detail=what)
+
+    def close_definition(self) -> None:
+        header = self.header
+        if header is None:
+            return
+        self.header = None
+        self.blocks.close_block()
+        if not self.body:
+            self.error(codes.PF001, header.span.start, header.span.end,
+                       detail=f"expected an indented block of statements after "
+                              f"'{header.name.text}:'")
+            return
+        self.definitions.append(ast.Definition(
+            header.name, header.params, tuple(self.body),
+            header.span.cover(self.body[-1].span)))
+        self.body = []
+
+    # ------------------------------------------------------- error wording
+
+    def syntax_error(self, exc: UnexpectedToken, tokens: list) -> None:
+        tok = exc.token
+        if tok.type == "$END":
+            last = tokens[-1]
+            start = end = last.end_pos
+            found = "the end of the line"
+        else:
+            start, end = tok.start_pos, tok.end_pos
+            found = _describe_token(tok)
+        expected = _describe_expected(set(exc.expected), tokens, tok)
+        self.error(codes.PF001, start, end, detail=f"expected {expected}, found {found}")
+
+
+def _statement_depth(statement: ast.Statement) -> int:
+    deepest = 0
+    for root in ast.statement_expressions(statement):
+        stack = [(root, 1)]
+        while stack:
+            node, depth = stack.pop()
+            deepest = max(deepest, depth)
+            if isinstance(node, ast.Binary):
+                stack.append((node.left, depth + 1))
+                stack.append((node.right, depth + 1))
+            elif isinstance(node, ast.Unary):
+                stack.append((node.operand, depth + 1))
+    return deepest
+
+
+def _describe_token(tok) -> str:
+    if tok.type in KEYWORDS.values() and tok.type not in ("TRUE", "FALSE"):
+        return f"keyword '{tok}'"
+    if tok.type == "NAME":
+        return f"name '{tok}'"
+    if tok.type == "NUMBER":
+        return f"number {tok}"
+    if tok.type == "STRING":
+        return f"string {tok}"
+    return f"'{tok}'"
+
+
+def _describe_expected(expected: set[str], tokens: list, found) -> str:
+    words: list[str] = []
+    if _EXPRESSION_STARTS <= expected:
+        expected -= _EXPRESSION_STARTS
+        words.append("an expression")
+    if _CLAUSE_STARTS <= expected:
+        expected -= _CLAUSE_STARTS
+        words.append("a clause ('whenever', 'priority of', 'switch to')")
+    if _OPERATORS <= expected:
+        expected -= _OPERATORS
+        words.append("an operator")
+    for name in sorted(expected, key=_expected_order):
+        words.append(_TOKEN_WORDS.get(name) or f"'{name.lower()}'")
+    if not words:
+        return "something else"
+    if len(words) == 1:
+        return words[0]
+    return ", ".join(words[:-1]) + " or " + words[-1]
+
+
+def _expected_order(name: str) -> tuple[int, str]:
+    return (1 if name == "$END" else 0, name)
+
+
+_parser: Parser | None = None
+
+
+def get_parser() -> Parser:
+    """The process-wide parser (built, or loaded from cache, on first use)."""
+    global _parser
+    if _parser is None:
+        _parser = Parser()
+    return _parser
