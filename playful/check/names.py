@@ -43,13 +43,15 @@ def collect_names(program: Program, external: Iterable[Symbol] = ()) -> tuple[di
     diagnostics: list[Diagnostic] = []
     for symbol in external:
         table.setdefault(symbol.name, symbol)
+    declared = []
     for f in program.files:
         diagnostics.extend(_program_beside_statements(f.module))
-        for definition in f.definitions:
-            _declare(table, diagnostics, Symbol(definition.name.text, DEFINITION,
-                                                definition.name.span, definition))
-    for root in program.included_roots.values():
-        _declare(table, diagnostics, Symbol(root.name, INCLUDED, root.span, root))
+        declared += [Symbol(d.name.text, DEFINITION, d.name.span, d) for d in f.definitions]
+    declared += [Symbol(r.name, INCLUDED, r.span, r) for r in program.included_roots.values()]
+    order = {f.path: i for i, f in enumerate(program.files)}
+    declared.sort(key=lambda s: (order.get(s.span.file, len(order)), s.span.start))
+    for symbol in declared:
+        _declare(table, diagnostics, symbol)
     return table, diagnostics
 
 

@@ -137,6 +137,7 @@ class _FileParse:
         self.blocks = BlockTracker()
         self.header: Header | None = None
         self.body: list[ast.Statement] = []
+        self.block_lines = 0  # lines seen in the open block, parsed or not
 
     def span(self, start: int, end: int) -> Span:
         return Span(self.path, start, end)
@@ -175,6 +176,8 @@ class _FileParse:
             if problem is not None:
                 self.error(codes.PF002, first.start_pos - len(indent), first.start_pos,
                            detail=problem.message)
+        if indent != "" and self.header is not None:
+            self.block_lines += 1
         item = self.parse_item(line)
         if item is None:
             return
@@ -223,6 +226,7 @@ class _FileParse:
         elif isinstance(item, Header):
             self.header = item
             self.body = []
+            self.block_lines = 0
             self.blocks.open_block()
         else:
             self.statements.append(item)
@@ -245,6 +249,8 @@ class _FileParse:
         self.header = None
         self.blocks.close_block()
         if not self.body:
+            if self.block_lines:  # its lines were broken and are reported already
+                return
             self.error(codes.PF001, header.span.start, header.span.end,
                        detail=f"expected an indented block of statements after "
                               f"'{header.name.text}:'")

@@ -1,0 +1,34 @@
+"""Shared test helpers: parsing, tree outlines, running the CLIs in-process."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from playful.syntax import ast, dump, parse_text
+
+DATA = Path(__file__).parent / "data"
+PAPER = DATA / "paper"
+
+
+def parse_ok(text: str, path: str = "t.play") -> ast.Module:
+    module, diagnostics = parse_text(text, path)
+    assert diagnostics == [], [d.message for d in diagnostics]
+    return module
+
+
+def outline(module: ast.Module) -> str:
+    """The behavior tree as one would draw it: definitions expanded under their uses."""
+    definitions = {d.name.text: d for d in module.definitions}
+    roots = module.statements or (definitions["program"].body if "program" in definitions else ())
+    lines: list[str] = []
+
+    def visit(statement: ast.Statement, depth: int, seen: tuple[str, ...]) -> None:
+        lines.append("  " * depth + dump.statement(statement))
+        name = statement.node.text
+        if name in definitions and name not in seen:
+            for child in definitions[name].body:
+                visit(child, depth + 1, seen + (name,))
+
+    for statement in roots:
+        visit(statement, 0, ())
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,33 @@
+"""Runs every case of ``tests/cases/*.cases`` through the checker (see casefile.py)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from playful.check import check_file
+
+from casefile import compare, parse_cases, write_case
+
+CASES = sorted((Path(__file__).parent / "cases").glob("*.cases"))
+ALL = [(path, case) for path in CASES for case in parse_cases(path)]
+
+
+@pytest.mark.parametrize("path, case", ALL, ids=[f"{p.stem}: {c.name}" for p, c in ALL])
+def test_case(path, case, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    main = write_case(case, tmp_path)
+    result = check_file(main, display="main.play", imports=case.imports, cwd=tmp_path)
+    actual = []
+    for d in result.diagnostics:
+        pos = result.sources.position(d.span)
+        actual.append((d.span.file, pos.line, d.code, pos.column))
+    problems = compare(case, actual)
+    assert not problems, f"{case.source} {case.name}:\n  " + "\n  ".join(problems)
+
+
+def test_every_case_file_has_cases():
+    assert CASES, "no case files found"
+    for path in CASES:
+        assert parse_cases(path), f"{path.name} holds no case"
