@@ -189,7 +189,7 @@ def explain_command(code) -> None:
         click.echo(f"playc: unknown code {code!r}; known codes: {known}", err=True)
         sys.exit(EXIT_USAGE)
     click.echo(f"{entry.code} {entry.name} ({entry.severity.value})\n")
-    click.echo(entry.explanation)
+    click.echo(click.wrap_text(entry.explanation, 79, preserve_paragraphs=True))
     if entry.example:
         click.echo("\nExample:\n")
         click.echo("\n".join("    " + line for line in entry.example.splitlines()))

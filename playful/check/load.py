@@ -130,7 +130,7 @@ class _Loader:
         candidates = [parent.real_path.parent, *include_search_path(self.config)]
         target = _find(directive.path, candidates)
         if target is None:
-            where = ", ".join(display_path(c, self.cwd) for c in _unique(candidates))
+            where = ", ".join(self.describe_folder(c) for c in _unique(candidates))
             self.diagnostics.append(make(codes.PF003, directive.path_span,
                                          path=directive.path, where=where))
             return
@@ -152,6 +152,11 @@ class _Loader:
             source, problems = decode(display, data, target)
             loaded = self.add(source, target, problems)
         self.register_root(loaded, directive)
+
+    def describe_folder(self, folder: Path) -> str:
+        if folder.resolve() == stdlib_dir().resolve():
+            return "the stdlib"
+        return display_path(folder, self.cwd)
 
     def register_root(self, loaded: LoadedFile, directive: ast.Include) -> None:
         name = loaded.real_path.stem

@@ -35,12 +35,18 @@ class Code:
 
 _E, _W = Severity.ERROR, Severity.WARNING
 
+
+def _reflow(text: str) -> str:
+    """Join the source-wrapped lines of each paragraph into one line."""
+    paragraphs = [" ".join(p.split()) for p in text.strip().split("\n\n")]
+    return "\n\n".join(paragraphs)
+
 REGISTRY: dict[str, Code] = {}
 
 
 def _code(code: str, name: str, severity: Severity, template: str, explanation: str,
           example: str = "") -> Code:
-    entry = Code(code, name, severity, template, explanation.strip(), example.strip("\n"))
+    entry = Code(code, name, severity, template, _reflow(explanation), example.strip("\n"))
     REGISTRY[code] = entry
     return entry
 

@@ -304,7 +304,7 @@ def _describe_token(tok) -> str:
 
 def _describe_expected(expected: set[str], tokens: list, found) -> str:
     words: list[str] = []
-    if _EXPRESSION_STARTS <= expected:
+    if {"NAME", "NUMBER", "LPAR"} <= expected:
         expected -= _EXPRESSION_STARTS
         words.append("an expression")
     if _CLAUSE_STARTS <= expected:

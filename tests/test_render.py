@@ -1,0 +1,87 @@
+"""Rendered diagnostics are pinned by golden files; SARIF validates against the official schema.
+
+Regenerate the goldens after an intended change with ``PLAYFUL_UPDATE_GOLDEN=1 pytest tests/test_render.py``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import jsonschema
+import pytest
+
+from playful.check import check_file
+from playful.diagnostics.codes import REGISTRY
+from playful.diagnostics.render import FORMATS, render
+
+from helpers import DATA
+
+GOLDEN = Path(__file__).parent / "golden"
+BROKEN = DATA / "golden" / "broken"
+
+
+@pytest.fixture(scope="module")
+def broken(request):
+    old = os.getcwd()
+    os.chdir(BROKEN)
+    try:
+        yield check_file(Path("main.play"), display="main.play", cwd=BROKEN)
+    finally:
+        os.chdir(old)
+
+
+def golden(name: str, text: str) -> None:
+    path = GOLDEN / name
+    if os.environ.get("PLAYFUL_UPDATE_GOLDEN"):
+        path.write_text(text, "utf-8")
+    assert path.exists(), f"missing golden {path}; run with PLAYFUL_UPDATE_GOLDEN=1"
+    assert text == path.read_text("utf-8")
+
+
+def test_broken_input_codes(broken):
+    codes = [(d.code, broken.sources.position(d.span).line) for d in broken.diagnostics]
+    assert codes == [("PF103", 1), ("PF003", 3), ("PF001", 5), ("PF002", 8), ("PF001", 12)]
+    assert broken.diagnostics[0].span.file == "lib.play"
+
+
+@pytest.mark.parametrize("fmt", FORMATS)
+def test_golden_output(broken, fmt):
+    golden(f"broken.{fmt}", render(broken.diagnostics, broken.sources, fmt))
+
+
+def test_text_with_color_has_ansi(broken):
+    text = render(broken.diagnostics, broken.sources, "text", color=True)
+    assert "\x1b[" in text
+
+
+def test_json_records_have_the_contract_fields(broken):
+    records = json.loads(render(broken.diagnostics, broken.sources, "json"))
+    for record in records:
+        assert {"code", "severity", "message", "file", "line", "column",
+                "end_line", "end_column"} <= record.keys()
+        assert record["severity"] in ("error", "warning")
+
+
+def test_sarif_is_valid_sarif_2_1_0(broken):
+    schema = json.loads((DATA / "sarif-schema-2.1.0.json").read_text("utf-8"))
+    log = json.loads(render(broken.diagnostics, broken.sources, "sarif"))
+    jsonschema.validate(log, schema)
+    run = log["runs"][0]
+    assert run["columnKind"] == "unicodeCodePoints"
+    assert [r["id"] for r in run["tool"]["driver"]["rules"]] == list(REGISTRY)
+    assert [r["ruleId"] for r in run["results"]] == [d.code for d in broken.diagnostics]
+
+
+def test_sarif_without_results_is_valid():
+    schema = json.loads((DATA / "sarif-schema-2.1.0.json").read_text("utf-8"))
+    from playful.source import SourceMap
+
+    jsonschema.validate(json.loads(render([], SourceMap(), "sarif")), schema)
+
+
+def test_github_lines_follow_the_workflow_command_form(broken):
+    lines = render(broken.diagnostics, broken.sources, "github").splitlines()
+    assert lines[0].startswith("::error file=lib.play,line=1,col=1,title=PF103::")
+    assert all(line.startswith(("::error ", "::warning ")) for line in lines)
