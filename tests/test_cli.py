@@ -1,0 +1,157 @@
+"""playc as users and CI meet it: exit codes, formats, files written or not."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from playful.cli import playc
+
+from helpers import PAPER
+
+ALG2 = str(PAPER / "algorithm2.play")
+REPO = Path(__file__).parent.parent
+
+
+def run(*args, env=None):
+    return CliRunner().invoke(playc.main, list(args), env=env)
+
+
+@pytest.fixture
+def broken(tmp_path):
+    path = tmp_path / "broken.play"
+    path.write_text("a, switch b if x\n")
+    return str(path)
+
+
+def test_clean_script_exits_0():
+    result = run("check", ALG2)
+    assert result.exit_code == 0, result.output
+    assert "no problems in 1 file" in result.output
+
+
+def test_broken_script_exits_1_with_location(broken):
+    result = run("check", broken)
+    assert result.exit_code == 1
+    assert f"{broken}:1:11: error[PF001]" in result.output
+    assert "1 error, 0 warnings in 1 file" in result.output
+
+
+def test_several_files_are_several_programs_and_the_worst_exit_wins(broken, tmp_path):
+    assert run("check", ALG2, broken).exit_code == 1
+    assert run("check", ALG2, str(tmp_path / "missing.play")).exit_code == 2
+    result = run("check", broken, str(tmp_path / "missing.play"))
+    assert result.exit_code == 2
+    assert "cannot read" in result.output
+
+
+def test_json_format(broken):
+    result = run("check", "--format", "json", broken)
+    records = json.loads(result.output)
+    assert [(r["code"], r["line"], r["column"], r["end_line"], r["end_column"]) for r in records] == [
+        ("PF001", 1, 11, 1, 12)]
+
+
+def test_github_format_is_the_default_in_github_actions(broken):
+    result = run("check", broken, env={"GITHUB_ACTIONS": "true"})
+    assert result.output.startswith(f"::error file={broken},line=1,col=11,title=PF001::")
+    explicit = run("check", "--format", "text", broken, env={"GITHUB_ACTIONS": "true"})
+    assert "error[PF001]" in explicit.output
+
+
+def test_sarif_format(broken):
+    log = json.loads(run("check", "--format", "sarif", broken).output)
+    assert log["version"] == "2.1.0"
+    assert log["runs"][0]["results"][0]["ruleId"] == "PF001"
+
+
+def test_compile_writes_ir(tmp_path):
+    out = tmp_path / "sub" / "a.json"
+    result = run("compile", ALG2, "-o", str(out))
+    assert result.exit_code == 0, result.output
+    assert json.loads(out.read_text())["playful_ir"] == 1
+
+
+def test_compile_to_stdout_is_pure_json():
+    result = CliRunner().invoke(playc.main, ["compile", ALG2])
+    assert result.exit_code == 0
+    assert json.loads(result.stdout)["root"]["statements"][0]["node"] == "ball_chase"
+
+
+def test_compile_with_errors_writes_nothing_and_keeps_old_output(broken, tmp_path):
+    out = tmp_path / "out.json"
+    out.write_text("previous")
+    result = run("compile", broken, "-o", str(out))
+    assert result.exit_code == 1
+    assert out.read_text() == "previous"
+    assert not list(tmp_path.glob(".out.json.*"))
+
+
+def test_compile_into_an_unwritable_place_is_a_usage_error(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    result = run("compile", ALG2, "-o", str(blocker / "x.json"))
+    assert result.exit_code == 2
+    assert "cannot write" in result.output
+
+
+def test_internal_error_is_reported_without_traceback(monkeypatch, broken):
+    import playful.check
+
+    def explode(*args, **kwargs):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(playful.check, "check_file", explode)
+    result = run("check", broken)
+    assert result.exit_code == 2
+    assert "internal error: RuntimeError: boom" in result.output
+    assert "Traceback" not in result.output
+
+
+def test_version_and_help():
+    assert run("--version").output.strip().endswith("0.1.0")
+    help_text = run("check", "--help").output
+    assert "Examples:" in help_text and "--warnings-as-errors" in help_text
+    assert "--format" in help_text and "-I, --import" in help_text
+
+
+def test_explain():
+    result = run("explain", "PF002")
+    assert result.exit_code == 0 and "bad-indentation" in result.output
+    assert run("explain", "PF999").exit_code == 2
+
+
+def test_real_process_and_no_heavy_imports_on_the_check_path():
+    code = (
+        "import sys\n"
+        "from playful.cli.playc import main\n"
+        "try:\n"
+        f"    main(['check', {ALG2!r}])\n"
+        "except SystemExit as e:\n"
+        "    code = e.code\n"
+        "heavy = [m for m in ('networkx', 'jsonschema', 'rich.syntax', 'mujoco') if m in sys.modules]\n"
+        "print('RESULT', code, heavy)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert "RESULT 0 []" in out.stdout
+
+
+def test_console_script_runs():
+    exe = Path(sys.executable).parent / "playc"
+    out = subprocess.run([str(exe), "check", ALG2], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+
+
+def test_only_the_parser_imports_lark():
+    importers = []
+    for path in (REPO / "playful").rglob("*.py"):
+        text = path.read_text("utf-8")
+        if "import lark" in text or "from lark" in text:
+            importers.append(path.relative_to(REPO).as_posix())
+    assert importers == ["playful/syntax/parser.py"]
