@@ -11,14 +11,16 @@ from __future__ import annotations
 import bisect
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NamedTuple
 
 
-@dataclass(frozen=True, slots=True)
-class Span:
+class Span(NamedTuple):
     """A half-open range ``[start, end)`` of code points in the file named ``file``.
 
     ``file`` is the display path of the source (see :func:`display_path`), which is
-    also the key under which the :class:`SourceFile` is registered.
+    also the key under which the :class:`SourceFile` is registered. A named tuple
+    rather than a dataclass: the parser makes one per token, and tuples are built
+    three times faster.
     """
 
     file: str

@@ -14,7 +14,9 @@ first file is ``main.play``, the one checked). ``#! CODE[:COLUMN] ...`` at the
 end of a line expects those diagnostics with their span starting on that line
 (and column, if given). The ``#!`` part is removed before the file is written,
 so the checked text is exactly the rest. ``%% imports: a b`` inside a case
-passes vocabularies as ``-I`` would. Lines before the first case are comments.
+passes vocabularies as ``-I`` would. Lines before the first case are comments,
+except ``%% codes: PF001 PF002`` which limits the whole file to those codes
+(for files that test one stage, e.g. syntax, on scripts with unknown names).
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ class Case:
     files: dict[str, str] = field(default_factory=dict)
     expected: list[tuple[str, int, str, int | None]] = field(default_factory=list)
     imports: tuple[str, ...] = ()
+    codes: frozenset[str] | None = None  # only these codes are compared (None: all)
 
 
 def parse_cases(path: Path) -> list[Case]:
@@ -40,6 +43,7 @@ def parse_cases(path: Path) -> list[Case]:
     current: Case | None = None
     file_name = "main.play"
     lines: list[str] = []
+    only: frozenset[str] | None = None
 
     def flush_file() -> None:
         if current is not None:
@@ -48,11 +52,13 @@ def parse_cases(path: Path) -> list[Case]:
     for number, raw in enumerate(path.read_text("utf-8").splitlines(keepends=True), 1):
         if raw.startswith("--- "):
             flush_file()
-            current = Case(raw[4:].strip(), f"{path.name}:{number}")
+            current = Case(raw[4:].strip(), f"{path.name}:{number}", codes=only)
             cases.append(current)
             file_name, lines = "main.play", []
             continue
         if current is None:
+            if raw.startswith("%% codes:"):
+                only = frozenset(raw.split(":", 1)[1].split())
             continue
         if raw.startswith("=== "):
             flush_file()
@@ -85,7 +91,7 @@ def write_case(case: Case, folder: Path) -> Path:
 def compare(case: Case, actual: list[tuple[str, int, str, int]]) -> list[str]:
     """Differences between expected and actual (file, line, code, column) diagnostics."""
     problems = []
-    remaining = list(actual)
+    remaining = [a for a in actual if case.codes is None or a[2] in case.codes]
     for file, line, code, col in case.expected:
         match = next((a for a in remaining if a[:3] == (file, line, code)
                       and (col is None or a[3] == col)), None)

@@ -31,7 +31,7 @@ def broken(tmp_path):
 
 
 def test_clean_script_exits_0():
-    result = run("check", ALG2)
+    result = run("check", "-I", "nao", str(PAPER / "multiple_balls.play"))
     assert result.exit_code == 0, result.output
     assert "no problems in 1 file" in result.output
 
@@ -44,8 +44,8 @@ def test_broken_script_exits_1_with_location(broken):
 
 
 def test_several_files_are_several_programs_and_the_worst_exit_wins(broken, tmp_path):
-    assert run("check", ALG2, broken).exit_code == 1
-    assert run("check", ALG2, str(tmp_path / "missing.play")).exit_code == 2
+    assert run("check", "-I", "nao", ALG2, broken).exit_code == 1
+    assert run("check", "-I", "nao", ALG2, str(tmp_path / "missing.play")).exit_code == 2
     result = run("check", broken, str(tmp_path / "missing.play"))
     assert result.exit_code == 2
     assert "cannot read" in result.output
@@ -73,13 +73,13 @@ def test_sarif_format(broken):
 
 def test_compile_writes_ir(tmp_path):
     out = tmp_path / "sub" / "a.json"
-    result = run("compile", ALG2, "-o", str(out))
+    result = run("compile", "-I", "nao", ALG2, "-o", str(out))
     assert result.exit_code == 0, result.output
     assert json.loads(out.read_text())["playful_ir"] == 1
 
 
 def test_compile_to_stdout_is_pure_json():
-    result = CliRunner().invoke(playc.main, ["compile", ALG2])
+    result = CliRunner().invoke(playc.main, ["compile", "-I", "nao", ALG2])
     assert result.exit_code == 0
     assert json.loads(result.stdout)["root"]["statements"][0]["node"] == "ball_chase"
 
@@ -96,7 +96,7 @@ def test_compile_with_errors_writes_nothing_and_keeps_old_output(broken, tmp_pat
 def test_compile_into_an_unwritable_place_is_a_usage_error(tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("")
-    result = run("compile", ALG2, "-o", str(blocker / "x.json"))
+    result = run("compile", "-I", "nao", ALG2, "-o", str(blocker / "x.json"))
     assert result.exit_code == 2
     assert "cannot write" in result.output
 
@@ -132,7 +132,7 @@ def test_real_process_and_no_heavy_imports_on_the_check_path():
         "import sys\n"
         "from playful.cli.playc import main\n"
         "try:\n"
-        f"    main(['check', {ALG2!r}])\n"
+        f"    main(['check', '-I', 'nao', {ALG2!r}])\n"
         "except SystemExit as e:\n"
         "    code = e.code\n"
         "heavy = [m for m in ('networkx', 'jsonschema', 'rich.syntax', 'mujoco') if m in sys.modules]\n"
@@ -144,7 +144,7 @@ def test_real_process_and_no_heavy_imports_on_the_check_path():
 
 def test_console_script_runs():
     exe = Path(sys.executable).parent / "playc"
-    out = subprocess.run([str(exe), "check", ALG2], capture_output=True, text=True)
+    out = subprocess.run([str(exe), "check", "-I", "nao", ALG2], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
 
 

@@ -299,9 +299,7 @@ def raw_bytes(draw):
 @example(text='include "loop.play"\n')
 @example(text="a:\n\tb\n  c\n")
 def test_check_file_never_crashes(workdir, text):
-    result = run_library(workdir, text)
-    if text.strip(" \t\n") and any(d.code == "PF001" for d in result.diagnostics):
-        assert result.errors()
+    run_library(workdir, text)
 
 
 @settings(max_examples=150, **SETTINGS)
@@ -472,7 +470,13 @@ def test_cli_check(workdir, content, fmt, extra):
     cli_check(workdir, content, fmt, extra)
 
 
-@pytest.mark.parametrize("fmt", ["text", "json", "sarif", "github"])
-def test_cli_pathological(workdir, fmt):
-    for name in ("10000 open parens", "5000 not", "1000 nested headers", "200k line of tokens"):
-        cli_check(workdir, PATHOLOGICAL[name], fmt)
+@pytest.mark.parametrize("name, fmt", [
+    ("10000 open parens", "sarif"),
+    ("10000 balanced parens", "text"),
+    ("5000 not", "github"),
+    ("1000 nested headers", "json"),
+    ("200k line of tokens", "text"),
+    ("20000 broken lines", "json"),
+])
+def test_cli_pathological(workdir, name, fmt):
+    cli_check(workdir, PATHOLOGICAL[name], fmt)

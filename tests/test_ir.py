@@ -14,7 +14,16 @@ from playful.ir.serialize import IRError, dump, load, schema
 
 from helpers import PAPER
 
-PAPER_SCRIPTS = sorted(p.name for p in PAPER.glob("*.play") if p.name != "behavior_tree_as_printed.play")
+# The paper's robot scripts use the nao vocabulary; its abstract examples (a1, e1, ...) a test one.
+# The one-line fragments about `following`/`looking` are parse-only (their names come from elsewhere).
+PAPER_SCRIPTS = ["algorithm2.play", "script_description.play", "multiple_balls.play", "filtering.play",
+                 "refactoring.play", "original_forms.play", "fragment_targeting.play",
+                 "fragment_priorities.play", "fragment_state_machine.play", "fragment_configuration.play"]
+ABSTRACT = str(PAPER / "abstract.py")
+
+
+def imports_for(name: str) -> tuple[str, ...]:
+    return ("nao",) if (PAPER / name).read_text().count("ball") else (ABSTRACT,)
 
 
 def compiled(path: Path, **options) -> dict:
@@ -26,20 +35,20 @@ def compiled(path: Path, **options) -> dict:
 
 @pytest.mark.parametrize("name", PAPER_SCRIPTS)
 def test_paper_scripts_compile_to_schema_valid_ir(name):
-    ir = compiled(PAPER / name, display=name)
+    ir = compiled(PAPER / name, display=name, imports=imports_for(name))
     text = dump(ir)
     assert dump(load(text)) == text
     assert json.loads(text) == ir
 
 
 def test_compile_is_deterministic():
-    first = dump(compiled(PAPER / "algorithm2.play", display="a.play"))
-    second = dump(compiled(PAPER / "algorithm2.play", display="a.play"))
+    first = dump(compiled(PAPER / "algorithm2.play", display="a.play", imports=("nao",)))
+    second = dump(compiled(PAPER / "algorithm2.play", display="a.play", imports=("nao",)))
     assert first == second
 
 
 def test_algorithm_2_ir_shape():
-    ir = compiled(PAPER / "algorithm2.play", display="algorithm2.play")
+    ir = compiled(PAPER / "algorithm2.play", display="algorithm2.play", imports=("nao",))
     assert ir["playful_ir"] == 1
     root = ir["root"]["statements"]
     assert [s["node"] for s in root] == ["ball_chase", "sit"]
@@ -64,7 +73,8 @@ def test_algorithm_2_ir_shape():
 
 def test_definition_parameters_are_params_in_the_ir(tmp_path):
     script = tmp_path / "p.play"
-    script.write_text("follow | speed=0.1:\n  walk_to, whenever speed > 0 | speed=speed\nfollow | speed=0.2\n")
+    script.write_text("import nao\nfollow | speed=0.1:\n  turning, whenever speed > 0 | speed=speed\n"
+                      "follow | speed=0.2\n")
     ir = compiled(script)
     (follow,) = ir["definitions"]
     assert follow["params"][0]["value"] == {"number": 0.1}
@@ -77,7 +87,7 @@ def test_included_root_is_a_definition_named_by_stem(tmp_path):
     shutil.copy(PAPER / "algorithm2.play", tmp_path / "ball_tracking.play")
     main = tmp_path / "main.play"
     main.write_text('include "ball_tracking.play"\nball_tracking, whenever always\n')
-    ir = compiled(main)
+    ir = compiled(main, imports=("nao",))
     assert [s["path"] for s in ir["sources"]][0] == str(main)
     tracking = next(d for d in ir["definitions"] if d["name"] == "ball_tracking")
     assert tracking["origin"] == "include"

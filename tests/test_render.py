@@ -42,7 +42,8 @@ def golden(name: str, text: str) -> None:
 
 def test_broken_input_codes(broken):
     codes = [(d.code, broken.sources.position(d.span).line) for d in broken.diagnostics]
-    assert codes == [("PF103", 1), ("PF003", 3), ("PF001", 5), ("PF002", 8), ("PF001", 12)]
+    assert codes == [("PF103", 1), ("PF003", 4), ("PF001", 6), ("PF401", 7), ("PF107", 8),
+                     ("PF002", 10), ("PF101", 10), ("PF107", 13), ("PF001", 17)]
     assert broken.diagnostics[0].span.file == "lib.play"
 
 

@@ -14,16 +14,12 @@ from typing import Any
 from ..diagnostics.model import Diagnostic
 from ..source import SourceFile, SourceMap
 from . import noqa
+from .context import Context, build_scopes
 from .load import Program, SourceReadError, load_program
-from .names import BUILTIN, Symbol, collect_names
+from .vocabularies import load_vocabularies, symbols_of, vocabulary_collisions
+from .names import Symbol, collect_names
 
-__all__ = ["CheckResult", "SourceReadError", "check_file", "compile_file", "BUILTIN_SYMBOLS"]
-
-# Built-in evaluations, always visible (SPEC §4).
-BUILTIN_SYMBOLS = (
-    Symbol("always", BUILTIN, None, None, "built-in evaluation, always True"),
-    Symbol("never", BUILTIN, None, None, "built-in evaluation, always False"),
-)
+__all__ = ["CheckResult", "SourceReadError", "check_file", "compile_file"]
 
 
 @dataclass
@@ -36,6 +32,7 @@ class CheckResult:
     ir: dict[str, Any] | None = None
     suppressed: int = 0
     symbols: dict[str, Any] = field(default_factory=dict)
+    context: Context | None = None
 
     @property
     def sources(self) -> SourceMap:
@@ -61,7 +58,10 @@ def finish(program: Program, diagnostics: list[Diagnostic]) -> tuple[list[Diagno
     sources = program.sources
     table = {f.path: noqa.suppressions(f.module, sources) for f in program.files}
     unique = list(dict.fromkeys(diagnostics))
-    kept = [d for d in unique if not noqa.is_suppressed(d, table, sources)]
+    from .resources import pf301_label_spans
+
+    kept = [d for d in unique
+            if not noqa.is_suppressed(d, table, sources, pf301_label_spans(d))]
     kept.sort(key=lambda d: _sort_key(d, sources))
     return kept, len(unique) - len(kept)
 
@@ -77,10 +77,53 @@ def check_file(path: Path | str, *, display: str | None = None, imports: tuple[s
     display = display or str(path)
     source = SourceFile(display, text, path.resolve()) if text is not None else None
     program, diagnostics = load_program(path, display, cwd=cwd, source=source)
-    names, name_diagnostics = collect_names(program, BUILTIN_SYMBOLS)
-    diagnostics += name_diagnostics
+    vocabularies, vocab_diagnostics = load_vocabularies(program, tuple(imports), cwd)
+    symbols = symbols_of(vocabularies)
+    names, name_diagnostics = collect_names(program, symbols)
+    diagnostics += vocab_diagnostics + vocabulary_collisions(program, symbols, cwd) + name_diagnostics
+    ctx = Context(program, names, vocabularies)
+    run_passes(ctx)
+    diagnostics += ctx.diagnostics
     kept, suppressed = finish(program, diagnostics)
-    return CheckResult(program, names, kept, suppressed=suppressed)
+    return CheckResult(program, names, kept, suppressed=suppressed, symbols=ir_symbols(ctx),
+                       context=ctx)
+
+
+def run_passes(ctx: Context) -> None:
+    """The checker's passes, in order; each only appends facts and diagnostics."""
+    from .machines import find_machines
+    from .resolve import resolve
+    from .resources import check_resources
+    from .targeting import check_producers, check_target_needs
+    from .types import check_types
+
+    build_scopes(ctx)
+    resolve(ctx)
+    check_types(ctx)
+    machines = find_machines(ctx)
+    check_producers(ctx)
+    check_target_needs(ctx)
+    check_resources(ctx, machines)
+
+
+def ir_symbols(ctx: Context) -> dict[str, Any]:
+    """The vocabulary part of the IR: vocabularies and the symbols the program uses."""
+    from ..vocab.model import to_json
+
+    used_modules = {i.module for i in (*ctx.used_leaves.values(), *ctx.used_evaluations.values())}
+    vocabularies = [v.describe() for v in ctx.vocabularies if v.module in used_modules]
+    index = {v["module"]: i for i, v in enumerate(vocabularies)}
+
+    def entry(info) -> dict[str, Any]:
+        data = to_json(info)
+        data["vocabulary"] = index[info.module]
+        return data
+
+    return {
+        "vocabularies": vocabularies,
+        "leaves": {name: entry(info) for name, info in sorted(ctx.used_leaves.items())},
+        "evaluations": {name: entry(info) for name, info in sorted(ctx.used_evaluations.items())},
+    }
 
 
 def compile_file(path: Path | str, **options) -> CheckResult:

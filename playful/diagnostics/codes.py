@@ -193,7 +193,7 @@ class look_at(Leaf):
 """)
 
 PF201 = _code(
-    "PF201", "boolean-expected", _E, "Boolean expected, {what} is a number",
+    "PF201", "boolean-expected", _E, "Boolean expected: {what} is {got}",
     """
 `whenever`, `if`, `not`, `and` and `or` need Boolean values; a number there is
 almost always a missing comparison.
@@ -203,7 +203,7 @@ walk_to, whenever distance     # PF201: did you mean `distance > 1`?
 """)
 
 PF202 = _code(
-    "PF202", "number-expected", _E, "number expected, {what} is a Boolean",
+    "PF202", "number-expected", _E, "number expected: {what} is {got}",
     """
 `priority of`, arithmetic and comparisons need numbers; a Boolean there is a
 mistake (Playful does not convert True to 1).

@@ -4,7 +4,7 @@
 grammar rule (or alias) of ``grammar.lark`` has a method here receiving the
 rule's children (tokens and already-built nodes) and returning an AST node.
 Building during the parse means no intermediate parse tree is ever made.
-Tokens only need ``type``, ``value``, ``start_pos`` and ``end_pos``.
+Tokens are :class:`.parser.Token` tuples: ``type``, ``value``, ``start_pos``, ``end_pos``, ``line``.
 """
 
 from __future__ import annotations
@@ -28,9 +28,9 @@ def unquote(text: str) -> str:
 
 
 def number_of(text: str) -> int | float:
-    if any(c in text for c in ".eE"):
-        return float(text)
-    return int(text)
+    if text.isdigit():
+        return int(text)
+    return float(text)
 
 
 @dataclass(frozen=True, slots=True)
@@ -53,12 +53,15 @@ class AstBuilder:
         return Span(self.path, tok.start_pos, tok.end_pos)
 
     def _name(self, tok) -> ast.Name:
-        return ast.Name(str(tok), self._span(tok))
+        return ast.Name(tok.value, self._span(tok))
 
     def _cover(self, first, last) -> Span:
-        a = first if isinstance(first, Span) else (first.span if hasattr(first, "span") else self._span(first))
-        b = last if isinstance(last, Span) else (last.span if hasattr(last, "span") else self._span(last))
-        return Span(self.path, a.start, b.end)
+        """From the start of ``first`` to the end of ``last`` (tokens, nodes or spans)."""
+        start = first.start if isinstance(first, Span) else (
+            first.start_pos if hasattr(first, "start_pos") else first.span.start)
+        end = last.end if isinstance(last, Span) else (
+            last.end_pos if hasattr(last, "end_pos") else last.span.end)
+        return Span(self.path, start, end)
 
     # -- lines
     def start(self, children):
@@ -66,17 +69,17 @@ class AstBuilder:
 
     def include(self, children):
         kw, string = children
-        return ast.Include(unquote(str(string)), self._span(string), self._cover(kw, string))
+        return ast.Include(unquote(string.value), self._span(string), self._cover(kw, string))
 
     def import_(self, children):
         kw, target = children
-        if isinstance(target, tuple):
+        if not hasattr(target, "start_pos"):  # a dotted name: (text, span)
             text, span = target
             return ast.Import(text, False, span, self._cover(kw, span))
-        return ast.Import(unquote(str(target)), True, self._span(target), self._cover(kw, target))
+        return ast.Import(unquote(target.value), True, self._span(target), self._cover(kw, target))
 
     def dotted(self, children):
-        return ".".join(str(t) for t in children), self._cover(children[0], children[-1])
+        return ".".join(t.value for t in children), self._cover(children[0], children[-1])
 
     def header(self, children):
         name_tok, params = children
@@ -103,7 +106,7 @@ class AstBuilder:
 
     def whenever(self, children):
         kw, condition = children
-        return ast.Whenever(condition, str(kw), self._cover(kw, condition))
+        return ast.Whenever(condition, kw.value, self._cover(kw, condition))
 
     def priority(self, children):
         kw, _of, value, _if, condition = children
@@ -124,14 +127,14 @@ class AstBuilder:
     def number_value(self, children):
         if len(children) == 2:
             sign, num = children
-            return ast.NumberValue(-number_of(str(num)), self._cover(sign, num))
-        return ast.NumberValue(number_of(str(children[0])), self._span(children[0]))
+            return ast.NumberValue(-number_of(num.value), self._cover(sign, num))
+        return ast.NumberValue(number_of(children[0].value), self._span(children[0]))
 
     def string_value(self, children):
-        return ast.StringValue(unquote(str(children[0])), self._span(children[0]))
+        return ast.StringValue(unquote(children[0].value), self._span(children[0]))
 
     def bool_value(self, children):
-        return ast.BoolValue(str(children[0]) in ("True", "true"), self._span(children[0]))
+        return ast.BoolValue(children[0].value in ("True", "true"), self._span(children[0]))
 
     def name_value(self, children):
         name = self._name(children[0])
@@ -140,17 +143,17 @@ class AstBuilder:
     # -- expressions
     def binary(self, children):
         left, op, right = children
-        return ast.Binary(str(op), left, right, self._span(op), self._cover(left, right))
+        return ast.Binary(op.value, left, right, self._span(op), self._cover(left, right))
 
     def unary(self, children):
         op, operand = children
-        return ast.Unary(str(op), operand, self._span(op), self._cover(op, operand))
+        return ast.Unary(op.value, operand, self._span(op), self._cover(op, operand))
 
     def number(self, children):
-        return ast.Number(number_of(str(children[0])), self._span(children[0]))
+        return ast.Number(number_of(children[0].value), self._span(children[0]))
 
     def boolean(self, children):
-        return ast.Bool(str(children[0]) in ("True", "true"), self._span(children[0]))
+        return ast.Bool(children[0].value in ("True", "true"), self._span(children[0]))
 
     def ref(self, children):
         name = self._name(children[0])

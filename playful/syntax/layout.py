@@ -30,6 +30,7 @@ class LogicalLine:
     tokens: list = field(default_factory=list)
     comments: list = field(default_factory=list)
     max_paren_depth: int = 0
+    open_parens: list = field(default_factory=list)  # '(' tokens not closed (yet)
 
 
 def _is_unfinished(tokens: list, paren_depth: int) -> bool:
@@ -71,8 +72,10 @@ def logical_lines(tokens: list) -> list[LogicalLine]:
         if tok.type == "LPAR":
             depth += 1
             current.max_paren_depth = max(current.max_paren_depth, depth)
+            current.open_parens.append(tok)
         elif tok.type == "RPAR" and depth > 0:
             depth -= 1
+            current.open_parens.pop()
         last_line_no = tok.line
     if current.tokens:
         current.comments.extend(pending_comments)

@@ -1,6 +1,6 @@
 """The Playful parser: the only module that touches lark.
 
-One lark lexer pass over the whole file, then :mod:`.layout` groups the tokens
+One scan of the whole file with lark's terminals, then :mod:`.layout` groups the tokens
 into logical lines and blocks, and each logical line is parsed on its own by
 the LALR parser, building AST nodes directly (:class:`.build.AstBuilder`).
 Parsing line by line is what makes error recovery exact: every broken line
@@ -13,13 +13,15 @@ a cold ``playc`` does not rebuild them.
 from __future__ import annotations
 
 import os
+import re
 import sys
 import threading
 from importlib import resources
 from pathlib import Path
+from typing import NamedTuple
 
 import lark
-from lark.exceptions import UnexpectedInput, UnexpectedToken
+from lark.parsers.lalr_analysis import Shift
 
 from ..diagnostics import codes
 from ..diagnostics.model import Diagnostic, make
@@ -51,8 +53,27 @@ _CLAUSE_STARTS = frozenset({"WHENEVER", "WHILE", "PRIORITY", "SWITCH"})
 _OPERATORS = frozenset({"COMPARE", "PLUS", "MINUS", "STAR", "SLASH", "AND", "OR"})
 
 
-class _PassLayoutTokens:
-    """lark post-lexer that keeps COMMENT and BAD tokens in the stream for layout."""
+class Token(NamedTuple):
+    """A token: its terminal type (a keyword's own type), text, code-point span and line."""
+
+    type: str
+    value: str
+    start_pos: int
+    end_pos: int
+    line: int
+
+
+class LineSyntaxError(Exception):
+    """The LALR parser met ``token`` where only ``expected`` terminals fit."""
+
+    def __init__(self, token: Token, expected: set[str]) -> None:
+        super().__init__(token.type)
+        self.token = token
+        self.expected = expected
+
+
+class _KeepLayoutTokens:
+    """lark post-lexer protocol: keeps COMMENT and BAD terminals in the compiled lexer."""
 
     always_accept = ("COMMENT", "BAD")
 
@@ -86,12 +107,30 @@ class Parser:
             grammar,
             parser="lalr",
             lexer="basic",
-            postlex=_PassLayoutTokens(),
+            postlex=_KeepLayoutTokens(),
             transformer=self._builder,
             maybe_placeholders=True,
             cache=_cache_path(),
         )
         self._lock = threading.Lock()
+        self._scanner, self._ignored = self._compile_scanner()
+        conf = self._lark.parse_interactive().parser_state.parse_conf
+        self._states = conf.states
+        self._start_state, self._end_state = conf.start_state, conf.end_state
+        self._reductions = {rule: (len(rule.expansion), rule.origin.name, callback)
+                            for rule, callback in conf.callbacks.items()}
+
+    def _compile_scanner(self) -> tuple[re.Pattern, frozenset[str]]:
+        """One regular expression of lark's terminals, in the order lark's lexer tries them.
+
+        Scanning the whole file with it is several times faster than lark's
+        lexer loop; the terminals themselves come from grammar.lark.
+        """
+        terminals = sorted(self._lark.terminals, key=lambda t: (
+            -t.priority, -t.pattern.max_width, -len(t.pattern.value), t.name))
+        pattern = "|".join(f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in terminals)
+        ignored = frozenset(t.name for t in terminals if t.name.startswith("__IGNORE"))
+        return re.compile(pattern), ignored
 
     # ------------------------------------------------------------------ API
 
@@ -103,22 +142,61 @@ class Parser:
 
     # --------------------------------------------------------------- pieces
 
-    def tokens(self, text: str) -> list:
-        toks = []
-        for tok in self._lark.lex(text):
-            if tok.type == "NAME":
-                kw = KEYWORDS.get(tok.value)
-                if kw is not None:
-                    tok.type = kw
-            toks.append(tok)
-        return toks
+    def tokens(self, text: str) -> list[Token]:
+        """Every token of a file, comments and bad characters included, with line numbers."""
+        out: list[Token] = []
+        append = out.append
+        ignored = self._ignored
+        keywords = KEYWORDS
+        count = text.count
+        line, last = 1, 0
+        for match in self._scanner.finditer(text):
+            kind = match.lastgroup
+            if kind in ignored:
+                continue
+            start = match.start()
+            line += count("\n", last, start)
+            last = start
+            value = match.group()
+            if kind == "NAME":
+                kind = keywords.get(value, "NAME")
+            append(Token(kind, value, start, match.end(), line))
+        return out
 
-    def parse_line(self, tokens: list):
-        """Parse one logical line's tokens; raises lark's UnexpectedToken."""
-        interactive = self._lark.parse_interactive()
-        for tok in tokens:
-            interactive.feed_token(tok)
-        return interactive.feed_eof(tokens[-1])
+    def parse_line(self, tokens: list[Token]):
+        """Parse one logical line with lark's LALR tables; raises :class:`LineSyntaxError`.
+
+        The same shift/reduce loop as lark's ``ParserState.feed_token``, without
+        building a parser state per line (files have thousands of lines).
+        """
+        states, reductions = self._states, self._reductions
+        state_stack = [self._start_state]
+        value_stack: list = []
+        last = tokens[-1]
+        end = Token("$END", "", last.end_pos, last.end_pos, last.line)
+        for token in (*tokens, end):
+            while True:
+                actions = states[state_stack[-1]]
+                try:
+                    action, arg = actions[token.type]
+                except KeyError:
+                    raise LineSyntaxError(token, {t for t in actions if t.isupper()}) from None
+                if action is Shift:
+                    state_stack.append(arg)
+                    value_stack.append(token)
+                    break
+                size, origin, callback = reductions[arg]
+                if size:
+                    children = value_stack[-size:]
+                    del state_stack[-size:]
+                    del value_stack[-size:]
+                else:
+                    children = []
+                value_stack.append(callback(children))
+                state_stack.append(states[state_stack[-1]][origin][1])
+                if token is end and state_stack[-1] == self._end_state:
+                    return value_stack[-1]
+        raise LineSyntaxError(end, set())  # pragma: no cover - the loop returns at $END
 
 
 class _FileParse:
@@ -148,7 +226,7 @@ class _FileParse:
     def run(self) -> tuple[ast.Module, list[Diagnostic]]:
         text = self.source.text
         for line in logical_lines(self.parser.tokens(text)):
-            self.comments.extend(ast.Comment(str(c), self.span(c.start_pos, c.end_pos))
+            self.comments.extend(ast.Comment(c.value, self.span(c.start_pos, c.end_pos))
                                  for c in line.comments)
             if line.tokens:
                 self.line(line)
@@ -191,9 +269,9 @@ class _FileParse:
         for tok in line.tokens:
             if tok.type == "BAD":
                 self.error(codes.PF001, tok.start_pos, tok.end_pos,
-                           detail=f"unexpected character {str(tok)!r}")
+                           detail=f"unexpected character {tok.value!r}")
                 return None
-            if tok.type == "STRING" and (len(tok) < 2 or tok[-1] != tok[0]):
+            if tok.type == "STRING" and (len(tok.value) < 2 or tok.value[-1] != tok.value[0]):
                 self.error(codes.PF001, tok.start_pos, tok.end_pos,
                            detail="unterminated string: the closing quote is missing")
                 return None
@@ -202,12 +280,8 @@ class _FileParse:
             return None
         try:
             item = self.parser.parse_line(line.tokens)
-        except UnexpectedToken as exc:
-            self.syntax_error(exc, line.tokens)
-            return None
-        except UnexpectedInput as exc:  # pragma: no cover - lark's other shapes
-            tok = line.tokens[0]
-            self.error(codes.PF001, tok.start_pos, tok.end_pos, detail=str(exc).splitlines()[0])
+        except LineSyntaxError as exc:
+            self.syntax_error(exc, line)
             return None
         if isinstance(item, ast.Statement) and _statement_depth(item) > MAX_NESTING:
             self.too_deep(line.tokens)
@@ -262,7 +336,8 @@ class _FileParse:
 
     # ------------------------------------------------------- error wording
 
-    def syntax_error(self, exc: UnexpectedToken, tokens: list) -> None:
+    def syntax_error(self, exc: LineSyntaxError, line) -> None:
+        tokens = line.tokens
         tok = exc.token
         if tok.type == "$END":
             last = tokens[-1]
@@ -272,7 +347,13 @@ class _FileParse:
             start, end = tok.start_pos, tok.end_pos
             found = _describe_token(tok)
         expected = _describe_expected(set(exc.expected), tokens, tok)
-        self.error(codes.PF001, start, end, detail=f"expected {expected}, found {found}")
+        detail = f"expected {expected}, found {found}"
+        unclosed = line.open_parens[0] if line.open_parens else None
+        if unclosed is not None and tok.line > unclosed.line:
+            col = self.source.line_col(unclosed.start_pos)[1]
+            detail += (f" (the '(' at line {unclosed.line}, column {col} is never closed, "
+                       "so the statement ran on into this line)")
+        self.error(codes.PF001, start, end, detail=detail)
 
 
 def _statement_depth(statement: ast.Statement) -> int:
@@ -291,15 +372,16 @@ def _statement_depth(statement: ast.Statement) -> int:
 
 
 def _describe_token(tok) -> str:
+    text = tok.value
     if tok.type in KEYWORDS.values() and tok.type not in ("TRUE", "FALSE"):
-        return f"keyword '{tok}'"
+        return f"keyword '{text}'"
     if tok.type == "NAME":
-        return f"name '{tok}'"
+        return f"name '{text}'"
     if tok.type == "NUMBER":
-        return f"number {tok}"
+        return f"number {text}"
     if tok.type == "STRING":
-        return f"string {tok}"
-    return f"'{tok}'"
+        return f"string {text}"
+    return f"'{text}'"
 
 
 def _describe_expected(expected: set[str], tokens: list, found) -> str:

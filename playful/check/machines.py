@@ -1,0 +1,103 @@
+"""State machines (SPEC §3): membership, PF401, PF402.
+
+All sibling statements of one parent that carry ``switch to`` — with the
+siblings they name — form that parent's one machine; its initial state is its
+first member in declaration order.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..diagnostics import codes
+from ..syntax import ast
+from .context import Context, Scope
+
+
+@dataclass
+class Machine:
+    """The state machine of one composite body."""
+
+    scope: Scope
+    states: list[ast.Statement] = field(default_factory=list)  # declaration order
+    edges: dict[int, list[ast.Statement]] = field(default_factory=dict)  # id(state) -> targets
+
+    @property
+    def initial(self) -> ast.Statement:
+        return self.states[0]
+
+
+def state_target(scope: Scope, name: str) -> list[ast.Statement]:
+    return [s for s in scope.statements if s.node.text == name]
+
+
+def find_machines(ctx: Context) -> dict[int, Machine]:
+    """Check every machine; returns id(state statement) -> its machine."""
+    membership: dict[int, Machine] = {}
+    for scope in ctx.scopes:
+        machine = _machine(ctx, scope)
+        if machine is None:
+            continue
+        for state in machine.states:
+            membership[id(state)] = machine
+        _unreachable(ctx, machine)
+    return membership
+
+
+def _machine(ctx: Context, scope: Scope) -> Machine | None:
+    machine = Machine(scope)
+    members: set[int] = set()
+    for statement in scope.statements:
+        if not statement.transitions:
+            continue
+        if statement.targeting is not None:
+            ctx.report(codes.PF401, statement.targeting.span,
+                       detail=f"a targeting statement cannot be a state ('{statement.node.text}' "
+                              "has 'switch to')")
+            continue
+        members.add(id(statement))
+        targets = machine.edges.setdefault(id(statement), [])
+        for transition in statement.transitions:
+            target = _target(ctx, scope, transition)
+            if target is not None:
+                members.add(id(target))
+                targets.append(target)
+    if not members:
+        return None
+    machine.states = [s for s in scope.statements if id(s) in members]
+    return machine
+
+
+def _target(ctx: Context, scope: Scope, transition: ast.SwitchTo) -> ast.Statement | None:
+    name = transition.target.text
+    candidates = state_target(scope, name)
+    where = f"'{scope.name}'" if scope.name else "the program's root"
+    if not candidates:
+        ctx.report(codes.PF401, transition.target.span,
+                   detail=f"'switch to {name}' names no sibling statement in {where}")
+        return None
+    if len(candidates) > 1:
+        ctx.report(codes.PF401, transition.target.span,
+                   detail=f"'switch to {name}' is ambiguous: {len(candidates)} sibling statements "
+                          f"in {where} use '{name}'")
+        return None
+    if candidates[0].targeting is not None:
+        ctx.report(codes.PF401, transition.target.span,
+                   detail=f"'switch to {name}' names a targeting statement, which cannot be a state")
+        return None
+    return candidates[0]
+
+
+def _unreachable(ctx: Context, machine: Machine) -> None:
+    seen = {id(machine.initial)}
+    todo = [machine.initial]
+    while todo:
+        state = todo.pop()
+        for target in machine.edges.get(id(state), ()):
+            if id(target) not in seen:
+                seen.add(id(target))
+                todo.append(target)
+    for state in machine.states:
+        if id(state) not in seen:
+            ctx.report(codes.PF402, state.node.span, name=state.node.text,
+                       initial=machine.initial.node.text)

@@ -1,0 +1,192 @@
+"""Resolution: what every name of every statement means (PF101, PF102, PF104, PF105, PF107).
+
+Node names resolve to definitions, included roots or vocabulary leaves; names in
+expressions to the enclosing definition's parameters, else to evaluations;
+config keys to the parameters of the statement's node and evaluations.
+"""
+
+from __future__ import annotations
+
+import difflib
+
+from ..diagnostics import codes
+from ..diagnostics.model import Label
+from ..syntax import ast
+from ..vocab.model import EvaluationInfo, LeafInfo
+from .context import DEFINITION_SCOPE, Context, Scope
+from .names import BUILTIN, DEFINITION, EVALUATION, INCLUDED, LEAF
+
+NODE_KINDS = (DEFINITION, INCLUDED, LEAF)
+EVALUATION_KINDS = (EVALUATION, BUILTIN)
+
+
+def _did_you_mean(name: str, candidates) -> str | None:
+    close = difflib.get_close_matches(name, sorted(candidates), n=1, cutoff=0.7)
+    return f"did you mean '{close[0]}'?" if close else None
+
+
+def resolve(ctx: Context) -> None:
+    node_names = [n for n, s in ctx.names.items() if s.kind in NODE_KINDS]
+    evaluation_names = [n for n, s in ctx.names.items() if s.kind in EVALUATION_KINDS]
+    for scope in ctx.scopes:
+        for statement in scope.statements:
+            _resolve_node(ctx, statement, node_names)
+            _resolve_expressions(ctx, scope, statement, evaluation_names)
+            _resolve_config_values(ctx, scope, statement)
+            _check_config_keys(ctx, statement)
+    _recursion(ctx)
+    _unused_definitions(ctx)
+
+
+def _resolve_node(ctx: Context, statement: ast.Statement, node_names: list[str]) -> None:
+    name = statement.node.text
+    symbol = ctx.names.get(name)
+    if symbol is not None and symbol.kind in NODE_KINDS:
+        ctx.node_symbol[id(statement)] = symbol
+        if isinstance(symbol.target, LeafInfo):
+            ctx.used_leaves[name] = symbol.target
+        return
+    if symbol is not None:  # an evaluation used as a node
+        ctx.report(codes.PF101, statement.node.span, name=name,
+                   hint=f"'{name}' is an {symbol.kind}, not a node")
+        return
+    hint = _did_you_mean(name, node_names) or ("no vocabulary is imported: add `import nao`, or -I"
+                                               if len(ctx.vocabularies) <= 1 else None)
+    ctx.report(codes.PF101, statement.node.span, name=name, hint=hint)
+
+
+def _resolve_expressions(ctx: Context, scope: Scope, statement: ast.Statement,
+                         evaluation_names: list[str]) -> None:
+    for root in ast.statement_expressions(statement):
+        for node in ast.walk_expr(root):
+            if not isinstance(node, ast.Ref):
+                continue
+            name = node.name.text
+            if name in scope.params:
+                ctx.param_of[id(node)] = scope.params[name]
+                continue
+            symbol = ctx.names.get(name)
+            if symbol is not None and symbol.kind in EVALUATION_KINDS:
+                ctx.evaluation_of[id(node)] = symbol.target
+                ctx.used_evaluations[name] = symbol.target
+                continue
+            if symbol is not None:
+                hint = f"'{name}' is a {symbol.kind}, not an evaluation"
+            else:
+                hint = _did_you_mean(name, [*evaluation_names, *scope.params])
+            ctx.report(codes.PF102, node.name.span, name=name, hint=hint)
+
+
+def _resolve_config_values(ctx: Context, scope: Scope, statement: ast.Statement) -> None:
+    for item in statement.config:
+        value = item.value
+        if isinstance(value, ast.NameValue) and value.name.text in scope.params:
+            ctx.param_of[id(value)] = scope.params[value.name.text]
+
+
+def receivers(ctx: Context, statement: ast.Statement, key: str) -> list:
+    """Every parameter a config key of this statement is passed to (SPEC §3 Configuration)."""
+    found = []
+    symbol = ctx.node_symbol.get(id(statement))
+    if symbol is not None:
+        if isinstance(symbol.target, LeafInfo):
+            param = symbol.target.param(key)
+            if param is not None:
+                found.append((symbol.target, param))
+        else:
+            scope = ctx.scope_of_definition.get(symbol.name)
+            if scope is not None and key in scope.params:
+                found.append((scope, scope.params[key]))
+    for _, evaluation in ctx.evaluations_in(statement):
+        param = evaluation.param(key)
+        if param is not None and (evaluation, param) not in found:
+            found.append((evaluation, param))
+    return found
+
+
+def _check_config_keys(ctx: Context, statement: ast.Statement) -> None:
+    if id(statement) not in ctx.node_symbol:
+        return  # an unknown node is PF101 already; its keys cannot be judged
+    seen: dict[str, ast.ConfigItem] = {}
+    for item in statement.config:
+        key = item.key.text
+        if key in seen:
+            ctx.report(codes.PF105, item.key.span, key=key, node=statement.node.text,
+                       hint="this key is given twice",
+                       labels=(Label("first given here", seen[key].key.span),))
+            continue
+        seen[key] = item
+        if receivers(ctx, statement, key):
+            continue
+        hint = "`target` is set by targeting, never by config" if key == "target" else \
+            _did_you_mean(key, _known_keys(ctx, statement))
+        ctx.report(codes.PF105, item.key.span, key=key, node=statement.node.text, hint=hint)
+
+
+def _known_keys(ctx: Context, statement: ast.Statement) -> list[str]:
+    keys = []
+    leaf = ctx.leaf(statement)
+    if leaf is not None:
+        keys += [p.name for p in leaf.params]
+    scope = ctx.child_scope(statement)
+    if scope is not None:
+        keys += list(scope.params)
+    for _, evaluation in ctx.evaluations_in(statement):
+        keys += [p.name for p in evaluation.params]
+    return keys
+
+
+def _recursion(ctx: Context) -> None:
+    """PF104: a definition that contains itself, reported at the use that closes the cycle."""
+    state: dict[str, int] = {}  # 1 on the DFS stack, 2 done
+    for start in ctx.scope_of_definition:
+        if state.get(start):
+            continue
+        stack = [(start, iter(ctx.scope_of_definition[start].statements))]
+        path = [start]
+        state[start] = 1
+        while stack:
+            name, children = stack[-1]
+            statement = next(children, None)
+            if statement is None:
+                stack.pop()
+                path.pop()
+                state[name] = 2
+                continue
+            child = ctx.child_scope(statement)
+            if child is None:
+                continue
+            if state.get(child.name) == 1:
+                cycle = path[path.index(child.name):] + [child.name]
+                ctx.report(codes.PF104, statement.node.span, name=child.name,
+                           cycle=" -> ".join(cycle))
+            elif not state.get(child.name):
+                state[child.name] = 1
+                path.append(child.name)
+                stack.append((child.name, iter(child.statements)))
+
+
+def reachable_scopes(ctx: Context) -> set[str]:
+    """Names of the definitions and included roots reachable from the program's root."""
+    seen: set[str] = set()
+    todo = [ctx.scopes[0]]
+    while todo:
+        scope = todo.pop()
+        for statement in scope.statements:
+            child = ctx.child_scope(statement)
+            if child is not None and child.name not in seen:
+                seen.add(child.name)
+                todo.append(child)
+    return seen
+
+
+def _unused_definitions(ctx: Context) -> None:
+    """PF107, only for definitions in the file named on the command line."""
+    used = reachable_scopes(ctx)
+    root_file = ctx.program.root.path
+    for scope in ctx.scopes:
+        if scope.kind == DEFINITION_SCOPE and scope.file == root_file and scope.name not in used:
+            ctx.report(codes.PF107, scope.node.name.span, name=scope.name)
+
+
+__all__ = ["resolve", "receivers", "reachable_scopes", "EvaluationInfo"]

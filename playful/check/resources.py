@@ -1,0 +1,194 @@
+"""Resource conflicts: which leaves can run at the same time and claim one resource (PF301, PF302).
+
+Arbitration compares two leaves where their paths diverge (SPEC §3): at the
+nearest composite holding both, between its two children on their paths. So
+the analysis runs once per composite body, over pairs of its children, with
+the resources each child's subtree claims. Two children are co-active unless
+they are states of one machine or one is never active (a constant negative
+priority). Their order is undefined — PF301 — when both priorities are
+constants that can be equal. Instances of one targeted statement tie unless a
+priority between the targeting statement and the leaf depends on the target —
+PF302.
+"""
+
+from __future__ import annotations
+
+from ..diagnostics import codes
+from ..diagnostics.model import Label
+from ..source import Span
+from ..syntax import ast
+from .context import Context, Scope
+from .machines import Machine
+
+Claims = dict[str, ast.Statement]  # resource -> first leaf statement (DFS order) claiming it
+
+
+def constant_priorities(statement: ast.Statement) -> frozenset[float] | None:
+    """The priorities a statement can have when active, if all are constants; else None.
+
+    No clause: {1}. A list: each clause's value up to the first without `if`;
+    if every clause has an `if`, none holding gives 0. Negative values make the
+    node inactive, so they are left out.
+    """
+    clauses = statement.priorities
+    if not clauses:
+        return frozenset({1.0})
+    values = []
+    for clause in clauses:
+        value = _constant(clause.value)
+        if value is None:
+            return None
+        values.append(value)
+        if clause.condition is None:
+            break
+    else:
+        values.append(0.0)
+    return frozenset(v for v in values if v >= 0)
+
+
+def _constant(expr: ast.Expr) -> float | None:
+    if isinstance(expr, ast.Number):
+        return float(expr.value)
+    if isinstance(expr, ast.Unary) and expr.op == "-":
+        inner = _constant(expr.operand)
+        return None if inner is None else -inner
+    return None
+
+
+class _Analysis:
+    def __init__(self, ctx: Context, machines: dict[int, Machine]) -> None:
+        self.ctx = ctx
+        self.machines = machines
+        self.claims_memo: dict[str, Claims] = {}
+        self.reported: set[tuple[int, int, str]] = set()
+
+    # -- what a subtree claims
+    def statement_claims(self, statement: ast.Statement) -> Claims:
+        if constant_priorities(statement) == frozenset():
+            return {}  # never active
+        leaf = self.ctx.leaf(statement)
+        if leaf is not None:
+            return {r: statement for r in leaf.resources}
+        child = self.ctx.child_scope(statement)
+        return self.scope_claims(child) if child is not None else {}
+
+    def scope_claims(self, scope: Scope) -> Claims:
+        """Resources claimed below a scope; iterative post-order, so deep chains are fine."""
+        if scope.name in self.claims_memo:
+            return self.claims_memo[scope.name]
+        stack = [(scope, False)]
+        while stack:
+            current, ready = stack.pop()
+            if ready:
+                self.claims_memo[current.name] = self._combine(current)
+                continue
+            if current.name in self.claims_memo:
+                continue
+            self.claims_memo[current.name] = {}  # recursion (PF104) guard until combined
+            stack.append((current, True))
+            for statement in current.statements:
+                child = self.ctx.child_scope(statement)
+                if child is not None and child.name not in self.claims_memo:
+                    stack.append((child, False))
+        return self.claims_memo[scope.name]
+
+    def _combine(self, scope: Scope) -> Claims:
+        claims: Claims = {}
+        for statement in scope.statements:
+            for resource, leaf in self.statement_claims(statement).items():
+                claims.setdefault(resource, leaf)
+        return claims
+
+    # -- PF301
+    def conflicts(self, scope: Scope) -> None:
+        """PF301 among one body's children, bucketed by resource and constant priority value.
+
+        A later child conflicts with the first earlier co-active child that claims
+        the same resource at a priority it can share; near-linear in the children.
+        """
+        by_resource: dict[str, dict[float, list[int]]] = {}
+        children = scope.statements
+        claims = [self.statement_claims(s) for s in children]
+        for j, later in enumerate(children):
+            values = constant_priorities(later)
+            if values is None or not claims[j]:
+                continue
+            for resource in sorted(claims[j]):
+                buckets = by_resource.setdefault(resource, {})
+                earlier = sorted({i for v in values for i in buckets.get(v, ())})
+                first = next((i for i in earlier if self.co_active(children[i], later)), None)
+                if first is not None:
+                    self.report_conflict(claims[first][resource], claims[j][resource], resource)
+                for v in values:
+                    buckets.setdefault(v, []).append(j)
+
+    def co_active(self, a: ast.Statement, b: ast.Statement) -> bool:
+        machine = self.machines.get(id(a))
+        return machine is None or machine is not self.machines.get(id(b))
+
+    def report_conflict(self, first: ast.Statement, later: ast.Statement, resource: str) -> None:
+        key = (id(first), id(later), resource)
+        if key in self.reported:
+            return
+        self.reported.add(key)
+        self.ctx.report(
+            codes.PF301, later.node.span, leaf=later.node.text, other=first.node.text,
+            resource=resource,
+            labels=(Label(f"'{first.node.text}' also claims '{resource}'", first.node.span),),
+            hint="give the competing branches distinct priorities, or make them states of a machine")
+
+    # -- PF302
+    def ties(self, statement: ast.Statement) -> None:
+        if statement.targeting is None or self.depends_on_target(statement):
+            return
+        found = self.untied_claim(statement, set())
+        if found is None:
+            return
+        resource, leaf = found
+        span = Span(statement.span.file, statement.span.start, statement.targeting.span.end)
+        self.ctx.report(
+            codes.PF302, span, statement=statement.node.text, resource=resource,
+            labels=(Label(f"'{leaf.node.text}' claims '{resource}'", leaf.node.span),),
+            hint="make a priority depend on the target, e.g. `priority of 2 + 1/distance`")
+
+    def untied_claim(self, statement: ast.Statement, seen: set[str]) -> tuple[str, ast.Statement] | None:
+        """The first resource-claiming leaf below with no target-dependent priority on the way."""
+        todo = [statement]
+        while todo:
+            current = todo.pop()
+            leaf = self.ctx.leaf(current)
+            if leaf is not None:
+                if leaf.resources:
+                    return leaf.resources[0], current
+                continue
+            child = self.ctx.child_scope(current)
+            if child is None or child.name in seen:
+                continue
+            seen.add(child.name)
+            todo += [sub for sub in reversed(child.statements)
+                     if constant_priorities(sub) != frozenset() and not self.depends_on_target(sub)]
+        return None
+
+    def depends_on_target(self, statement: ast.Statement) -> bool:
+        for clause in statement.priorities:
+            for root in (clause.value, clause.condition):
+                if root is None:
+                    continue
+                for node in ast.walk_expr(root):
+                    evaluation = self.ctx.evaluation_of.get(id(node))
+                    if evaluation is not None and "target" in evaluation.injected:
+                        return True
+        return False
+
+
+def check_resources(ctx: Context, machines: dict[int, Machine]) -> None:
+    analysis = _Analysis(ctx, machines)
+    for scope in ctx.scopes:
+        analysis.conflicts(scope)
+        for statement in scope.statements:
+            analysis.ties(statement)
+
+
+def pf301_label_spans(diagnostic) -> tuple[Span, ...]:
+    """The other leaf's span, so `# noqa` on either leaf's line suppresses a PF301."""
+    return tuple(label.span for label in diagnostic.labels) if diagnostic.code == "PF301" else ()

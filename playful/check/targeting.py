@@ -1,0 +1,97 @@
+"""Targeting (SPEC §3, §4): scheme producers (PF501) and target needs (PF502)."""
+
+from __future__ import annotations
+
+from ..diagnostics import codes
+from ..diagnostics.model import Label
+from ..syntax import ast
+from ..vocab.model import TARGET_REQUIRED
+from .context import Context, Scope, literal_of
+
+MAX_USE_LABELS = 5
+
+
+def produced_types(ctx: Context) -> set[str]:
+    """Scheme types pushed by the leaves the program uses (their SchemeType parameters)."""
+    produced: set[str] = set()
+    for scope in ctx.scopes:
+        for statement in scope.statements:
+            leaf = ctx.leaf(statement)
+            if leaf is None:
+                continue
+            config = {item.key.text: item.value for item in statement.config}
+            for param in leaf.schemes:
+                value = config.get(param.name)
+                if value is None:
+                    if isinstance(param.default, str):
+                        produced.add(param.default)
+                elif id(value) in ctx.param_of:
+                    produced |= _param_values(ctx, scope, ctx.param_of[id(value)].name)
+                else:
+                    produced.add(str(literal_of(value)))
+    return produced
+
+
+def _param_values(ctx: Context, scope: Scope, name: str) -> set[str]:
+    """A definition parameter's default and every value a use passes for it."""
+    values = {str(scope.params[name].default)}
+    for other in ctx.scopes:
+        for statement in other.statements:
+            if ctx.child_scope(statement) is scope:
+                for item in statement.config:
+                    if item.key.text == name and id(item.value) not in ctx.param_of:
+                        values.add(str(literal_of(item.value)))
+    return values
+
+
+def check_producers(ctx: Context) -> None:
+    produced = produced_types(ctx)
+    for scope in ctx.scopes:
+        for statement in scope.statements:
+            t = statement.targeting
+            if t is not None and t.text not in produced:
+                known = ", ".join(sorted(produced)) or "none"
+                ctx.report(codes.PF501, t.span, type=t.text,
+                           hint=f"scheme types produced: {known}")
+
+
+def untargeted_uses(ctx: Context) -> dict[str, list[ast.Statement]]:
+    """For each scope reachable outside any targeting branch: the statements using it so."""
+    uses: dict[str, list[ast.Statement]] = {"": []}
+    todo = [ctx.scopes[0]]
+    while todo:
+        scope = todo.pop()
+        for statement in scope.statements:
+            if statement.targeting is not None:
+                continue
+            child = ctx.child_scope(statement)
+            if child is None:
+                continue
+            if child.name not in uses:
+                uses[child.name] = []
+                todo.append(child)
+            uses[child.name].append(statement)
+    return uses
+
+
+def check_target_needs(ctx: Context) -> None:
+    uses = untargeted_uses(ctx)
+    for scope in ctx.scopes:
+        if scope.name not in uses:
+            continue  # only ever used under targeting (or not used at all)
+        labels = tuple(Label(f"'{scope.name}' is used here outside any targeting branch",
+                             use.node.span) for use in uses[scope.name][:MAX_USE_LABELS])
+        for statement in scope.statements:
+            if statement.targeting is None:
+                _needs(ctx, statement, labels)
+
+
+def _needs(ctx: Context, statement: ast.Statement, labels: tuple[Label, ...]) -> None:
+    leaf = ctx.leaf(statement)
+    hint = "put it under `targeting T:`, which hands it the key"
+    if leaf is not None and leaf.target == TARGET_REQUIRED:
+        ctx.report(codes.PF502, statement.node.span, name=statement.node.text, labels=labels,
+                   hint=hint)
+    for ref, evaluation in ctx.evaluations_in(statement):
+        if evaluation.target == TARGET_REQUIRED:
+            ctx.report(codes.PF502, ref.name.span, name=ref.name.text, labels=labels, hint=hint)

@@ -1,0 +1,118 @@
+"""The program's vocabularies: every ``import`` of any file, ``-I``, and ``[tool.playful]``.
+
+Loads each one statically (PF106 when it cannot be found or read, PF108 for
+what cannot be read in it) and turns their leaves and evaluations into
+namespace symbols. Vocabularies are program-wide (SPEC §3).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..diagnostics import codes
+from ..diagnostics.model import Diagnostic, make
+from ..source import SourceFile, Span, display_path
+from ..vocab.builtins import builtin_vocabulary
+from ..vocab.loader import SearchPath, VocabularyError, load_vocabulary
+from ..vocab.model import LeafInfo, Vocabulary
+from .load import Program
+from .names import BUILTIN, EVALUATION, LEAF, Symbol
+
+
+def _requests(program: Program, extra: tuple[str, ...]):
+    """(spec, is_file, importing file's dir, span) for every vocabulary the program asks for."""
+    root = program.root
+    first_char = Span(root.path, 0, min(1, len(root.source.text)))
+    for name in extra:  # -I: a file is relative to the current directory, else the script's
+        is_file = name.endswith(".py")
+        if is_file and Path(name).is_file():
+            name = str(Path(name).resolve())
+        yield name, is_file, root.real_path.parent, first_char
+    if program.config.file is not None:
+        for name in program.config.vocabularies:
+            yield name, name.endswith(".py"), program.config.file.parent, first_char
+    for f in program.files:
+        for imp in f.module.imports:
+            yield imp.target, imp.is_file, f.real_path.parent, imp.target_span
+
+
+def load_vocabularies(program: Program, extra: tuple[str, ...], cwd: Path | None
+                      ) -> tuple[list[Vocabulary], list[Diagnostic]]:
+    """Every vocabulary of the program, the built-ins first, each loaded once."""
+    config = program.config
+    search = SearchPath(program.root.real_path.parent, config.paths, config.include_path)
+    vocabularies = [builtin_vocabulary()]
+    by_path: dict[str, Vocabulary] = {}
+    diagnostics: list[Diagnostic] = []
+    for spec, is_file, from_dir, span in _requests(program, extra):
+        try:
+            vocabulary, texts = load_vocabulary(spec, is_file, from_dir, search)
+        except VocabularyError as exc:
+            diagnostics.append(make(codes.PF106, span, name=spec, reason=str(exc)))
+            continue
+        if vocabulary.path in by_path:
+            continue
+        by_path[vocabulary.path] = vocabulary
+        vocabularies.append(vocabulary)
+        diagnostics += _problems(program, vocabulary, texts, cwd)
+    return vocabularies, diagnostics
+
+
+def python_source(program: Program, path: str, text: str | None, cwd: Path | None) -> SourceFile | None:
+    """The SourceFile of a vocabulary's Python file, registered for rendering labels."""
+    display = display_path(Path(path), cwd)
+    known = program.sources.get(display)
+    if known is not None:
+        return known
+    if text is None:
+        try:
+            text = Path(path).read_text("utf-8")
+        except (OSError, UnicodeDecodeError):
+            return None
+    return program.sources.add(SourceFile(display, text, Path(path)))
+
+
+def _problems(program: Program, vocabulary: Vocabulary, texts: dict[str, str],
+              cwd: Path | None) -> list[Diagnostic]:
+    out = []
+    for problem in vocabulary.problems:
+        loc = problem.location
+        source = python_source(program, loc.file, texts.get(loc.file), cwd)
+        if source is None:
+            continue
+        start = source.offset_of(loc.line, loc.column)
+        line_end = start + len(source.line_text(loc.line)) - (loc.column - 1)
+        out.append(make(codes.PF108, Span(source.path, start, max(start + 1, line_end)),
+                        detail=problem.message))
+    return out
+
+
+def symbols_of(vocabularies: list[Vocabulary]) -> list[Symbol]:
+    """Namespace symbols of every vocabulary name; the first vocabulary to use a name keeps it."""
+    out = []
+    for vocabulary in vocabularies:
+        for name, info in vocabulary.symbols():
+            if vocabulary.kind == "builtin":
+                kind = BUILTIN
+            else:
+                kind = LEAF if isinstance(info, LeafInfo) else EVALUATION
+            out.append(Symbol(name, kind, None, info, f"vocabulary {vocabulary.name}"))
+    return out
+
+
+def vocabulary_collisions(program: Program, symbols: list[Symbol], cwd: Path | None) -> list[Diagnostic]:
+    """PF103 for a name two vocabularies (or a vocabulary and the built-ins) both provide."""
+    first: dict[str, Symbol] = {}
+    out = []
+    for symbol in symbols:
+        known = first.setdefault(symbol.name, symbol)
+        if known is symbol or known.target is symbol.target:
+            continue
+        loc = symbol.target.location
+        source = python_source(program, loc.file, None, cwd)
+        if source is None:
+            continue
+        start = source.offset_of(loc.line, loc.column)
+        out.append(make(codes.PF103, Span(source.path, start, start + 1), name=symbol.name,
+                        hint=f"'{symbol.name}' is already the {known.describe()}"))
+    return out

@@ -1,0 +1,275 @@
+"""Finding vocabulary modules as files and assembling what they provide, statically.
+
+``import nao`` (a stdlib name), ``import my_pkg.nodes`` (searched on the
+script's directory, configuration ``paths``, then ``sys.path``) and
+``import "nodes.py"`` (relative to the importing file, then the search path)
+are located as files; their leaves and evaluations are read with
+:mod:`.static` (through :mod:`.cache`), following leaf base classes and
+re-exports into the files they come from. Nothing is imported.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+from .cache import summary_for
+from .model import (EvaluationInfo, LeafInfo, Location, Param, Problem, TARGET_NONE, Vocabulary)
+from .static import FileSummary, snake_case
+
+
+class VocabularyError(Exception):
+    """A vocabulary that cannot be found or read (PF106); the message is the reason."""
+
+
+@lru_cache(maxsize=1)
+def stdlib_root() -> Path:
+    return Path(str(resources.files("playful.stdlib")))
+
+
+@lru_cache(maxsize=1)
+def stdlib_vocabularies() -> frozenset[str]:
+    """Names reserved for the stdlib's vocabularies (``nao``, ``console``, …)."""
+    root = stdlib_root()
+    names = {p.name for p in root.iterdir() if p.is_dir() and (p / "__init__.py").is_file()}
+    names |= {p.stem for p in root.glob("*.py") if p.stem != "__init__"}
+    return frozenset(n for n in names if not n.startswith("_"))
+
+
+@dataclass(frozen=True)
+class SearchPath:
+    """Where dotted vocabulary names and vocabulary files are looked for."""
+
+    script_dir: Path
+    paths: tuple[Path, ...] = ()
+    include_path: tuple[Path, ...] = ()
+
+    def module_roots(self) -> list[Path]:
+        roots = [self.script_dir, *self.paths]
+        roots += [Path(p) for p in sys.path if p and Path(p).is_dir()]
+        return roots
+
+
+def _module_file(root: Path, dotted: str) -> Path | None:
+    base = root.joinpath(*dotted.split("."))
+    for candidate in (base.with_suffix(".py"), base / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def locate(spec: str, is_file: bool, from_dir: Path, search: SearchPath) -> tuple[str, str, Path, Path | None]:
+    """(kind, runtime module name, file, sys.path root) of a vocabulary; raises VocabularyError."""
+    if is_file:
+        for folder in (from_dir, stdlib_root(), *search.include_path):
+            candidate = (folder / spec) if not Path(spec).is_absolute() else Path(spec)
+            if candidate.is_file():
+                path = candidate.resolve()
+                return "file", f"playful_vocab_{snake_case(path.stem)}", path, None
+        raise VocabularyError(f"no file {spec!r} next to the script or on the search path")
+    if not all(part.isidentifier() for part in spec.split(".")):
+        raise VocabularyError(f"{spec!r} is not a module name")
+    top = spec.split(".")[0]
+    if top in stdlib_vocabularies():
+        found = _module_file(stdlib_root(), spec)
+        if found is None:
+            raise VocabularyError(f"the stdlib has no module {spec!r}")
+        return "stdlib", f"playful.stdlib.{spec}", found.resolve(), None
+    for root in search.module_roots():
+        found = _module_file(root, spec)
+        if found is not None:
+            return "module", spec, found.resolve(), root.resolve()
+    raise VocabularyError(f"no module {spec!r} on the script's directory, configured paths or sys.path")
+
+
+@dataclass
+class _File:
+    path: Path
+    sha: str
+    summary: FileSummary
+    text: str
+
+
+class _Reader:
+    """Reads a vocabulary's files on demand and resolves leaf classes across them."""
+
+    def __init__(self, vocabulary: Vocabulary, root_file: Path, package_root: Path | None) -> None:
+        self.vocabulary = vocabulary
+        self.root_file = root_file
+        self.package_root = package_root
+        self.files: dict[Path, _File] = {}
+        self.class_cache: dict[tuple[Path, str], dict | None] = {}
+
+    def read(self, path: Path) -> _File:
+        known = self.files.get(path)
+        if known is not None:
+            return known
+        try:
+            data = path.read_bytes()
+            sha, summary = summary_for(data)
+            text = data.decode("utf-8")
+        except OSError as exc:
+            raise VocabularyError(f"cannot read {path}: {exc.strerror or exc}") from exc
+        except UnicodeDecodeError as exc:
+            raise VocabularyError(f"{path} is not UTF-8 text") from exc
+        except SyntaxError as exc:
+            raise VocabularyError(f"invalid Python in {path} at line {exc.lineno}: {exc.msg}") from exc
+        self.files[path] = _File(path, sha, summary, text)
+        self.vocabulary.files[str(path)] = sha
+        return self.files[path]
+
+    # -- where an import inside a vocabulary file leads (only to readable, nearby files)
+    def follow(self, from_file: Path, module: str, level: int) -> Path | None:
+        if level > 0:
+            base = from_file.parent
+            for _ in range(level - 1):
+                base = base.parent
+            return _module_file(base, module) if module else (base / "__init__.py" if (base / "__init__.py").is_file() else None)
+        roots = [from_file.parent] + ([self.package_root] if self.package_root else [])
+        if module.split(".")[0] in stdlib_vocabularies() or module.startswith("playful.stdlib."):
+            roots.append(stdlib_root())
+            module = module.removeprefix("playful.stdlib.")
+        for root in roots:
+            found = _module_file(root, module)
+            if found is not None:
+                return found.resolve()
+        return None
+
+    def safe_read(self, path: Path | None) -> _File | None:
+        if path is None:
+            return None
+        try:
+            return self.read(path)
+        except VocabularyError:
+            return None
+
+    # -- leaf classes, with bases merged
+    def leaf_class(self, path: Path, name: str, depth: int = 0) -> dict | None:
+        key = (path, name)
+        if key in self.class_cache:
+            return self.class_cache[key]
+        self.class_cache[key] = None  # guards against inheritance cycles
+        f = self.safe_read(path)
+        result = None
+        if f is not None and depth < 20:
+            entry = next((c for c in f.summary.classes if c["class"] == name), None)
+            if entry is not None:
+                result = self._merge_bases(f, entry, depth)
+            elif name in f.summary.from_imports:
+                module, original, level = f.summary.from_imports[name]
+                result = self.leaf_class(self.follow(path, module, level), original, depth + 1) \
+                    if self.follow(path, module, level) else None
+        self.class_cache[key] = result
+        return result
+
+    def _merge_bases(self, f: _File, entry: dict, depth: int) -> dict | None:
+        bases = []
+        for base in entry["bases"]:
+            local = base.split(".")[-1] if "." in base else base
+            found = self.leaf_class(f.path, local, depth + 1) if "." not in base else None
+            if found is not None:
+                bases.append(found)
+        if not entry["api_base"] and not bases:
+            return None
+        merged = {"settings": {}, "params": {}, "target": None, "problems": []}
+        for base in reversed(bases):
+            merged["settings"].update({k: v for k, v in base["settings"].items()
+                                       if k not in ("name", "aliases")})
+            merged["params"].update(base["params"])
+            merged["target"] = base["target"] or merged["target"]
+        merged["settings"].update(entry["settings"])
+        merged["params"].update({p["name"]: p for p in entry["params"]})
+        merged["target"] = entry["target"] or merged["target"]
+        merged.update(cls=entry["class"], file=f.path, doc=entry["doc"], line=entry["line"],
+                      column=entry["column"], problems=entry["problems"])
+        return merged
+
+    # -- what a file provides: its own leaves/evaluations and its re-exports
+    def exports(self, path: Path, seen: set[Path]) -> tuple[list[dict], list[tuple[Path, dict]]]:
+        if path in seen:
+            return [], []
+        seen.add(path)
+        f = self.read(path) if path == self.root_file else self.safe_read(path)
+        if f is None:
+            return [], []
+        leaves = [c for c in (self.leaf_class(path, e["class"]) for e in f.summary.classes) if c]
+        evaluations = [(path, e) for e in f.summary.evaluations]
+        for local, (module, original, level) in f.summary.from_imports.items():
+            target = self.follow(path, module, level)
+            other = self.safe_read(target)
+            if other is None:
+                continue
+            leaf = self.leaf_class(target, original)
+            if leaf is not None:
+                leaves.append(leaf)
+            evaluations += [(target, e) for e in other.summary.evaluations if e["function"] == original]
+        for module, level in f.summary.star_imports:
+            target = self.follow(path, module, level)
+            if target is not None:
+                more_leaves, more_evaluations = self.exports(target, seen)
+                leaves += more_leaves
+                evaluations += more_evaluations
+        return leaves, evaluations
+
+
+def _params(raw) -> tuple[Param, ...]:
+    return tuple(Param(p["name"], p["type"], p["default"], p["default_known"]) for p in raw)
+
+
+def _leaf_info(vocabulary: Vocabulary, raw: dict) -> LeafInfo:
+    settings = raw["settings"]
+    return LeafInfo(
+        name=settings.get("name") or snake_case(raw["cls"]),
+        qualname=raw["cls"],
+        module=vocabulary.module,
+        location=Location(str(raw["file"]), raw["line"], raw["column"]),
+        aliases=tuple(settings.get("aliases", ())),
+        resources=tuple(settings.get("resources", ())),
+        frequency=settings.get("frequency"),
+        threaded=bool(settings.get("threaded", False)),
+        params=_params(raw["params"].values()),
+        target=raw["target"] or TARGET_NONE,
+        doc=raw["doc"],
+    )
+
+
+def _evaluation_info(vocabulary: Vocabulary, path: Path, raw: dict) -> EvaluationInfo:
+    return EvaluationInfo(
+        name=raw["name"], qualname=raw["function"], module=vocabulary.module,
+        location=Location(str(path), raw["line"], raw["column"]),
+        aliases=tuple(raw["aliases"]), params=_params(raw["params"]),
+        injected=tuple(raw["injected"]), returns=raw["returns"], target=raw["target"],
+        doc=raw["doc"],
+    )
+
+
+def load_vocabulary(spec: str, is_file: bool, from_dir: Path, search: SearchPath) -> tuple[Vocabulary, dict[str, str]]:
+    """Read a vocabulary statically; returns it and the texts of the Python files read.
+
+    Raises :class:`VocabularyError` (PF106) when it cannot be found or read.
+    """
+    kind, module, path, sys_root = locate(spec, is_file, from_dir, search)
+    vocabulary = Vocabulary(spec, kind, module, str(path), None, str(sys_root) if sys_root else None)
+    reader = _Reader(vocabulary, path, sys_root or (stdlib_root() if kind == "stdlib" else None))
+    vocabulary.sha256 = reader.read(path).sha
+    leaves, evaluations = reader.exports(path, set())
+    for raw in leaves:
+        info = _leaf_info(vocabulary, raw)
+        for name in (info.name, *info.aliases):
+            vocabulary.leaves.setdefault(name, info)
+        vocabulary.problems += [Problem(p["message"], Location(str(raw["file"]), p["line"], p["column"]))
+                                for p in raw["problems"]]
+    for file_path, raw in evaluations:
+        info = _evaluation_info(vocabulary, file_path, raw)
+        for name in (info.name, *info.aliases):
+            vocabulary.evaluations.setdefault(name, info)
+        vocabulary.problems += [Problem(p["message"], Location(str(file_path), p["line"], p["column"]))
+                                for p in raw["problems"]]
+    for f in reader.files.values():
+        vocabulary.problems += [Problem(p["message"], Location(str(f.path), p["line"], p["column"]))
+                                for p in f.summary.problems]
+    vocabulary.problems = list(dict.fromkeys(vocabulary.problems))
+    return vocabulary, {str(p): f.text for p, f in reader.files.items()}
