@@ -68,6 +68,7 @@ def main() -> None:
     playc check FILE...             diagnostics for each program
     playc compile FILE -o OUT.json  the JSON IR of a checked program
     playc explain CODE              what a diagnostic code means, with an example
+    playc vocab NAME                a vocabulary's leaves and evaluations
 
     It reads Python vocabularies statically and never runs user code.
     """
@@ -174,6 +175,31 @@ def _write_atomically(path: Path, text: str) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+VOCAB_HELP = """List a vocabulary's leaves and evaluations: parameters, types, resources,
+target needs and docstrings. NAME is what a script imports: a stdlib name (nao), a
+dotted module (my_pkg.nodes) or a file (nodes.py). Read statically, never imported.
+
+\b
+Examples:
+  playc vocab nao
+  playc vocab --format json nao > nao.json
+  playc vocab behaviors/nodes.py
+"""
+
+
+@main.command("vocab", help=VOCAB_HELP)
+@click.argument("name")
+@click.option("--format", "fmt", type=click.Choice(("text", "json")), default="text",
+              help="Output format [default: text].")
+@guarded
+def vocab_command(name, fmt) -> None:
+    from playful.cli.vocab_listing import describe_vocabulary
+
+    text, ok = describe_vocabulary(name, fmt, Path.cwd())
+    (sys.stdout if ok else sys.stderr).write(text)
+    sys.exit(EXIT_OK if ok else EXIT_FAILED)
 
 
 @main.command("explain")

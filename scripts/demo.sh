@@ -4,10 +4,10 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bash scripts/setup.sh
 mkdir -p out
-echo "\$ playc check examples/algorithm2.play"
-.venv/bin/playc check examples/algorithm2.play
-echo "\$ playc compile examples/algorithm2.play -o out/algorithm2.json"
-.venv/bin/playc compile examples/algorithm2.play -o out/algorithm2.json
+echo "\$ playc check -I nao examples/algorithm2.play"
+.venv/bin/playc check -I nao examples/algorithm2.play
+echo "\$ playc compile -I nao examples/algorithm2.play -o out/algorithm2.json"
+.venv/bin/playc compile -I nao examples/algorithm2.play -o out/algorithm2.json
 .venv/bin/python - <<'PY'
 import json
 ir = json.load(open("out/algorithm2.json"))

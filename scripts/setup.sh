@@ -34,3 +34,5 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$wanted" ]; then
   .venv/bin/python -m pip install --quiet -e '.[dev]'
   echo "$wanted" > "$stamp"
 fi
+# Byte-compile once, so cold starts stay fast even where PYTHONDONTWRITEBYTECODE is set.
+.venv/bin/python -m compileall -q -j 0 playful cli stdlib >/dev/null || true

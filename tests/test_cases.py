@@ -31,3 +31,16 @@ def test_every_case_file_has_cases():
     assert CASES, "no case files found"
     for path in CASES:
         assert parse_cases(path), f"{path.name} holds no case"
+
+
+def test_every_code_has_at_least_two_failing_cases():
+    from collections import Counter
+
+    from playful.diagnostics.codes import REGISTRY
+
+    counts = Counter()
+    for _, case in ALL:
+        for code in {code for _, _, code, _ in case.expected}:
+            counts[code] += 1
+    missing = {code: counts[code] for code in REGISTRY if counts[code] < 2}
+    assert not missing, f"codes with fewer than two failing cases: {missing}"

@@ -154,6 +154,10 @@ def _config_values(ctx: Context, statement: ast.Statement) -> None:
             if expected in (None, KEY, OPTIONAL_KEY):
                 continue  # untyped: no PF204
             if kind not in _ACCEPTS[expected]:
+                hint = None
+                if expected == INT and kind == "float" and isinstance(param, DefParam):
+                    hint = (f"the parameter's default {param.default!r} makes it an int; "
+                            f"write {float(param.default)!r} to accept any number")
                 ctx.report(codes.PF204, item.value.span, key=item.key.text,
-                           expected=_WORDS[expected], got=described)
+                           expected=_WORDS[expected], got=described, hint=hint)
                 break

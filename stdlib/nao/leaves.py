@@ -150,7 +150,7 @@ class Filter(Leaf):
 
 
 class Kick(Leaf):
-    """Kick the target ball, towards ``towards`` if it names another key's id, else straight."""
+    """Walk up to the target ball and kick it straight ahead."""
 
     resources = ("legs",)
     frequency = 10.0

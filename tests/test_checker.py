@@ -1,0 +1,184 @@
+"""The checker as a whole: vocabularies read statically, configuration, cache, the paper's scripts."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from playful.check import check_file, compile_file
+from playful.cli import playc
+
+from helpers import PAPER
+
+EXAMPLES = Path(__file__).parent.parent / "examples"
+
+
+def codes(result) -> list[tuple[str, int]]:
+    return [(d.code, result.sources.position(d.span).line) for d in result.diagnostics]
+
+
+@pytest.mark.parametrize("name, expected", [
+    ("algorithm2.play", [("PF302", 6)]),  # SPEC §7: Algorithm 2 as printed gets PF302
+    ("script_description.play", [("PF302", 6)]),
+    ("multiple_balls.play", []),          # ... and the multiple-balls variant does not
+    ("filtering.play", [("PF302", 7)]),
+    ("refactoring.play", [("PF302", 6)]),
+])
+def test_paper_scripts_against_nao(name, expected):
+    result = check_file(PAPER / name, imports=("nao",))
+    assert codes(result) == expected
+
+
+def test_core_reuse_through_an_include_is_clean():
+    result = check_file(EXAMPLES / "core_reuse.play", imports=("nao",))
+    assert result.diagnostics == []
+
+
+def test_check_never_imports_vocabulary_modules(tmp_path):
+    marker = tmp_path / "imported"
+    (tmp_path / "nodes.py").write_text(
+        "import pathlib\n"
+        f"pathlib.Path({str(marker)!r}).write_text('yes')\n"
+        "raise SystemExit('a vocabulary was imported')\n"
+        "from playful import Leaf\n"
+        "class Wave(Leaf):\n    resources = ('arm',)\n")
+    script = tmp_path / "s.play"
+    script.write_text('import "nodes.py"\nwave\n')
+    result = check_file(script)
+    assert result.diagnostics == []
+    assert not marker.exists()
+    assert not any("nodes" in name for name in sys.modules if name.startswith("playful_vocab"))
+
+
+def test_check_does_not_import_mujoco_or_the_nao_module():
+    import subprocess
+
+    code = ("import sys\nfrom playful.check import check_file\n"
+            f"r = check_file({str(PAPER / 'multiple_balls.play')!r}, imports=('nao',))\n"
+            "print(len(r.diagnostics), [m for m in sys.modules if m.startswith(('mujoco', 'playful.stdlib.nao'))])\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "0 []"
+
+
+def test_missing_command_line_vocabulary_points_at_line_1_column_1(tmp_path):
+    script = tmp_path / "s.play"
+    script.write_text("\n\nwave\n")
+    result = check_file(script, imports=("no_such_vocabulary",))
+    first = result.diagnostics[0]
+    pos = result.sources.position(first.span)
+    assert (first.code, pos.line, pos.column) == ("PF106", 1, 1)
+
+
+def test_pyproject_configuration(tmp_path):
+    (tmp_path / "pyproject.toml").write_text(
+        '[tool.playful]\nvocabularies = ["nao", "nodes.py"]\ninclude-path = ["lib"]\npaths = ["src"]\n')
+    (tmp_path / "nodes.py").write_text("from playful import Leaf\nclass Wave(Leaf):\n    pass\n")
+    (tmp_path / "lib").mkdir()
+    (tmp_path / "lib" / "spinning.play").write_text("turning\n")
+    (tmp_path / "src" / "team").mkdir(parents=True)
+    (tmp_path / "src" / "team" / "nodes.py").write_text(
+        "from playful import Leaf\nclass Nod(Leaf):\n    resources = ('head',)\n")
+    behaviors = tmp_path / "behaviors"
+    behaviors.mkdir()
+    script = behaviors / "s.play"
+    script.write_text('include "spinning.play"\nimport team.nodes\nspinning\nwave\nnod\n')
+    result = check_file(script)
+    assert result.diagnostics == []
+
+
+def test_vocabulary_cache_lives_in_the_user_cache_and_failures_are_ignored(tmp_path, monkeypatch):
+    from playful.vocab import cache
+
+    (tmp_path / "v").mkdir()
+    (tmp_path / "v" / "nodes.py").write_text("from playful import Leaf\nclass Wave(Leaf):\n    pass\n")
+    script = tmp_path / "v" / "s.play"
+    script.write_text('import "nodes.py"\nwave\n')
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    monkeypatch.setattr(cache, "_memory", {})
+    assert check_file(script).diagnostics == []
+    cached = list((tmp_path / "cache" / "playful" / "vocab").glob("*.json"))
+    assert len(cached) == 1
+    assert sorted(p.name for p in (tmp_path / "v").iterdir()) == ["nodes.py", "s.play"]
+    # an unwritable cache location is no problem
+    blocker = tmp_path / "blocked"
+    blocker.write_text("a file where the cache folder would be")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(blocker))
+    monkeypatch.setattr(cache, "_memory", {})
+    assert check_file(script).diagnostics == []
+
+
+def test_cache_follows_content(tmp_path, monkeypatch):
+    from playful.vocab import cache
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    vocab = tmp_path / "nodes.py"
+    script = tmp_path / "s.play"
+    script.write_text('import "nodes.py"\nwave\n')
+    vocab.write_text("from playful import Leaf\nclass Wave(Leaf):\n    pass\n")
+    assert check_file(script).diagnostics == []
+    vocab.write_text("from playful import Leaf\nclass Waving(Leaf):\n    pass\n")
+    assert [d.code for d in check_file(script).diagnostics] == ["PF101"]
+
+
+def test_warnings_as_errors_changes_the_exit_code_only():
+    alg2 = str(PAPER / "algorithm2.play")
+    plain = CliRunner().invoke(playc.main, ["check", "-I", "nao", alg2])
+    strict = CliRunner().invoke(playc.main, ["check", "-I", "nao", "--warnings-as-errors", alg2])
+    assert plain.exit_code == 0 and strict.exit_code == 1
+    assert "warning[PF302]" in strict.output
+
+
+def test_compile_refuses_errors_and_carries_resolved_symbols(tmp_path):
+    ir = compile_file(PAPER / "multiple_balls.play", imports=("nao",)).ir
+    assert ir["vocabularies"][0]["name"] == "nao"
+    assert ir["vocabularies"][0]["module"] == "playful.stdlib.nao"
+    walk = ir["leaves"]["walk_to"]
+    assert walk["qualname"] == "WalkTo" and walk["resources"] == ["legs"]
+    assert walk["target"] == "required"
+    assert ir["evaluations"]["distance"]["returns"] == "number"
+    assert ir["evaluations"]["battery_low"]["params"][0]["name"] == "threshold"
+    bad = tmp_path / "bad.play"
+    bad.write_text("import nao\nlook_att\n")
+    assert compile_file(bad).ir is None
+
+
+def test_vocab_command_lists_leaves_and_evaluations():
+    text = CliRunner().invoke(playc.main, ["vocab", "nao"])
+    assert text.exit_code == 0
+    assert "walk_to (alias walking_to)" in text.output and "resources: legs" in text.output
+    data = json.loads(CliRunner().invoke(playc.main, ["vocab", "--format", "json", "nao"]).output)
+    names = {leaf["name"] for leaf in data["leaves"]}
+    assert {"ball_detection", "look_at", "head_search", "walk_to", "turning", "sit", "filter",
+            "kick"} <= names
+    evaluations = {e["name"]: e for e in data["evaluations"]}
+    assert evaluations["time_ago"]["returns"] == "number"
+    assert evaluations["far"]["target"] == "required"
+    missing = CliRunner().invoke(playc.main, ["vocab", "no_such_vocab"])
+    assert missing.exit_code == 1
+
+
+def test_nao_vocabulary_matches_spec_section_9():
+    from playful.vocab.loader import SearchPath, load_vocabulary
+
+    nao, _ = load_vocabulary("nao", False, Path("."), SearchPath(Path(".")))
+    leaves = {name: (i.resources, i.target) for name, i in nao.leaves.items()}
+    assert leaves == {
+        "ball_detection": ((), "none"), "look_at": (("head",), "required"),
+        "head_search": (("head",), "optional"), "walk_to": (("legs",), "required"),
+        "walking_to": (("legs",), "required"), "turning": (("legs",), "none"),
+        "sit": (("legs", "left_arm", "right_arm"), "none"), "filter": ((), "required"),
+        "kick": (("legs",), "required"),
+    }
+    assert nao.leaves["ball_detection"].param("out").default == "ball"
+    assert nao.leaves["filter"].param("out").default == "filtered_ball"
+    evaluations = {name: (i.returns, i.target) for name, i in nao.evaluations.items()}
+    assert evaluations == {
+        "battery_low": ("bool", "none"), "battery_high": ("bool", "none"),
+        "far": ("bool", "required"), "time_ago": ("number", "required"),
+        "distance": ("number", "required"), "time_not_seen": ("number", "required"),
+    }
+    assert nao.problems == []
