@@ -1,41 +1,68 @@
-"""Benchmark of ``playc check``: how long a cold check takes, and where the time goes.
+"""Benchmark of ``playc check``: how long a check takes, cold and warm, and where the time goes.
 
 What it measures
 ----------------
-* ``playc check`` as a whole cold process (a subprocess, wall clock with
-  ``time.perf_counter``), repeated ``--runs`` times (default 15), on
-  ``examples/algorithm2.play`` (the paper's Algorithm 2; target <= 150 ms) and
-  on a generated script of 10,000 statements (target <= 1500 ms).
-* Baselines in the same run, so the interpreter's start-up can be told apart
-  from the checker's own work: ``python -c pass``, ``python -c "import lark"``,
+Cold whole processes (a subprocess, wall clock with ``time.perf_counter``),
+repeated ``--runs`` times (default 15):
+
+* ``playc check examples/algorithm2.play`` without a vocabulary (the paper's
+  Algorithm 2; parse and names only, so its leaves are unknown names and it
+  exits 1): the front end's target, <= 150 ms.
+* ``playc check -I nao examples/algorithm2.play``: the whole checker with the
+  ``nao`` vocabulary read statically; target <= 200 ms. It must exit 0 (one
+  PF302 warning is expected: Algorithm 2 as printed has it).
+* a generated script of 10,000 statements (target <= 1500 ms).
+* a generated 500-line script on the ``nao`` vocabulary, for information (no
+  target).
+* Baselines, so the interpreter's start-up can be told apart from the
+  checker's own work: ``python -c pass``, ``python -c "import lark"``,
   ``python -c "import click"``, ``python -c "import playful.cli.playc"`` and
   ``playc --version``.
-* In-process rows for the 10,000-statement script: building the parser (LALR
-  tables read from the cache), ``playful.syntax.parse_text`` and
-  ``playful.check.check_file``, to show how much of the cold run is parsing
-  and checking rather than start-up.
 
-The generated script is a connected tree of ~1,000 definitions of 10
+In-process rows:
+
+* for the 10,000-statement script: building the parser (LALR tables read from
+  the cache), ``playful.syntax.parse_text`` and ``playful.check.check_file``,
+  to show how much of the cold run is parsing and checking rather than start-up.
+* the editor's case, in a fresh process of its own: ``check_file(path)`` of the
+  500-line script once (the first call: it fills the process's caches, the LALR
+  tables and the vocabulary summaries; reported, no target), then
+  ``--warm-runs`` (default 50) calls of ``check_file(path, text=...)``, each
+  with the text changed by one small edit (a config number changed or a comment
+  added, a different one every time), as on a keystroke: the warm re-check,
+  target <= 30 ms.
+
+The 10,000-statement script is a connected tree of ~1,000 definitions of 10
 statements each, written like a real one: ``whenever`` conditions with
 comparisons and ``and``/``or``/``not``, ``priority of`` with arithmetic and
 conditional priority lists, ``targeting T:`` prefixes, ``switch to`` state
 pairs, config (``| reps=1; label="s", offset=-2.5``), definition parameters,
 comments and a few lines wrapped by the continuation rule (SPEC §2). Its leaves
 and evaluations come from a generated vocabulary file (``import "bench_vocab.py"``).
-Before timing, the script is checked once: the exit code must be 0 or 1 and the
-output must hold no syntax error (PF001/PF002), else the benchmark stops. Exit 1
-is accepted for both scripts (``algorithm2.play`` imports no vocabulary, so its
-leaves are unknown names): what is timed is the check, not its verdict.
+Before timing, it is checked once: the exit code must be 0 or 1 and the output
+must hold no syntax error (PF001/PF002), else the benchmark stops.
+
+The 500-line script (``import nao``) is made of groups written like the
+paper's scripts: Algorithm 2 with the multiple-balls priority
+(``ball_detection | out=ball``, ``targeting ball: following_k, whenever
+time_ago < 2, priority of 2 + 1/distance``, ``look_at``, ``head_search``,
+``walk_to, whenever far``, ``turning | speed=0.3``), battery state machines
+(``chasing_k, switch to sit if battery_low`` / ``sit, switch to chasing_k if
+battery_high``), a striker (``filter``, ``kick``) and a patrol, with
+definition parameters, config and comments; every definition is used. It must
+check with no error (warnings are allowed): ``playc check`` must exit 0 on it,
+and the warm process fails if any edited text has an error.
 
 Rows are timed round-robin (one sample of every case per round), after one
-warm-up call of ``playc`` (which also fills the LALR cache in ~/.cache/playful).
+warm-up call of ``playc check -I nao`` (which also fills the LALR cache and the
+vocabulary summary cache in ~/.cache/playful).
 
 How to run
 ----------
 With the project's virtual environment, from anywhere::
 
     .venv/bin/python bench/check_bench.py
-    .venv/bin/python bench/check_bench.py --runs 30 --json bench.json
+    .venv/bin/python bench/check_bench.py --runs 30 --warm-runs 100 --json bench.json
     .venv/bin/python bench/check_bench.py --bytecode    # children may write .pyc files
 
 Where ``PYTHONDONTWRITEBYTECODE`` is set, every cold run compiles the project's
@@ -74,9 +101,13 @@ TOP_LEVEL_ROOTS = 8            # top-level statements using definitions (plus 2 
 BODY_SIZE = 10                 # statements per definition
 DEF_CHILDREN = 2               # definitions used by each inner definition
 DEFINITIONS = (STATEMENTS - TOP_LEVEL_ROOTS - 2) // BODY_SIZE   # 999
-TARGET_ALGORITHM2_MS = 150.0
+TARGET_FRONT_END_MS = 150.0     # algorithm2.play without a vocabulary
+TARGET_ALGORITHM2_MS = 200.0    # algorithm2.play with -I nao
 TARGET_LARGE_MS = 1500.0
+TARGET_WARM_MS = 30.0           # one re-check of the 500-line script in a warm process
 VOCAB_NAME = "bench_vocab.py"
+NAO_LINES = 500
+NAO_SCRIPT = "bench_nao_500.play"
 
 
 class BenchError(Exception):
@@ -363,6 +394,130 @@ def write_large_script(folder: Path) -> Path:
     return path
 
 
+# ----------------------------------------------------------------- 500-line nao script
+
+class NaoScriptGenerator:
+    """Writes a deterministic script of exactly ``NAO_LINES`` lines on the ``nao`` vocabulary.
+
+    Groups of definitions (a chase, a striker, a patrol; ``_k`` names keep them
+    apart), each used once from the top level with a priority of its own.
+    """
+
+    def __init__(self, seed: int = 2018) -> None:
+        self.rng = random.Random(seed)
+
+    def pick(self, *options: str) -> str:
+        return self.rng.choice(options)
+
+    def chase_group(self, k: int) -> list[str]:
+        """Algorithm 2 with the multiple-balls priority, under a battery state machine."""
+        rest = "sit" if k % 2 else f"resting_{k}"
+        lines = ["# chase the balls; sit while the battery is low",
+                 f"chase_task_{k}:",
+                 f"  chasing_{k}, switch to {rest} if battery_low",
+                 f"  {rest}, switch to chasing_{k} if battery_high", ""]
+        if rest != "sit":
+            lines += [f"{rest}:", "  sit",
+                      f"  head_search, priority of 2 | period={self.pick('3.0', '5.0', '6.5')}", ""]
+        return lines + [
+            f"chasing_{k}:",
+            "  ball_detection | out=ball",
+            f"  targeting ball: following_{k}, whenever time_ago < {self.pick('2', '1.5', '3')}, "
+            "priority of 2 + 1/distance",
+            f"  searching_{k}, priority of 1", "",
+            f"following_{k} | speed={self.pick('0.1', '0.12', '0.08')}:",
+            f"  looking_{k}",
+            f"  walk_to, whenever far | speed=speed; threshold={self.pick('0.4', '0.5', '0.3')}", "",
+            f"looking_{k}:",
+            "  look_at, whenever time_ago < 1, priority of 2  # centre it while it is fresh",
+            "  head_search, priority of 1", "",
+            f"searching_{k}:",
+            f"  turning | speed={self.pick('0.3', '0.25', '0.4')}",
+            f"  head_search | amplitude={self.pick('0.8', '1.0', '1.2')}, period=4.0", ""]
+
+    def striker_group(self, k: int) -> list[str]:
+        """Filter the ball's position; kick it when close, walk to it otherwise."""
+        return [
+            "# striker: track and filter the ball, then kick it",
+            f"striker_{k}:",
+            "  ball_detection | out=ball",
+            f"  targeting ball: tracking_{k}, priority of 3 + 1/distance",
+            f"  targeting filtered_ball: kicking_{k}, whenever time_ago < 1,",
+            "    priority of 2 + 1/(1 + distance)",
+            f"  turning, priority of 1 | speed={self.pick('0.2', '0.25')}", "",
+            f"tracking_{k}:",
+            f"  filter | out=filtered_ball; process_noise={self.pick('0.05', '0.1')}",
+            f"  look_at, whenever time_not_seen < {self.pick('0.5', '1.0')}", "",
+            f"kicking_{k}:",
+            f"  kick, whenever not far, priority of 2 | threshold={self.pick('0.35', '0.4')}",
+            "  walk_to, whenever far, priority of 1", ""]
+
+    def patrol_group(self, k: int) -> list[str]:
+        """Scan the room; rest while the battery is low."""
+        return [
+            f"patrol_{k}:",
+            f"  scanning_{k}, switch to resting_{k} if battery_low",
+            f"  resting_{k}, switch to scanning_{k} if battery_high", "",
+            f"scanning_{k}:",
+            f"  head_search | period={self.pick('5.0', '6.0')}",
+            f"  turning | speed={self.pick('0.3', '0.2')}", "",
+            f"resting_{k}:",
+            "  sit",
+            "  head_search, priority of 2", ""]
+
+    def group(self, k: int) -> tuple[str, list[str]]:
+        """(name of the group's root definition, its lines)."""
+        kind = ("chase", "chase", "striker", "patrol")[k % 4]
+        root = {"chase": f"chase_task_{k}", "striker": f"striker_{k}", "patrol": f"patrol_{k}"}[kind]
+        return root, getattr(self, f"{kind}_group")(k)
+
+    def script(self) -> str:
+        roots: list[str] = []
+        body: list[str] = []
+        while 4 + len(roots) + len(body) < NAO_LINES:     # header, uses, a blank line, groups
+            root, lines = self.group(len(roots))
+            roots.append(root)
+            body += lines
+        uses = [f"{root}, priority of {len(roots) - i}" for i, root in enumerate(roots)]
+        lines = [f"# Generated by bench/check_bench.py: a {NAO_LINES}-line Playful program.",
+                 "import nao", "", *uses, "", *body]
+        return "\n".join(trim_to(lines, NAO_LINES)) + "\n"
+
+
+def trim_to(lines: list[str], count: int) -> list[str]:
+    """Drop blank and comment-only lines, spread evenly over the script, to leave ``count``."""
+    excess = len(lines) - count
+    optional = [i for i, line in enumerate(lines) if not line.strip() or line.lstrip().startswith("#")]
+    if excess < 0 or len(optional) < excess:
+        raise BenchError(f"the {count}-line generator cannot write {count} lines from {len(lines)}")
+    step = len(optional) / excess if excess else 0
+    dropped = {optional[int(j * step)] for j in range(excess)}
+    return [line for i, line in enumerate(lines) if i not in dropped]
+
+
+def write_nao_script(folder: Path) -> Path:
+    path = folder / NAO_SCRIPT
+    path.write_text(NaoScriptGenerator().script(), encoding="utf-8")
+    return path
+
+
+CONFIG_NUMBER = re.compile(r"(?<==)\d+\.\d+")
+
+
+def edited_text(text: str, i: int) -> str:
+    """``text`` with the ``i``-th small edit: a config number changed (even ``i``) or a comment
+    added at the end of a line (odd ``i``); a different edit for every ``i``."""
+    if i % 2 == 0:
+        numbers = list(CONFIG_NUMBER.finditer(text))
+        m = numbers[(i // 2) % len(numbers)]
+        new = f"{float(m.group()) + (i // 2 + 1) / 1000:.3f}"
+        return text[:m.start()] + new + text[m.end():]
+    lines = text.split("\n")
+    line = (i * 131) % (len(lines) - 1)
+    lines[line] += f"  # edit {i}"
+    return "\n".join(lines)
+
+
 def count_statements(text: str, path: str) -> int:
     """Statements of the parsed script (top level and in every definition)."""
     from playful.syntax import parse_text
@@ -475,13 +630,70 @@ def in_process_rows(path: Path, repeats: int) -> list[Row]:
             time_calls("in-process: check_file 10k", lambda: check_file(path), repeats)]
 
 
+def warm_recheck(path: Path, repeats: int) -> dict:
+    """The editor's loop, in this process: one first ``check_file`` (fills the caches), then
+    ``repeats`` re-checks of edited texts. Raises BenchError if any check has an error."""
+    from playful.check import check_file
+
+    text = path.read_text(encoding="utf-8")
+    start = time.perf_counter()
+    result = check_file(path)
+    first_ms = (time.perf_counter() - start) * 1000.0
+    require_no_errors(result, "the 500-line script")
+    samples = []
+    for i in range(repeats):
+        edited = edited_text(text, i)
+        start = time.perf_counter()
+        result = check_file(path, text=edited)
+        samples.append((time.perf_counter() - start) * 1000.0)
+        require_no_errors(result, f"the 500-line script after edit {i}")
+    return {"first_ms": first_ms, "samples_ms": samples}
+
+
+def require_no_errors(result, what: str) -> None:
+    errors = result.errors()
+    if errors:
+        first = errors[0]
+        pos = result.sources.position(first.span)
+        raise BenchError(f"{what} has {len(errors)} error(s); first: {first.span.file}:"
+                         f"{pos.line}:{pos.column}: {first.code} {first.message}")
+
+
+def warm_recheck_rows(path: Path, repeats: int) -> list[Row]:
+    """Run :func:`warm_recheck` in a fresh process (``--warm-worker``), so that its first call
+    really is the first one of the process and nothing of the other rows is in memory."""
+    done = run([sys.executable, str(Path(__file__).resolve()), "--warm-worker", str(path),
+                "--warm-runs", str(repeats)])
+    data = json.loads(done.stdout)
+    return [Row(f"in-process: first check_file, {NAO_LINES}-line (fills caches)", "in-process",
+                [data["first_ms"]]),
+            Row(f"warm re-check, {NAO_LINES}-line script (in-process)", "in-process",
+                data["samples_ms"], TARGET_WARM_MS)]
+
+
+def warm_worker(path: Path, repeats: int) -> int:
+    """Body of ``--warm-worker``: the samples as JSON on stdout; errors on stderr, exit 2."""
+    try:
+        data = warm_recheck(path, repeats)
+    except BenchError as exc:
+        print(f"check_bench --warm-worker: error: {exc}", file=sys.stderr)
+        return 2
+    print(json.dumps(data))
+    return 0
+
+
 # ----------------------------------------------------------------- the cases
+
+def diagnostic_codes(playc: list[str], args: list[str], ok_codes: tuple[int, ...]) -> tuple[Counter, str]:
+    """Run ``playc check ARGS`` once (untimed): the codes it reports, and its output."""
+    done = run(playc + ["check", *args], ok_codes=ok_codes)
+    output = done.stdout + done.stderr
+    return Counter(re.findall(r"\bPF\d{3}\b", output)), output
+
 
 def syntax_gate(playc: list[str], script: Path) -> Counter:
     """Check the generated script once: exit 0 or 1 and no PF001/PF002, else stop."""
-    done = run(playc + ["check", str(script)], ok_codes=(0, 1))
-    output = done.stdout + done.stderr
-    codes = Counter(re.findall(r"\bPF\d{3}\b", output))
+    codes, output = diagnostic_codes(playc, [str(script)], (0, 1))
     if codes["PF001"] or codes["PF002"]:
         first = next(line for line in output.splitlines() if "PF001" in line or "PF002" in line)
         raise BenchError(f"the generated script has syntax errors ({codes['PF001']} PF001, "
@@ -489,14 +701,22 @@ def syntax_gate(playc: list[str], script: Path) -> Counter:
     return codes
 
 
-def commands(playc: list[str], script: Path) -> list[Command]:
+def algorithm2_args(vocabulary: bool) -> list[str]:
+    path = str(ALGORITHM2.relative_to(REPO))
+    return ["-I", "nao", path] if vocabulary else [path]
+
+
+def commands(playc: list[str], script: Path, nao_script: Path) -> list[Command]:
     py = sys.executable
+    check = playc + ["check"]
     return [
-        Command("playc check algorithm2.play", "subprocess",
-                playc + ["check", str(ALGORITHM2.relative_to(REPO))], TARGET_ALGORITHM2_MS,
-                ok_codes=(0, 1)),
+        Command("playc check algorithm2.play (front end only: no vocabulary)", "subprocess",
+                check + algorithm2_args(False), TARGET_FRONT_END_MS, ok_codes=(0, 1)),
+        Command("playc check -I nao algorithm2.play", "subprocess",
+                check + algorithm2_args(True), TARGET_ALGORITHM2_MS),
         Command(f"playc check {STATEMENTS:,} statements", "subprocess",
-                playc + ["check", str(script)], TARGET_LARGE_MS, ok_codes=(0, 1)),
+                check + [str(script)], TARGET_LARGE_MS, ok_codes=(0, 1)),
+        Command(f"cold check, {NAO_LINES}-line script", "subprocess", check + [str(nao_script)]),
         Command("baseline: python -c pass", "baseline", [py, "-c", "pass"]),
         Command("baseline: import lark", "baseline", [py, "-c", "import lark"]),
         Command("baseline: import click", "baseline", [py, "-c", "import click"]),
@@ -530,13 +750,23 @@ def format_table(rows: list[Row]) -> str:
     return "\n".join([fmt(cells[0]), rule] + [fmt(line) for line in cells[1:]])
 
 
+def found(codes: Counter) -> str:
+    return ", ".join(f"{code}: {n}" for code, n in sorted(codes.items())) or "none"
+
+
 def describe_script(script: Path, statements: int, codes: Counter) -> str:
     text = script.read_text(encoding="utf-8")
     lines = text.count("\n") + 1
-    found = ", ".join(f"{code}: {n}" for code, n in sorted(codes.items())) or "none"
     return (f"generated script: {statements:,} statements, {DEFINITIONS} definitions, "
             f"{lines:,} lines, {len(text.encode()):,} bytes\n"
-            f"its diagnostics (untimed check): {found}")
+            f"its diagnostics (untimed check): {found(codes)}")
+
+
+def describe_nao_script(script: Path, codes: Counter) -> str:
+    text = script.read_text(encoding="utf-8")
+    definitions = len(re.findall(r"^\w+( \|[^:]*)?:$", text, flags=re.MULTILINE))
+    return (f"generated nao script: {text.count(chr(10))} lines, {definitions} definitions, "
+            f"{len(text.encode()):,} bytes; its diagnostics (untimed check): {found(codes)}")
 
 
 def write_json(path: Path, rows: list[Row], meta: dict) -> None:
@@ -550,33 +780,61 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--runs", type=int, default=15, help="cold runs per case (default 15)")
     parser.add_argument("--inprocess-runs", type=int, default=5,
-                        help="repeats of the in-process parse and check (default 5)")
+                        help="repeats of the in-process parse and check of 10k (default 5)")
+    parser.add_argument("--warm-runs", type=int, default=50,
+                        help=f"edited re-checks of the {NAO_LINES}-line script in the warm "
+                             "process (default 50)")
     parser.add_argument("--json", type=Path, metavar="FILE", help="also write the numbers as JSON")
     parser.add_argument("--bytecode", action="store_true",
                         help="let the timed processes write and reuse .pyc files (in a temporary "
                              "PYTHONPYCACHEPREFIX) even if PYTHONDONTWRITEBYTECODE is set")
+    parser.add_argument("--warm-worker", type=Path, metavar="FILE", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
-    if args.runs < 1 or args.inprocess_runs < 1:
-        parser.error("--runs and --inprocess-runs must be at least 1")
+    if args.runs < 1 or args.inprocess_runs < 1 or args.warm_runs < 1:
+        parser.error("--runs, --inprocess-runs and --warm-runs must be at least 1")
     return args
 
 
-def benchmark(args: argparse.Namespace, folder: Path) -> tuple[list[Row], dict]:
-    playc = playc_argv()
-    run(playc + ["check", str(ALGORITHM2)], ok_codes=(0, 1))    # warm-up; fills the LALR cache
-    parser_row = parser_construction_row()
+def algorithm2_gate(playc: list[str]) -> Counter:
+    """``playc check -I nao algorithm2.play`` must exit 0 (this also warms the on-disk caches)."""
+    codes, _ = diagnostic_codes(playc, algorithm2_args(True), (0,))
+    return codes
+
+
+def large_script(playc: list[str], folder: Path) -> tuple[Path, int, Counter]:
     script = write_large_script(folder)
     statements = count_statements(script.read_text(encoding="utf-8"), str(script))
     if statements != STATEMENTS:
         raise BenchError(f"the generator wrote {statements} statements, not {STATEMENTS}")
-    codes = syntax_gate(playc, script)
-    print(describe_script(script, statements, codes), flush=True)
+    return script, statements, syntax_gate(playc, script)
+
+
+def nao_script(playc: list[str], folder: Path) -> tuple[Path, Counter]:
+    """The 500-line script; ``playc check`` must exit 0 on it (warnings are fine)."""
+    script = write_nao_script(folder)
+    codes, _ = diagnostic_codes(playc, [str(script)], (0,))
+    return script, codes
+
+
+def benchmark(args: argparse.Namespace, folder: Path) -> tuple[list[Row], dict]:
+    playc = playc_argv()
+    algorithm2_codes = algorithm2_gate(playc)
+    print(f"playc check -I nao algorithm2.play (untimed): {found(algorithm2_codes)}")
+    parser_row = parser_construction_row()
+    script, statements, codes = large_script(playc, folder)
+    print(describe_script(script, statements, codes))
+    small, small_codes = nao_script(playc, folder)
+    print(describe_nao_script(small, small_codes), flush=True)
     print(f"timing {args.runs} cold runs per case ...", flush=True)
-    rows = time_commands(commands(playc, script), args.runs)
+    rows = time_commands(commands(playc, script, small), args.runs)
     rows += [parser_row] + in_process_rows(script, args.inprocess_runs)
-    meta = {"runs": args.runs, "inprocess_runs": args.inprocess_runs, "statements": statements,
+    print(f"timing {args.warm_runs} warm re-checks ...", flush=True)
+    rows += warm_recheck_rows(small, args.warm_runs)
+    meta = {"runs": args.runs, "inprocess_runs": args.inprocess_runs, "warm_runs": args.warm_runs,
+            "statements": statements, "nao_lines": NAO_LINES,
             "python": sys.version.split()[0], "executable": sys.executable, "playc": playc,
             "platform": platform.platform(), "diagnostics": dict(codes),
+            "nao_diagnostics": dict(small_codes), "algorithm2_diagnostics": dict(algorithm2_codes),
             "bytecode_written": not os.environ.get("PYTHONDONTWRITEBYTECODE")}
     return rows, meta
 
@@ -593,6 +851,8 @@ def bytecode_setup(enable: bool, folder: Path) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
+    if args.warm_worker:
+        return warm_worker(args.warm_worker, args.warm_runs)
     print(f"python {sys.version.split()[0]} on {platform.platform()}")
     try:
         with tempfile.TemporaryDirectory(prefix="playful-bench-") as tmp:

@@ -1,0 +1,128 @@
+"""Activation (SPEC §3): which nodes are active this tick, in arbitration order.
+
+Top-down from the root: a statement instance is active iff its composite is
+active, it is not backing off from a fault, it is its machine's current state
+(if a state), its ``whenever`` holds and its priority is not negative. Each
+composite's active children are ordered by priority, higher first, stably
+(declaration order, then key creation order). The walk returns the active
+leaves in that depth-first order, which is the arbitration order.
+"""
+
+from __future__ import annotations
+
+from .instances import Composite, LeafInstance, StatementInstance
+
+
+def priority_of(inst: StatementInstance) -> float:
+    """The statement's priority: first clause whose `if` holds; none holding gives 0."""
+    statement = inst.statement
+    if statement.constant_priority is not None:
+        return statement.constant_priority
+    for condition, value in statement.priorities:
+        if condition is None or condition(inst):
+            return value(inst)
+    return 0.0
+
+
+class Activation:
+    """Runs the activation walk for one engine; reports faults and switches through it."""
+
+    def __init__(self, engine) -> None:
+        self.engine = engine
+
+    def active_leaves(self, root: Composite) -> list[LeafInstance]:
+        order: list[LeafInstance] = []
+        stack: list = [root]
+        now = self.engine.clock.now
+        while stack:
+            item = stack.pop()
+            if type(item) is LeafInstance:
+                order.append(item)
+                continue
+            children = self.active_children(item, now)
+            for inst in reversed(children):
+                stack.append(inst.leaf if inst.leaf is not None else inst.child)
+        return order
+
+    def active_children(self, comp: Composite, now: float) -> list[StatementInstance]:
+        machine = comp.body.machine
+        current = self.step_machine(comp, machine, now) if machine is not None else None
+        ranked = []
+        sequence = 0
+        for slot in comp.slots:
+            index = slot.statement.index
+            if machine is not None and index in machine.states and index != current:
+                for inst in slot.instances:
+                    self.set_active(inst, False)
+                continue
+            for inst in slot.instances:
+                priority = self.evaluate(inst, now)
+                if priority is None:
+                    self.set_active(inst, False)
+                    continue
+                self.set_active(inst, True)
+                ranked.append((-priority, sequence, inst))
+                sequence += 1
+        if len(ranked) > 1:
+            ranked.sort(key=_rank)
+        return [entry[2] for entry in ranked]
+
+    def evaluate(self, inst: StatementInstance, now: float) -> float | None:
+        """The priority of an active statement instance, or None when it is inactive."""
+        if inst.fault_until > now:
+            return None
+        statement = inst.statement
+        try:
+            if statement.whenever is not None and not statement.whenever(inst):
+                return None
+            priority = priority_of(inst)
+        except Exception as exc:  # an evaluation raised or returned the wrong type
+            self.engine.fault(inst, exc)
+            return None
+        return None if priority < 0 else priority
+
+    def step_machine(self, comp: Composite, machine, now: float) -> int:
+        """The machine's current state for this tick (at most one switch per tick)."""
+        if comp.current is None:
+            comp.current = machine.initial
+            return comp.current
+        slot = comp.slots[comp.current]
+        inst = slot.instances[0]
+        if inst.fault_until > now:
+            return comp.current
+        try:
+            for target, condition in slot.statement.transitions:
+                if condition(inst):
+                    self.engine.trace.event("switch", path=comp.path, **{
+                        "from": slot.statement.segment, "to": comp.slots[target].statement.segment})
+                    comp.current = target
+                    break
+        except Exception as exc:
+            self.engine.fault(inst, exc)
+        return comp.current
+
+    def set_active(self, inst: StatementInstance, active: bool) -> None:
+        if inst.active is active:
+            return
+        inst.active = active
+        if inst.child is not None:
+            self.engine.trace.event("active" if active else "inactive", path=inst.path)
+            if not active:
+                self.deactivate_below(inst.child)
+
+    def deactivate_below(self, comp: Composite) -> None:
+        """An inactive composite's whole subtree is inactive (traced for snapshots)."""
+        stack = [comp]
+        while stack:
+            current = stack.pop()
+            for slot in current.slots:
+                for inst in slot.instances:
+                    if inst.active:
+                        inst.active = False
+                        if inst.child is not None:
+                            self.engine.trace.event("inactive", path=inst.path)
+                            stack.append(inst.child)
+
+
+def _rank(entry):
+    return entry[0], entry[1]

@@ -1,0 +1,205 @@
+"""The running tree: composite, statement and leaf instances, and targeting spawn/despawn.
+
+The tree is the compiled program expanded: every composite body used gets a
+:class:`Composite` instance. A declared statement is a :class:`Slot` in its
+composite; a plain statement has one :class:`StatementInstance`, a targeting
+statement one per live memory key of its type (in key creation order).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+from ..api import Key
+from .compile import CDefinition, CStatement, EvalSlot, checker, config_value
+
+_PERCENT = {c: f"%{ord(c):02X}" for c in "/[]#%"}
+
+
+def key_text(key: Key) -> str:
+    """``type:id`` as traces write it; ``/ [ ] # %`` of the id percent-encoded."""
+    ident = "".join(_PERCENT.get(c, c) for c in str(key.id))
+    return f"{key.type}:{ident}"
+
+
+class LeafInstance:
+    """One leaf object and its run state."""
+
+    __slots__ = ("bound", "obj", "statement", "path", "resources", "params", "running",
+                 "next_due", "period", "worker", "blocked_since", "starved_noted")
+
+    def __init__(self, bound, statement: "StatementInstance", params: dict[str, Any],
+                 engine_frequency: float) -> None:
+        self.bound = bound
+        self.statement = statement
+        self.path = statement.path
+        self.resources = bound.resources
+        self.params = params
+        self.running = False
+        frequency = bound.frequency
+        self.period = None if not frequency or frequency >= engine_frequency else 1.0 / frequency
+        self.next_due = 0.0
+        self.worker = None
+        self.blocked_since: float | None = None
+        self.starved_noted = False
+        self.obj = None
+
+
+class StatementInstance:
+    """A statement with its own key context, bound evaluation calls and fault state."""
+
+    __slots__ = ("statement", "composite", "key", "own_key", "path", "child", "calls", "env",
+                 "fault_until", "faults_shown", "active", "leaf")
+
+    def __init__(self, statement: CStatement, composite: "Composite", own_key: Key | None) -> None:
+        self.statement = statement
+        self.composite = composite
+        self.own_key = own_key
+        self.key = own_key if own_key is not None else composite.key
+        segment = statement.segment + (f"[{key_text(own_key)}]" if own_key is not None else "")
+        self.path = f"{composite.path}/{segment}" if composite.path else segment
+        self.env = composite.env
+        self.child: Composite | None = None
+        self.leaf: LeafInstance | None = None
+        self.calls: list[Callable[[], Any]] = []
+        self.fault_until = -1.0
+        self.faults_shown: set[str] = set()
+        self.active = False
+
+
+class Slot:
+    """A declared statement of a composite instance and its instances."""
+
+    __slots__ = ("statement", "instances")
+
+    def __init__(self, statement: CStatement) -> None:
+        self.statement = statement
+        self.instances: list[StatementInstance] = []
+
+
+class Composite:
+    """An instance of a composite body."""
+
+    __slots__ = ("body", "slots", "env", "path", "key", "current", "owner")
+
+    def __init__(self, body: CDefinition, env: dict[str, Any], path: str, key: Key | None,
+                 owner: StatementInstance | None) -> None:
+        self.body = body
+        self.env = env
+        self.path = path
+        self.key = key
+        self.owner = owner
+        self.current: int | None = None  # the machine's current state (slot index)
+        self.slots = [Slot(s) for s in body.statements]
+
+
+class TreeBuilder:
+    """Creates and removes instances; keeps the index of targeting slots by scheme type."""
+
+    def __init__(self, engine) -> None:
+        self.engine = engine
+        self.targeting: dict[str, dict[int, tuple[Composite, Slot]]] = {}
+
+    # -- creation
+    def root(self, body: CDefinition) -> Composite:
+        return self.composite(body, {}, "", None, None)
+
+    def composite(self, body: CDefinition, env, path, key, owner) -> Composite:
+        comp = Composite(body, env, path, key, owner)
+        for slot in comp.slots:
+            if slot.statement.targeting is None:
+                slot.instances.append(self.instance(slot.statement, comp, None))
+            else:
+                self.targeting.setdefault(slot.statement.targeting, {})[id(slot)] = (comp, slot)
+                for existing in self.engine.memory.keys(slot.statement.targeting):
+                    self.spawn_into(comp, slot, existing)
+        return comp
+
+    def instance(self, statement: CStatement, comp: Composite, own_key: Key | None) -> StatementInstance:
+        inst = StatementInstance(statement, comp, own_key)
+        inst.calls = [self.bind_call(slot, inst) for slot in statement.slots]
+        if statement.leaf is not None:
+            params = {c["key"]: config_value(c["value"], comp.env) for c in statement.config
+                      if c["key"] in statement.leaf.params}
+            inst.leaf = LeafInstance(statement.leaf, inst, params, self.engine.frequency)
+        elif statement.definition is not None:
+            body = statement.definition
+            env = dict(body.params)
+            env.update({c["key"]: config_value(c["value"], comp.env) for c in statement.config
+                        if c["key"] in body.params})
+            inst.child = self.composite(body, env, inst.path, inst.key, inst)
+        return inst
+
+    def bind_call(self, slot: EvalSlot, inst: StatementInstance) -> Callable[[], Any]:
+        evaluation = slot.evaluation
+        engine = self.engine
+        kwargs = {k: config_value(v, inst.env) for k, v in slot.config.items()}
+        injected = evaluation.injected
+        if "target" in injected:
+            kwargs["target"] = inst.key
+        if "memory" in injected:
+            kwargs["memory"] = engine.memory
+        if "robot" in injected:
+            kwargs["robot"] = engine.robot
+        wants_now = "now" in injected
+        check = checker(slot.expected, evaluation.name)
+        fn = evaluation.fn
+        clock = engine.clock
+        cache = [-1, None]
+
+        def call():
+            tick = clock.tick
+            if cache[0] == tick:
+                return cache[1]
+            value = check(fn(now=clock.now, **kwargs) if wants_now else fn(**kwargs))
+            cache[0], cache[1] = tick, value
+            return value
+
+        return call
+
+    def spawn_into(self, comp: Composite, slot: Slot, key: Key) -> StatementInstance:
+        inst = self.instance(slot.statement, comp, key)
+        slot.instances.append(inst)
+        self.engine.trace.event("spawn", path=inst.path, key=key_text(key))
+        return inst
+
+    # -- memory events
+    def key_created(self, key: Key) -> None:
+        for comp, slot in list(self.targeting.get(key.type, {}).values()):
+            if not any(i.own_key == key for i in slot.instances):
+                self.spawn_into(comp, slot, key)
+
+    def key_deleted(self, key: Key) -> None:
+        for comp, slot in list(self.targeting.get(key.type, {}).values()):
+            keep = []
+            for inst in slot.instances:
+                if inst.own_key == key:
+                    self.remove(inst)
+                    self.engine.trace.event("despawn", path=inst.path, key=key_text(key))
+                else:
+                    keep.append(inst)
+            slot.instances = keep
+
+    def remove(self, inst: StatementInstance) -> None:
+        """Forget an instance's subtree: its targeting slots leave the index."""
+        stack = [inst]
+        while stack:
+            current = stack.pop()
+            if current.child is None:
+                continue
+            for slot in current.child.slots:
+                if slot.statement.targeting is not None:
+                    self.targeting.get(slot.statement.targeting, {}).pop(id(slot), None)
+                stack.extend(slot.instances)
+
+
+def walk_instances(comp: Composite):
+    """Every statement instance below a composite, depth first, declaration order."""
+    stack = [comp]
+    while stack:
+        current = stack.pop()
+        for slot in reversed(current.slots):
+            for inst in reversed(slot.instances):
+                yield inst
+                if inst.child is not None:
+                    stack.append(inst.child)

@@ -1,0 +1,208 @@
+"""The engine: one tick after another, in lock-step or paced by the wall clock.
+
+Order within one tick (SPEC §3): memory events (spawn/despawn) → activation,
+transitions and priorities → arbitration → every ``stop()`` → every
+``start()`` → the due ``tick()``s. Engine tick k happens at t = k/F.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+import traceback
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO, Any, Callable
+
+from .activation import Activation
+from .arbiter import arbitrate
+from .bind import Bindings, bind
+from .compile import compile_program
+from .health import Health
+from .instances import LeafInstance, StatementInstance, TreeBuilder
+from .memory import CREATED, Memory
+from .scheduler import Lifecycle
+from .trace import Trace
+
+TRACE_VERSION = 1
+ENGINE_DIR = str(Path(__file__).parent)
+
+
+@dataclass
+class Clock:
+    """Engine time: ``tick`` index and ``now`` = tick / frequency (computed, never accumulated)."""
+
+    tick: int = -1
+    now: float = 0.0
+
+
+@dataclass
+class RunOptions:
+    """How to run (``playful run``'s options, SPEC §1)."""
+
+    frequency: float = 50.0
+    duration: float | None = None
+    fast: bool = False
+    on_fault: str = "isolate"          # or "stop"
+    trace: IO[str] | None = None
+    keep_trace: bool = False           # keep events in memory (tests, snapshots)
+    fault_backoff: float = 1.0         # seconds of engine time before a faulted statement retries
+    stop_grace: float = 0.5            # wall seconds to wait for a threaded tick at stop()
+    starvation_note: float = 10.0      # engine seconds blocked before a note
+    watchdog: float = 2.0              # wall seconds a hook may block before a warning
+    stderr: IO[str] | None = None
+    metadata: dict[str, Any] = field(default_factory=dict)
+
+
+class Engine:
+    """Runs one compiled program. Hooks ``before_tick``/``after_tick`` let sims and tests join in."""
+
+    def __init__(self, ir: dict[str, Any], options: RunOptions | None = None, *,
+                 bindings: Bindings | None = None, robot: Any = None) -> None:
+        self.options = options or RunOptions()
+        self.frequency = float(self.options.frequency)
+        self.stop_grace = self.options.stop_grace
+        self.stderr = self.options.stderr or sys.stderr
+        self.clock = Clock()
+        self.memory = Memory(lambda: self.clock.now)
+        self.trace = Trace(self.options.trace, self.options.keep_trace)
+        self.robot = robot
+        self.bindings = bindings or bind(ir)
+        self.running: set[LeafInstance] = set()
+        self.running_order: list[LeafInstance] = []
+        self.blocked: dict[LeafInstance, tuple[str, LeafInstance]] = {}
+        self.before_tick: list[Callable[["Engine"], None]] = []
+        self.after_tick: list[Callable[["Engine"], None]] = []
+        self.stop_requested = False
+        self.faulted = False
+        self.activation = Activation(self)
+        self.lifecycle = Lifecycle(self)
+        self.health = Health(self)
+        self.trace.event("run", playful_trace=TRACE_VERSION, frequency=self.frequency,
+                         duration=self.options.duration, **self.options.metadata)
+        self.tree = TreeBuilder(self)
+        self.root = self.tree.root(compile_program(ir, self.bindings))
+
+    # ------------------------------------------------------------------ ticks
+
+    def step(self, k: int) -> None:
+        """Engine tick k, at t = k / F."""
+        clock = self.clock
+        clock.tick = k
+        clock.now = self.trace.now = k / self.frequency
+        for hook in self.before_tick:
+            hook(self)
+        for kind, key in self.memory.take_events():
+            (self.tree.key_created if kind == CREATED else self.tree.key_deleted)(key)
+        order = self.activation.active_leaves(self.root)
+        running, blocked = arbitrate(order)
+        self.note_blocked(blocked)
+        lifecycle = self.lifecycle
+        wanted = set(running)
+        for leaf in self.running_order:
+            if leaf not in wanted:
+                lifecycle.stop(leaf)
+        for leaf in running:
+            if not leaf.running:
+                lifecycle.start(leaf)
+        now = clock.now
+        for leaf in running:
+            if leaf.running and leaf.next_due <= now + 1e-9:
+                self.health.timed_tick(leaf, now)
+        if self.options.fast:
+            lifecycle.wait_for_threads(running)
+        else:
+            lifecycle.report_thread_errors()
+        self.running_order = [leaf for leaf in running if leaf.running]
+        for hook in self.after_tick:
+            hook(self)
+
+    def note_blocked(self, blocked: list[tuple[LeafInstance, str, LeafInstance]]) -> None:
+        now = self.clock.now
+        current = {}
+        for leaf, resource, holder in blocked:
+            current[leaf] = (resource, holder)
+            previous = self.blocked.get(leaf)
+            if previous is None or previous[0] != resource or previous[1] is not holder:
+                self.trace.event("blocked", path=leaf.path, resource=resource, by=holder.path)
+                if previous is None:
+                    leaf.blocked_since = now
+            self.health.starving(leaf, resource, holder, now)
+        for leaf in self.blocked:
+            if leaf not in current:
+                leaf.blocked_since = None
+                self.trace.event("unblocked", path=leaf.path)
+        self.blocked = current
+
+    # ------------------------------------------------------------------ faults
+
+    def fault(self, inst: StatementInstance, exc: BaseException) -> None:
+        """Isolate a fault: the statement instance backs off; traced; printed once per type."""
+        now = self.clock.now
+        inst.fault_until = now + self.options.fault_backoff
+        error = f"{type(exc).__name__}: {exc}"
+        self.trace.event("fault", path=inst.path, error=error)
+        self.faulted = True
+        kind = type(exc).__name__
+        if kind not in inst.faults_shown:
+            inst.faults_shown.add(kind)
+            where = inst.statement.location
+            print(f"{where}: fault in {inst.path or '<root>'}: {error}", file=self.stderr)
+            user_frames = [f for f in traceback.extract_tb(exc.__traceback__)
+                           if not f.filename.startswith(ENGINE_DIR)]
+            if user_frames:
+                print("".join(traceback.format_list(user_frames)).rstrip(), file=self.stderr)
+        if self.options.on_fault == "stop":
+            self.stop_requested = True
+
+    # ------------------------------------------------------------------ running
+
+    def run(self) -> str:
+        """Run until ``duration`` (or Ctrl-C, or a fault with on_fault=stop). Returns why it ended."""
+        options = self.options
+        duration = options.duration
+        frequency = self.frequency
+        reason = "duration"
+        k = 0
+        start_wall = time.perf_counter()
+        self.health.start_watchdog()
+        try:
+            while duration is None or k / frequency < duration - 1e-12:
+                if not options.fast:
+                    self.health.pace(start_wall, k)
+                self.step(k)
+                if self.stop_requested:
+                    reason = "fault"
+                    break
+                k += 1
+            end = duration if reason == "duration" else self.clock.now
+        except KeyboardInterrupt:
+            reason = "interrupt"
+            end = self.clock.now
+        finally:
+            self.health.stop_watchdog()
+        self.shutdown(end if end is not None else self.clock.now)
+        return reason
+
+    def shutdown(self, end: float) -> None:
+        """Stop every running leaf (t = end), close workers, flush the trace."""
+        self.clock.now = self.trace.now = end
+        for leaf in list(self.running_order):
+            self.lifecycle.stop(leaf)
+        for leaf in list(self.running):
+            self.lifecycle.stop(leaf)
+        for inst in _all_leaves(self.root):
+            self.lifecycle.close(inst)
+        self.trace.flush()
+
+
+def _all_leaves(root):
+    stack = [root]
+    while stack:
+        comp = stack.pop()
+        for slot in comp.slots:
+            for inst in slot.instances:
+                if inst.leaf is not None:
+                    yield inst.leaf
+                elif inst.child is not None:
+                    stack.append(inst.child)
