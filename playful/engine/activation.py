@@ -85,6 +85,8 @@ class Activation:
         """The machine's current state for this tick (at most one switch per tick)."""
         if comp.current is None:
             comp.current = machine.initial
+            self.engine.trace.event("initial", path=comp.path,
+                                    state=comp.slots[comp.current].statement.segment)
             return comp.current
         slot = comp.slots[comp.current]
         inst = slot.instances[0]

@@ -5,8 +5,8 @@ machine's parent ``path``, ``from``, ``to``), ``spawn``/``despawn`` (targeted
 instance ``path``, ``key``), ``fault`` (``path``, ``error``), ``active``/
 ``inactive`` (a composite statement instance's activation changed),
 ``blocked``/``unblocked`` (an active leaf denied a resource: ``resource``, ``by``),
-``sample`` (a sim's ground truth), and a first ``run`` record with the run's
-settings. Nothing in a lock-step trace varies between runs.
+``initial`` (a machine's first state, ``path``, ``state``), ``sample`` (a
+sim's ground truth), and a first ``run`` record with the run's settings. Nothing in a lock-step trace varies between runs.
 """
 
 from __future__ import annotations
