@@ -91,7 +91,10 @@ import time
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
+
+if TYPE_CHECKING:
+    from playful.check import CheckResult
 
 REPO = Path(__file__).resolve().parent.parent
 ALGORITHM2 = REPO / "examples" / "algorithm2.play"
@@ -650,7 +653,8 @@ def warm_recheck(path: Path, repeats: int) -> dict:
     return {"first_ms": first_ms, "samples_ms": samples}
 
 
-def require_no_errors(result, what: str) -> None:
+def require_no_errors(result: CheckResult, what: str) -> None:
+    """Stop the benchmark, naming the first error, if ``result`` has any."""
     errors = result.errors()
     if errors:
         first = errors[0]
@@ -819,7 +823,7 @@ def nao_script(playc: list[str], folder: Path) -> tuple[Path, Counter]:
 def benchmark(args: argparse.Namespace, folder: Path) -> tuple[list[Row], dict]:
     playc = playc_argv()
     algorithm2_codes = algorithm2_gate(playc)
-    print(f"playc check -I nao algorithm2.play (untimed): {found(algorithm2_codes)}")
+    print(f"playc check -I nao algorithm2.play (untimed; PF302: 1 expected): {found(algorithm2_codes)}")
     parser_row = parser_construction_row()
     script, statements, codes = large_script(playc, folder)
     print(describe_script(script, statements, codes))
