@@ -140,3 +140,36 @@ def test_engine_never_imports_syntax_or_check():
         text = path.read_text("utf-8")
         for banned in ("syntax", "check"):
             assert f"from ..{banned}" not in text and f"playful.{banned}" not in text, path
+
+
+def test_monitor_tree_shows_running_blocked_and_folded_inactive(tmp_path):
+    import io
+
+    from rich.console import Console
+
+    from playful.engine.monitor import render_tree
+    from playful.testing import Scenario
+
+    shutil.copy(PROBE, tmp_path / "probe.py")
+    script = tmp_path / "s.play"
+    script.write_text('import "probe.py"\nlegs, priority of 2\nlegs\n'
+                      "off, whenever never\noff:\n  head\n  probe\n")
+    engine = Scenario(script).engine(0.1)
+    engine.run()
+    out = io.StringIO()
+    Console(file=out, width=120, color_system=None).print(render_tree(engine))
+    text = out.getvalue()
+    assert "● legs" not in text  # the run ended: every leaf was stopped
+    engine = Scenario(script).engine(1.0)
+    engine.step(0)
+    out = io.StringIO()
+    Console(file=out, width=120, color_system=None).print(render_tree(engine))
+    text = out.getvalue()
+    assert "● legs" in text
+    assert "◌ legs#2  waits for 'legs' (held by legs)" in text
+    assert "… 2 inactive below" in text
+
+
+def test_monitor_option_runs(tmp_path):
+    result = run("run", HELLO, "--fast", "--duration", "1.5", "--monitor")
+    assert result.exit_code == 0, result.output
