@@ -46,7 +46,8 @@ def load_config(script_dir: Path) -> ProjectConfig:
         data = tomllib.loads(pyproject.read_text("utf-8"))
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
         return ProjectConfig(pyproject, problems=(f"{pyproject}: {exc}",))
-    table = data.get("tool", {}).get("playful", {})
+    tool = data.get("tool", {})
+    table = tool.get("playful", {}) if isinstance(tool, dict) else None
     if not isinstance(table, dict):
         return ProjectConfig(pyproject, problems=(f"{pyproject}: [tool.playful] is not a table",))
     base = pyproject.parent

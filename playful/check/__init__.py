@@ -18,7 +18,7 @@ from ..source import SourceFile, SourceMap
 from . import noqa
 from .context import Context, build_scopes
 from .load import Program, SourceReadError, load_program
-from .vocabularies import load_vocabularies, symbols_of, vocabulary_collisions
+from .vocabularies import load_vocabularies, symbol_span, symbols_of, vocabulary_collisions
 from .names import Symbol, collect_names
 
 __all__ = ["CheckResult", "SourceReadError", "check_file", "compile_file"]
@@ -99,8 +99,10 @@ def _check(path: Path, display: str | None, imports: tuple[str, ...], cwd: Path 
     program, diagnostics = load_program(path, display, cwd=cwd, source=source)
     vocabularies, vocab_diagnostics = load_vocabularies(program, tuple(imports), cwd)
     symbols = symbols_of(vocabularies)
-    names, name_diagnostics = collect_names(program, symbols)
-    diagnostics += vocab_diagnostics + vocabulary_collisions(program, symbols, cwd) + name_diagnostics
+    names, name_diagnostics = collect_names(
+        program, symbols, locate=lambda symbol: symbol_span(program, symbol, cwd))
+    diagnostics += (vocab_diagnostics + vocabulary_collisions(program, vocabularies, symbols, cwd)
+                    + name_diagnostics)
     ctx = Context(program, names, vocabularies)
     run_passes(ctx)
     diagnostics += ctx.diagnostics

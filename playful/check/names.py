@@ -8,7 +8,7 @@ later one is PF103, shown with the first as a label.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterable
+from typing import Callable, Iterable
 
 from ..diagnostics import codes
 from ..diagnostics.model import Diagnostic, Label, make
@@ -37,8 +37,13 @@ class Symbol:
         return f"{self.kind} '{self.name}'" + (f" ({self.where})" if self.where else "")
 
 
-def collect_names(program: Program, external: Iterable[Symbol] = ()) -> tuple[dict[str, Symbol], list[Diagnostic]]:
-    """Build the namespace; ``external`` are vocabulary and built-in symbols, which come first."""
+def collect_names(program: Program, external: Iterable[Symbol] = (),
+                  locate: Callable[[Symbol], Span | None] | None = None
+                  ) -> tuple[dict[str, Symbol], list[Diagnostic]]:
+    """Build the namespace; ``external`` are vocabulary and built-in symbols, which come first.
+
+    ``locate`` gives the span of an external symbol (in its Python file) for labels.
+    """
     table: dict[str, Symbol] = {}
     diagnostics: list[Diagnostic] = []
     for symbol in external:
@@ -51,17 +56,19 @@ def collect_names(program: Program, external: Iterable[Symbol] = ()) -> tuple[di
     order = {f.path: i for i, f in enumerate(program.files)}
     declared.sort(key=lambda s: (order.get(s.span.file, len(order)), s.span.start))
     for symbol in declared:
-        _declare(table, diagnostics, symbol)
+        _declare(table, diagnostics, symbol, locate)
     return table, diagnostics
 
 
-def _declare(table: dict[str, Symbol], diagnostics: list[Diagnostic], symbol: Symbol) -> None:
+def _declare(table: dict[str, Symbol], diagnostics: list[Diagnostic], symbol: Symbol,
+             locate: Callable[[Symbol], Span | None] | None) -> None:
     first = table.get(symbol.name)
     if first is None:
         table[symbol.name] = symbol
         return
-    labels = (Label(f"first defined here as {first.describe()}", first.span),) if first.span else ()
-    hint = None if first.span else f"'{symbol.name}' is already a {first.describe()}"
+    where = first.span or (locate(first) if locate else None)
+    labels = (Label(f"first defined here as {first.describe()}", where),) if where else ()
+    hint = None if first.span else f"'{symbol.name}' is already the {first.describe()}"
     diagnostics.append(make(codes.PF103, symbol.span, name=symbol.name, labels=labels, hint=hint))
 
 

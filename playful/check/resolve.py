@@ -20,6 +20,10 @@ NODE_KINDS = (DEFINITION, INCLUDED, LEAF)
 EVALUATION_KINDS = (EVALUATION, BUILTIN)
 
 
+def _a(kind: str) -> str:
+    return ("an " if kind[0] in "aeiou" else "a ") + kind
+
+
 def _did_you_mean(name: str, candidates) -> str | None:
     close = difflib.get_close_matches(name, sorted(candidates), n=1, cutoff=0.7)
     return f"did you mean '{close[0]}'?" if close else None
@@ -48,7 +52,7 @@ def _resolve_node(ctx: Context, statement: ast.Statement, node_names: list[str])
         return
     if symbol is not None:  # an evaluation used as a node
         ctx.report(codes.PF101, statement.node.span, name=name,
-                   hint=f"'{name}' is an {symbol.kind}, not a node")
+                   hint=f"'{name}' is {_a(symbol.kind)}, not a node")
         return
     hint = _did_you_mean(name, node_names) or ("no vocabulary is imported: add `import nao`, or -I"
                                                if len(ctx.vocabularies) <= 1 else None)
@@ -71,7 +75,7 @@ def _resolve_expressions(ctx: Context, scope: Scope, statement: ast.Statement,
                 ctx.used_evaluations[name] = symbol.target
                 continue
             if symbol is not None:
-                hint = f"'{name}' is a {symbol.kind}, not an evaluation"
+                hint = f"'{name}' is {_a(symbol.kind)}, not an evaluation"
             else:
                 hint = _did_you_mean(name, [*evaluation_names, *scope.params])
             ctx.report(codes.PF102, node.name.span, name=name, hint=hint)
@@ -111,8 +115,8 @@ def _check_config_keys(ctx: Context, statement: ast.Statement) -> None:
     for item in statement.config:
         key = item.key.text
         if key in seen:
-            ctx.report(codes.PF105, item.key.span, key=key, node=statement.node.text,
-                       hint="this key is given twice",
+            ctx.report(codes.PF105, item.key.span, key=key,
+                       problem=f"is given twice to '{statement.node.text}'",
                        labels=(Label("first given here", seen[key].key.span),))
             continue
         seen[key] = item
@@ -120,7 +124,8 @@ def _check_config_keys(ctx: Context, statement: ast.Statement) -> None:
             continue
         hint = "`target` is set by targeting, never by config" if key == "target" else \
             _did_you_mean(key, _known_keys(ctx, statement))
-        ctx.report(codes.PF105, item.key.span, key=key, node=statement.node.text, hint=hint)
+        ctx.report(codes.PF105, item.key.span, key=key, hint=hint,
+                   problem=f"is no parameter of '{statement.node.text}' or of its evaluations")
 
 
 def _known_keys(ctx: Context, statement: ast.Statement) -> list[str]:

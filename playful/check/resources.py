@@ -60,7 +60,7 @@ class _Analysis:
         self.ctx = ctx
         self.machines = machines
         self.claims_memo: dict[str, Claims] = {}
-        self.reported: set[tuple[int, int, str]] = set()
+        self.reported: set[tuple[int, int]] = set()
 
     # -- what a subtree claims
     def statement_claims(self, statement: ast.Statement) -> Claims:
@@ -104,7 +104,8 @@ class _Analysis:
         """PF301 among one body's children, bucketed by resource and constant priority value.
 
         A later child conflicts with the first earlier co-active child that claims
-        the same resource at a priority it can share; near-linear in the children.
+        the same resource at a priority it can share; one PF301 per such pair of
+        children, naming every resource they share. Near-linear in the children.
         """
         by_resource: dict[str, dict[float, list[int]]] = {}
         children = scope.statements
@@ -113,28 +114,38 @@ class _Analysis:
             values = constant_priorities(later)
             if values is None or not claims[j]:
                 continue
+            shared: dict[int, list[str]] = {}
             for resource in sorted(claims[j]):
                 buckets = by_resource.setdefault(resource, {})
                 earlier = sorted({i for v in values for i in buckets.get(v, ())})
                 first = next((i for i in earlier if self.co_active(children[i], later)), None)
                 if first is not None:
-                    self.report_conflict(claims[first][resource], claims[j][resource], resource)
+                    shared.setdefault(first, []).append(resource)
                 for v in values:
                     buckets.setdefault(v, []).append(j)
+            for i, resources in shared.items():
+                self.report_conflict(children[i], later, claims[i], claims[j], resources)
 
     def co_active(self, a: ast.Statement, b: ast.Statement) -> bool:
         machine = self.machines.get(id(a))
         return machine is None or machine is not self.machines.get(id(b))
 
-    def report_conflict(self, first: ast.Statement, later: ast.Statement, resource: str) -> None:
-        key = (id(first), id(later), resource)
+    def report_conflict(self, first_use: ast.Statement, later_use: ast.Statement,
+                        first_claims: Claims, later_claims: Claims, resources: list[str]) -> None:
+        first, later = first_claims[resources[0]], later_claims[resources[0]]
+        if first is later:
+            # One leaf statement reached through both children (a definition used twice):
+            # the competing uses are what the user can tell apart.
+            first, later = first_use, later_use
+        key = (id(first), id(later))
         if key in self.reported:
             return
         self.reported.add(key)
+        names = ", ".join(f"'{r}'" for r in resources)
         self.ctx.report(
             codes.PF301, later.node.span, leaf=later.node.text, other=first.node.text,
-            resource=resource,
-            labels=(Label(f"'{first.node.text}' also claims '{resource}'", first.node.span),),
+            resource=names,
+            labels=(Label(f"'{first.node.text}' also claims {names}", first.node.span),),
             hint="give the competing branches distinct priorities, or make them states of a machine")
 
     # -- PF302

@@ -11,10 +11,18 @@ from .context import Context, Scope, literal_of
 MAX_USE_LABELS = 5
 
 
+def used_scopes(ctx: Context) -> list[Scope]:
+    """The root and every composite body reachable from it."""
+    from .resolve import reachable_scopes
+
+    used = reachable_scopes(ctx) | {""}
+    return [scope for scope in ctx.scopes if scope.name in used]
+
+
 def produced_types(ctx: Context) -> set[str]:
     """Scheme types pushed by the leaves the program uses (their SchemeType parameters)."""
     produced: set[str] = set()
-    for scope in ctx.scopes:
+    for scope in used_scopes(ctx):
         for statement in scope.statements:
             leaf = ctx.leaf(statement)
             if leaf is None:
@@ -32,21 +40,32 @@ def produced_types(ctx: Context) -> set[str]:
     return produced
 
 
-def _param_values(ctx: Context, scope: Scope, name: str) -> set[str]:
-    """A definition parameter's default and every value a use passes for it."""
+def _param_values(ctx: Context, scope: Scope, name: str, seen: set | None = None) -> set[str]:
+    """A definition parameter's default and every value a use passes for it, through
+    chains of parameters (``det | o=t`` inside ``mid | t=...``)."""
+    seen = set() if seen is None else seen
+    if (scope.name, name) in seen:
+        return set()
+    seen.add((scope.name, name))
     values = {str(scope.params[name].default)}
     for other in ctx.scopes:
         for statement in other.statements:
-            if ctx.child_scope(statement) is scope:
-                for item in statement.config:
-                    if item.key.text == name and id(item.value) not in ctx.param_of:
-                        values.add(str(literal_of(item.value)))
+            if ctx.child_scope(statement) is not scope:
+                continue
+            for item in statement.config:
+                if item.key.text != name:
+                    continue
+                param = ctx.param_of.get(id(item.value))
+                if param is None:
+                    values.add(str(literal_of(item.value)))
+                else:
+                    values |= _param_values(ctx, other, param.name, seen)
     return values
 
 
 def check_producers(ctx: Context) -> None:
     produced = produced_types(ctx)
-    for scope in ctx.scopes:
+    for scope in used_scopes(ctx):  # an unused definition is PF107 already
         for statement in scope.statements:
             t = statement.targeting
             if t is not None and t.text not in produced:

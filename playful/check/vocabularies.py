@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..diagnostics import codes
-from ..diagnostics.model import Diagnostic, make
+from ..diagnostics.model import Diagnostic, Label, make
 from ..source import SourceFile, Span, display_path
 from ..vocab.builtins import builtin_vocabulary
 from ..vocab.loader import SearchPath, VocabularyError, load_vocabulary
@@ -22,7 +22,7 @@ from .names import BUILTIN, EVALUATION, LEAF, Symbol
 def _requests(program: Program, extra: tuple[str, ...]):
     """(spec, is_file, importing file's dir, span) for every vocabulary the program asks for."""
     root = program.root
-    first_char = Span(root.path, 0, min(1, len(root.source.text)))
+    first_char = _first_char(program)
     for name in extra:  # -I: a file is relative to the current directory, else the script's
         is_file = name.endswith(".py")
         if is_file and Path(name).is_file():
@@ -44,6 +44,9 @@ def load_vocabularies(program: Program, extra: tuple[str, ...], cwd: Path | None
     vocabularies = [builtin_vocabulary()]
     by_path: dict[str, Vocabulary] = {}
     diagnostics: list[Diagnostic] = []
+    first_char = _first_char(program)
+    for problem in program.config.problems:
+        diagnostics.append(make(codes.PF106, first_char, name="[tool.playful]", reason=problem))
     for spec, is_file, from_dir, span in _requests(program, extra):
         try:
             vocabulary, texts = load_vocabulary(spec, is_file, from_dir, search)
@@ -52,10 +55,17 @@ def load_vocabularies(program: Program, extra: tuple[str, ...], cwd: Path | None
             continue
         if vocabulary.path in by_path:
             continue
+        vocabulary.import_span = span
         by_path[vocabulary.path] = vocabulary
         vocabularies.append(vocabulary)
         diagnostics += _problems(program, vocabulary, texts, cwd)
     return vocabularies, diagnostics
+
+
+def _first_char(program: Program) -> Span:
+    """Line 1, column 1 of the root file: where problems with no token of their own point."""
+    text = program.root.source.text
+    return Span(program.root.path, 0, 1 if text[:1] not in ("", "\n", "\r") else 0)
 
 
 def python_source(program: Program, path: str, text: str | None, cwd: Path | None) -> SourceFile | None:
@@ -100,19 +110,42 @@ def symbols_of(vocabularies: list[Vocabulary]) -> list[Symbol]:
     return out
 
 
-def vocabulary_collisions(program: Program, symbols: list[Symbol], cwd: Path | None) -> list[Diagnostic]:
-    """PF103 for a name two vocabularies (or a vocabulary and the built-ins) both provide."""
+def symbol_span(program: Program, symbol: Symbol, cwd: Path | None) -> Span | None:
+    """Where a vocabulary symbol is defined, as a span in its Python file (for labels)."""
+    location = getattr(symbol.target, "location", None)
+    if location is None:
+        return None
+    source = python_source(program, location.file, None, cwd)
+    if source is None:
+        return None
+    start = source.offset_of(location.line, location.column)
+    return Span(source.path, start, start + 1)
+
+
+def _same_definition(a: Symbol, b: Symbol) -> bool:
+    la, lb = getattr(a.target, "location", None), getattr(b.target, "location", None)
+    return a.target is b.target or (la is not None and la == lb and a.target.qualname == b.target.qualname)
+
+
+def vocabulary_collisions(program: Program, vocabularies: list[Vocabulary], symbols: list[Symbol],
+                          cwd: Path | None) -> list[Diagnostic]:
+    """PF103 for a name two vocabularies give two different meanings.
+
+    Reported at the later vocabulary's import in the script (where the user can
+    act), with both definitions as labels. The same class or function reached
+    through two vocabularies (a re-export) is one meaning, not a collision.
+    """
+    owner = {id(info): v for v in vocabularies for _, info in v.symbols()}
     first: dict[str, Symbol] = {}
     out = []
     for symbol in symbols:
         known = first.setdefault(symbol.name, symbol)
-        if known is symbol or known.target is symbol.target:
+        if known is symbol or _same_definition(known, symbol):
             continue
-        loc = symbol.target.location
-        source = python_source(program, loc.file, None, cwd)
-        if source is None:
-            continue
-        start = source.offset_of(loc.line, loc.column)
-        out.append(make(codes.PF103, Span(source.path, start, start + 1), name=symbol.name,
+        vocabulary = owner.get(id(symbol.target))
+        span = getattr(vocabulary, "import_span", None) or _first_char(program)
+        labels = tuple(Label(f"'{symbol.name}' is the {s.describe()} here", where)
+                       for s in (known, symbol) if (where := symbol_span(program, s, cwd)) is not None)
+        out.append(make(codes.PF103, span, name=symbol.name, labels=labels,
                         hint=f"'{symbol.name}' is already the {known.describe()}"))
     return out

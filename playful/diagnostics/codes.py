@@ -149,7 +149,7 @@ looking:
 """)
 
 PF105 = _code(
-    "PF105", "unknown-config-key", _E, "unknown config key {key!r} for {node!r}",
+    "PF105", "unknown-config-key", _E, "config key {key!r} {problem}",
     """
 A `| key = value` pair is passed to the statement's node and to each of its
 evaluations that declares a parameter of that name. A key that nobody declares
@@ -236,7 +236,7 @@ walk_to | speed="fast"     # PF204: speed must be float
 """)
 
 PF301 = _code(
-    "PF301", "resource-conflict", _W, "{leaf!r} and {other!r} can both claim resource {resource!r} with equal priority",
+    "PF301", "resource-conflict", _W, "{leaf!r} and {other!r} can claim {resource} at the same time with equal priority",
     """
 Two leaves that can be active together claim one resource, and where their paths
 in the tree diverge both priorities are constants that can be equal. Which one

@@ -13,17 +13,18 @@ from . import ast
 def decode(path: str, data: bytes, real_path: Path | None = None) -> tuple[SourceFile, list[Diagnostic]]:
     """Decode a file's bytes as UTF-8; bytes that are not UTF-8 are PF001 at the first bad byte.
 
-    On a decoding error the returned source holds only the text before the bad
-    byte, so the diagnostic can be shown with its line.
+    On a decoding error the returned source holds the text with the bad bytes
+    replaced, so the diagnostic can be shown with its line; it is not parsed.
     """
     if data.startswith(b"\xef\xbb\xbf"):
         data = data[3:]
     try:
         return SourceFile(path, data.decode("utf-8"), real_path), []
     except UnicodeDecodeError as exc:
-        good = data[: exc.start].decode("utf-8")
-        source = SourceFile(path, good, real_path)
-        span = source.span(len(good), len(good) + 1)
+        offset = len(data[: exc.start].decode("utf-8"))
+        # The text shown with the diagnostic: undecodable bytes as U+FFFD, nothing parsed.
+        source = SourceFile(path, data.decode("utf-8", errors="replace"), real_path)
+        span = source.span(offset, offset + 1)
         detail = f"this file is not UTF-8 text: byte 0x{data[exc.start]:02x} cannot be decoded"
         return source, [make(codes.PF001, span, detail=detail)]
 

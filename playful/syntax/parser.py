@@ -12,6 +12,7 @@ a cold ``playc`` does not rebuild them.
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import sys
@@ -37,9 +38,11 @@ KEYWORDS = {
     "True": "TRUE", "False": "FALSE", "true": "TRUE", "false": "FALSE",
 }
 
-# Parentheses deeper than this, or expression trees deeper than this, are PF001:
-# every later pass can then walk expressions without fear of the recursion limit.
+# Parentheses nested deeper than MAX_NESTING, or expression trees deeper than
+# MAX_EXPRESSION_DEPTH (a chain `a or b or c ...` is as deep as it is long), are
+# PF001: compiled expressions then evaluate well within Python's recursion limit.
 MAX_NESTING = 100
+MAX_EXPRESSION_DEPTH = 256
 
 _TOKEN_WORDS = {
     "NAME": "a name", "NUMBER": "a number", "STRING": "a string",
@@ -216,6 +219,7 @@ class _FileParse:
         self.header: Header | None = None
         self.body: list[ast.Statement] = []
         self.block_lines = 0  # lines seen in the open block, parsed or not
+        self.orphan_block = False  # inside the block of a header that failed to parse
 
     def span(self, start: int, end: int) -> Span:
         return Span(self.path, start, end)
@@ -254,12 +258,19 @@ class _FileParse:
             if problem is not None:
                 self.error(codes.PF002, first.start_pos - len(indent), first.start_pos,
                            detail=problem.message)
-        if indent != "" and self.header is not None:
+        in_block = indent != "" and (self.header is not None or self.orphan_block)
+        if in_block:
             self.block_lines += 1
         item = self.parse_item(line)
         if item is None:
+            if indent == "" and line.tokens[-1].type == "COLON":
+                # A broken definition header: its block is still a block, not stray indentation.
+                self.orphan_block = True
+                self.blocks.open_block()
             return
-        if indent != "" and self.header is not None:
+        if in_block and self.orphan_block:
+            return  # the body of a broken header: syntax-checked, then dropped
+        if in_block:
             self.block_item(item)
         else:
             self.top_level_item(item)
@@ -275,6 +286,10 @@ class _FileParse:
                 self.error(codes.PF001, tok.start_pos, tok.end_pos,
                            detail="unterminated string: the closing quote is missing")
                 return None
+            if tok.type == "NUMBER" and math.isinf(float(tok.value)):
+                self.error(codes.PF001, tok.start_pos, tok.end_pos,
+                           detail=f"number {tok.value} is too large")
+                return None
         if line.max_paren_depth > MAX_NESTING:
             self.too_deep(line.tokens)
             return None
@@ -283,14 +298,16 @@ class _FileParse:
         except LineSyntaxError as exc:
             self.syntax_error(exc, line)
             return None
-        if isinstance(item, ast.Statement) and _statement_depth(item) > MAX_NESTING:
-            self.too_deep(line.tokens)
+        if isinstance(item, ast.Statement) and _statement_depth(item) > MAX_EXPRESSION_DEPTH:
+            self.error(codes.PF001, line.tokens[0].start_pos, line.tokens[-1].end_pos,
+                       detail=f"expression too long or nested too deeply (more than "
+                              f"{MAX_EXPRESSION_DEPTH} levels of operators); split it into evaluations")
             return None
         return item
 
     def too_deep(self, tokens) -> None:
         self.error(codes.PF001, tokens[0].start_pos, tokens[-1].end_pos,
-                   detail=f"expression nested too deeply (more than {MAX_NESTING} levels)")
+                   detail=f"parentheses nested too deeply (more than {MAX_NESTING} levels)")
 
     def top_level_item(self, item) -> None:
         if isinstance(item, ast.Include):
@@ -317,14 +334,20 @@ class _FileParse:
         self.error(codes.PF001, item.span.start, item.span.end, detail=what)
 
     def close_definition(self) -> None:
+        if self.orphan_block:
+            self.orphan_block = False
+            self.blocks.close_block()
         header = self.header
         if header is None:
             return
         self.header = None
         self.blocks.close_block()
+        if not self.body and self.block_lines:
+            # Its lines were broken (reported already): keep the name defined, so uses
+            # do not cascade into "unknown node".
+            self.definitions.append(ast.Definition(header.name, header.params, (), header.span))
+            return
         if not self.body:
-            if self.block_lines:  # its lines were broken and are reported already
-                return
             self.error(codes.PF001, header.span.start, header.span.end,
                        detail=f"expected an indented block of statements after "
                               f"'{header.name.text}:'")

@@ -14,7 +14,7 @@ from pathlib import Path
 from .static import FileSummary, summarize
 
 # Bump when the summary's shape or meaning changes.
-READER_VERSION = 3
+READER_VERSION = 4
 _memory: dict[str, FileSummary] = {}
 
 
@@ -28,7 +28,7 @@ def digest(data: bytes) -> str:
 
 
 def summary_for(data: bytes) -> tuple[str, FileSummary]:
-    """(sha256, summary) of a Python file's bytes. Raises SyntaxError/UnicodeDecodeError."""
+    """(sha256, summary) of a Python file's bytes. Raises what :func:`summarize` raises."""
     sha = digest(data)
     key = f"{READER_VERSION}-{sha}"
     cached = _memory.get(key)
@@ -37,8 +37,8 @@ def summary_for(data: bytes) -> tuple[str, FileSummary]:
     path = cache_dir() / f"{key}.json"
     try:
         summary = FileSummary.from_json(json.loads(path.read_text("utf-8")))
-    except (OSError, ValueError, TypeError):
-        summary = summarize(data.decode("utf-8"))
+    except (OSError, ValueError, TypeError, KeyError):
+        summary = summarize(data)
         _store(path, summary)
     _memory[key] = summary
     return sha, summary

@@ -10,8 +10,9 @@ re-exports into the files they come from. Nothing is imported.
 
 from __future__ import annotations
 
+import importlib.util
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -55,7 +56,7 @@ class SearchPath:
 
 def _module_file(root: Path, dotted: str) -> Path | None:
     base = root.joinpath(*dotted.split("."))
-    for candidate in (base.with_suffix(".py"), base / "__init__.py"):
+    for candidate in (base / "__init__.py", base.with_suffix(".py")):  # a package wins, as in Python
         if candidate.is_file():
             return candidate
     return None
@@ -96,10 +97,12 @@ class _File:
 class _Reader:
     """Reads a vocabulary's files on demand and resolves leaf classes across them."""
 
-    def __init__(self, vocabulary: Vocabulary, root_file: Path, package_root: Path | None) -> None:
+    def __init__(self, vocabulary: Vocabulary, root_file: Path, package_root: Path | None,
+                 search: SearchPath) -> None:
         self.vocabulary = vocabulary
         self.root_file = root_file
         self.package_root = package_root
+        self.search = search
         self.files: dict[Path, _File] = {}
         self.class_cache: dict[tuple[Path, str], dict | None] = {}
 
@@ -110,25 +113,36 @@ class _Reader:
         try:
             data = path.read_bytes()
             sha, summary = summary_for(data)
-            text = data.decode("utf-8")
+            text = importlib.util.decode_source(data)
         except OSError as exc:
             raise VocabularyError(f"cannot read {path}: {exc.strerror or exc}") from exc
         except UnicodeDecodeError as exc:
             raise VocabularyError(f"{path} is not UTF-8 text") from exc
         except SyntaxError as exc:
             raise VocabularyError(f"invalid Python in {path} at line {exc.lineno}: {exc.msg}") from exc
+        except (ValueError, RecursionError, MemoryError) as exc:
+            raise VocabularyError(f"cannot read {path} statically: {type(exc).__name__}") from exc
         self.files[path] = _File(path, sha, summary, text)
         self.vocabulary.files[str(path)] = sha
         return self.files[path]
 
     # -- where an import inside a vocabulary file leads (only to readable, nearby files)
-    def follow(self, from_file: Path, module: str, level: int) -> Path | None:
+    def follow(self, from_file: Path, module: str, level: int, anywhere: bool = False) -> Path | None:
+        """The file an import inside a vocabulary file names, if the checker may read it.
+
+        Re-exports are followed into nearby files only (the same folder, the
+        vocabulary's package, the script's directory and configured paths);
+        ``anywhere`` (for base classes) also searches ``sys.path``.
+        """
         if level > 0:
             base = from_file.parent
             for _ in range(level - 1):
                 base = base.parent
             return _module_file(base, module) if module else (base / "__init__.py" if (base / "__init__.py").is_file() else None)
         roots = [from_file.parent] + ([self.package_root] if self.package_root else [])
+        roots += [self.search.script_dir, *self.search.paths]
+        if anywhere:
+            roots += self.search.module_roots()
         if module.split(".")[0] in stdlib_vocabularies() or module.startswith("playful.stdlib."):
             roots.append(stdlib_root())
             module = module.removeprefix("playful.stdlib.")
@@ -147,7 +161,10 @@ class _Reader:
             return None
 
     # -- leaf classes, with bases merged
-    def leaf_class(self, path: Path, name: str, depth: int = 0) -> dict | None:
+    def leaf_class(self, path: Path | None, name: str, depth: int = 0) -> dict | None:
+        """The merged description of leaf class ``name`` as seen from file ``path``, or None."""
+        if path is None:
+            return None
         key = (path, name)
         if key in self.class_cache:
             return self.class_cache[key]
@@ -155,23 +172,36 @@ class _Reader:
         f = self.safe_read(path)
         result = None
         if f is not None and depth < 20:
-            entry = next((c for c in f.summary.classes if c["class"] == name), None)
-            if entry is not None:
-                result = self._merge_bases(f, entry, depth)
-            elif name in f.summary.from_imports:
-                module, original, level = f.summary.from_imports[name]
-                result = self.leaf_class(self.follow(path, module, level), original, depth + 1) \
-                    if self.follow(path, module, level) else None
+            result = self._find_class(f, name, depth)
         self.class_cache[key] = result
         return result
 
-    def _merge_bases(self, f: _File, entry: dict, depth: int) -> dict | None:
-        bases = []
-        for base in entry["bases"]:
-            local = base.split(".")[-1] if "." in base else base
-            found = self.leaf_class(f.path, local, depth + 1) if "." not in base else None
+    def _find_class(self, f: _File, name: str, depth: int) -> dict | None:
+        entry = next((c for c in f.summary.classes if c["class"] == name), None)
+        if entry is not None:
+            return self._merge_bases(f, entry, depth)
+        if name in f.summary.from_imports:
+            module, original, level = f.summary.from_imports[name]
+            return self.leaf_class(self.follow(f.path, module, level, anywhere=True), original, depth + 1)
+        for module, level in f.summary.star_imports:
+            found = self.leaf_class(self.follow(f.path, module, level, anywhere=True), name, depth + 1)
             if found is not None:
-                bases.append(found)
+                return found
+        return None
+
+    def _base(self, f: _File, base: str, depth: int) -> dict | None:
+        """A base class written ``Name`` or ``module.Name`` (after ``import module``)."""
+        if "." not in base:
+            return self.leaf_class(f.path, base, depth + 1)
+        head, _, name = base.rpartition(".")
+        module = f.summary.module_imports.get(head.split(".")[0])
+        if module is None:
+            return None
+        dotted = module + head[len(head.split(".")[0]):]
+        return self.leaf_class(self.follow(f.path, dotted, 0, anywhere=True), name, depth + 1)
+
+    def _merge_bases(self, f: _File, entry: dict, depth: int) -> dict | None:
+        bases = [b for b in (self._base(f, base, depth) for base in entry["bases"]) if b is not None]
         if not entry["api_base"] and not bases:
             return None
         merged = {"settings": {}, "params": {}, "target": None, "problems": []}
@@ -253,7 +283,7 @@ def load_vocabulary(spec: str, is_file: bool, from_dir: Path, search: SearchPath
     """
     kind, module, path, sys_root = locate(spec, is_file, from_dir, search)
     vocabulary = Vocabulary(spec, kind, module, str(path), None, str(sys_root) if sys_root else None)
-    reader = _Reader(vocabulary, path, sys_root or (stdlib_root() if kind == "stdlib" else None))
+    reader = _Reader(vocabulary, path, sys_root or (stdlib_root() if kind == "stdlib" else None), search)
     vocabulary.sha256 = reader.read(path).sha
     leaves, evaluations = reader.exports(path, set())
     for raw in leaves:

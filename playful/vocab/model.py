@@ -106,6 +106,7 @@ class Vocabulary:
     evaluations: dict[str, EvaluationInfo] = field(default_factory=dict)
     problems: list[Problem] = field(default_factory=list)
     files: dict[str, str] = field(default_factory=dict)  # python path -> sha256, all files read
+    import_span: Any = None  # where the program asked for it (set by the checker)
 
     def symbols(self):
         """(script name, info) for every name this vocabulary provides."""

@@ -10,6 +10,7 @@ file's content hash (:mod:`.cache`). Resolving bases across files is
 from __future__ import annotations
 
 import ast
+import importlib.util
 import re
 from dataclasses import dataclass, field
 from typing import Any
@@ -36,12 +37,13 @@ class FileSummary:
     evaluations: list[dict[str, Any]] = field(default_factory=list)
     from_imports: dict[str, list] = field(default_factory=dict)  # local -> [module, name, level]
     star_imports: list[list] = field(default_factory=list)       # [module, level]
+    module_imports: dict[str, str] = field(default_factory=dict)  # local -> module (`import a.b as c`)
     problems: list[dict[str, Any]] = field(default_factory=list)  # module-level PF108s
 
     def to_json(self) -> dict[str, Any]:
         return {"classes": self.classes, "evaluations": self.evaluations,
                 "from_imports": self.from_imports, "star_imports": self.star_imports,
-                "problems": self.problems}
+                "module_imports": self.module_imports, "problems": self.problems}
 
     @classmethod
     def from_json(cls, data: dict[str, Any]) -> "FileSummary":
@@ -79,6 +81,10 @@ class _Reader:
             for alias in node.names:
                 if alias.name == "playful" or alias.name.startswith("playful."):
                     self.api_modules.add(alias.asname or "playful")
+                elif alias.asname:
+                    summary.module_imports[alias.asname] = alias.name
+                else:
+                    summary.module_imports[alias.name.split(".")[0]] = alias.name.split(".")[0]
         elif isinstance(node, ast.ImportFrom):
             module = node.module or ""
             for alias in node.names:
@@ -141,8 +147,6 @@ class _Reader:
         ok, value = self.literal(node)
         if ok and isinstance(value, (tuple, list)) and all(isinstance(v, str) for v in value):
             return tuple(value)
-        if ok and isinstance(value, str):
-            return (value,)
         return None
 
     # -- leaf classes
@@ -272,10 +276,11 @@ class _Reader:
         return None
 
 
-def summarize(source: str) -> FileSummary:
-    """Read one file's leaf classes, evaluations and imports. Raises SyntaxError."""
-    tree = ast.parse(source)
-    reader = _Reader(source)
+def summarize(data: bytes) -> FileSummary:
+    """Read one file's leaf classes, evaluations and imports, from its bytes as Python would
+    (a BOM or a coding cookie is honoured). Raises SyntaxError, ValueError, RecursionError."""
+    tree = ast.parse(data)
+    reader = _Reader(importlib.util.decode_source(data))
     summary = FileSummary()
     for node in tree.body:
         if isinstance(node, (ast.Import, ast.ImportFrom)):
