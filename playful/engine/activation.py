@@ -55,16 +55,22 @@ class Activation:
                 for inst in slot.instances:
                     self.set_active(inst, False)
                 continue
+            statement = slot.statement
+            fixed = statement.constant_priority if statement.whenever is None else None
             for inst in slot.instances:
-                priority = self.evaluate(inst, now)
-                if priority is None:
-                    self.set_active(inst, False)
-                    continue
-                self.set_active(inst, True)
+                if fixed is not None and fixed >= 0 and inst.fault_until <= now:
+                    priority = fixed  # nothing to evaluate
+                else:
+                    priority = self.evaluate(inst, now)
+                    if priority is None:
+                        self.set_active(inst, False)
+                        continue
+                if inst.active is not True:
+                    self.set_active(inst, True)
                 ranked.append((-priority, sequence, inst))
                 sequence += 1
         if len(ranked) > 1:
-            ranked.sort(key=_rank)
+            ranked.sort()  # (-priority, sequence, inst): sequences are unique, inst is never compared
         return [entry[2] for entry in ranked]
 
     def evaluate(self, inst: StatementInstance, now: float) -> float | None:
@@ -104,7 +110,7 @@ class Activation:
         return comp.current
 
     def set_active(self, inst: StatementInstance, active: bool) -> None:
-        if inst.active is active:
+        if inst.active is active:  # the common case: nothing changed
             return
         inst.active = active
         if inst.child is not None:
@@ -125,6 +131,3 @@ class Activation:
                             self.engine.trace.event("inactive", path=inst.path)
                             stack.append(inst.child)
 
-
-def _rank(entry):
-    return entry[0], entry[1]

@@ -15,7 +15,8 @@ OVERRUN_REPORT_EVERY = 5.0  # wall seconds between overrun warnings
 class Health:
     def __init__(self, engine) -> None:
         self.engine = engine
-        self.in_call: tuple[str, float] | None = None
+        self.in_call: LeafInstance | None = None  # the leaf whose tick() runs now
+        self.calls = 0                             # ticks begun, for the watchdog's sampling
         self.overruns = 0
         self.last_report = time.perf_counter()
         self.slowest: dict[str, float] = {}
@@ -23,16 +24,20 @@ class Health:
         self._stop = threading.Event()
         self._warned_calls: set[str] = set()
 
-    # -- ticking a leaf, timed (the watchdog reads in_call)
+    # -- ticking a leaf (the watchdog reads in_call); timed in wall-clock mode only
     def timed_tick(self, leaf: LeafInstance, now: float) -> None:
+        self.calls += 1
+        self.in_call = leaf
+        if self.engine.options.fast:
+            self.engine.lifecycle.tick(leaf, now)
+            self.in_call = None
+            return
         start = time.perf_counter()
-        self.in_call = (leaf.path, start)
         self.engine.lifecycle.tick(leaf, now)
         self.in_call = None
-        if not self.engine.options.fast:
-            spent = time.perf_counter() - start
-            if spent > self.slowest.get(leaf.path, 0.0):
-                self.slowest[leaf.path] = spent
+        spent = time.perf_counter() - start
+        if spent > self.slowest.get(leaf.path, 0.0):
+            self.slowest[leaf.path] = spent
 
     # -- wall-clock pacing
     def pace(self, start_wall: float, k: int) -> None:
@@ -63,7 +68,7 @@ class Health:
     def starving(self, leaf: LeafInstance, resource: str, holder: LeafInstance, now: float) -> None:
         since = leaf.blocked_since
         limit = self.engine.options.starvation_note
-        if since is not None and not leaf.starved_noted and now - since >= limit:
+        if since is not None and now - since >= limit and not leaf.starved_noted:
             leaf.starved_noted = True
             print(f"note: {leaf.path} has waited {now - since:.0f} s for resource '{resource}', "
                   f"held by {holder.path}", file=self.engine.stderr)
@@ -82,12 +87,18 @@ class Health:
         self._stop.set()
 
     def _watch(self, limit: float) -> None:
+        seen = None          # (call number, leaf) of the tick in progress at the last look
+        since = 0.0
         while not self._stop.wait(min(0.25, limit / 2)):
-            call = self.in_call
-            if call is None:
+            leaf, number = self.in_call, self.calls
+            if leaf is None:
+                seen = None
                 continue
-            path, started = call
-            if time.perf_counter() - started > limit and path not in self._warned_calls:
+            if seen != (number, leaf):
+                seen, since = (number, leaf), time.perf_counter()
+                continue
+            path = leaf.path
+            if time.perf_counter() - since > limit and path not in self._warned_calls:
                 self._warned_calls.add(path)
                 print(f"warning: tick() of {path} has blocked the engine for more than {limit:g} s; "
                       "a leaf doing blocking I/O should set `threaded = True`",

@@ -68,13 +68,14 @@ class StatementInstance:
 
 
 class Slot:
-    """A declared statement of a composite instance and its instances."""
+    """A declared statement of a composite instance and its instances (by key, if targeted)."""
 
-    __slots__ = ("statement", "instances")
+    __slots__ = ("statement", "instances", "by_key")
 
     def __init__(self, statement: CStatement) -> None:
         self.statement = statement
         self.instances: list[StatementInstance] = []
+        self.by_key: dict[Key, StatementInstance] = {}
 
 
 class Composite:
@@ -160,25 +161,24 @@ class TreeBuilder:
     def spawn_into(self, comp: Composite, slot: Slot, key: Key) -> StatementInstance:
         inst = self.instance(slot.statement, comp, key)
         slot.instances.append(inst)
+        slot.by_key[key] = inst
         self.engine.trace.event("spawn", path=inst.path, key=key_text(key))
         return inst
 
     # -- memory events
     def key_created(self, key: Key) -> None:
         for comp, slot in list(self.targeting.get(key.type, {}).values()):
-            if not any(i.own_key == key for i in slot.instances):
+            if key not in slot.by_key:
                 self.spawn_into(comp, slot, key)
 
     def key_deleted(self, key: Key) -> None:
         for comp, slot in list(self.targeting.get(key.type, {}).values()):
-            keep = []
-            for inst in slot.instances:
-                if inst.own_key == key:
-                    self.remove(inst)
-                    self.engine.trace.event("despawn", path=inst.path, key=key_text(key))
-                else:
-                    keep.append(inst)
-            slot.instances = keep
+            inst = slot.by_key.pop(key, None)
+            if inst is None:
+                continue
+            slot.instances.remove(inst)
+            self.remove(inst)
+            self.engine.trace.event("despawn", path=inst.path, key=key_text(key))
 
     def remove(self, inst: StatementInstance) -> None:
         """Forget an instance's subtree: its targeting slots leave the index."""

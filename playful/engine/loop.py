@@ -120,6 +120,7 @@ class Engine:
     def note_blocked(self, blocked: list[tuple[LeafInstance, str, LeafInstance]]) -> None:
         now = self.clock.now
         current = {}
+        note_after = self.options.starvation_note
         for leaf, resource, holder in blocked:
             current[leaf] = (resource, holder)
             previous = self.blocked.get(leaf)
@@ -127,7 +128,8 @@ class Engine:
                 self.trace.event("blocked", path=leaf.path, resource=resource, by=holder.path)
                 if previous is None:
                     leaf.blocked_since = now
-            self.health.starving(leaf, resource, holder, now)
+            elif now - leaf.blocked_since >= note_after:
+                self.health.starving(leaf, resource, holder, now)
         for leaf in self.blocked:
             if leaf not in current:
                 leaf.blocked_since = None
