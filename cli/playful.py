@@ -34,6 +34,7 @@ def main() -> None:
 
     \b
     playful run FILE      execute a .play script or a compiled .json IR
+    playful graph FILE    draw the behavior tree, or a snapshot of it from a trace
     """
 
 
@@ -83,6 +84,54 @@ def run_command(file, imports, sim, fast, duration, frequency, trace_path, seed,
         sim_options=options, record=record, viewer=viewer, monitor=monitor, on_fault=on_fault,
         diagnostics_format=default_format(), color=use_color(sys.stderr))
     sys.exit(execute(request))
+
+
+GRAPH_HELP = """Draw the behavior tree of a .play script or a .json IR.
+
+The output format follows the suffix of -o: .svg .png .pdf (through Graphviz's
+`dot`) or .dot (always available). Leaves are blue with their resources;
+`targeting T` branches are dashed templates; `switch to` arrows are green.
+
+With --trace and --at, draw the tree as it was at that engine time: running
+leaves filled, active composites bold, blocked leaves orange, inactive ones faded,
+each targeted instance with its key. Several --at write one file each
+(OUT_t<seconds>.svg); --frames DIR writes a whole sequence.
+
+\b
+Examples:
+  playful graph examples/algorithm2.play -I nao -o tree.svg
+  playful run examples/hello.play --fast --duration 6 --trace hello.jsonl
+  playful graph examples/hello.play --trace hello.jsonl --at 2.5 -o at_2.5.svg
+  playful graph examples/hello.play --trace hello.jsonl --frames frames/ --every 0.5
+"""
+
+
+@main.command("graph", help=GRAPH_HELP)
+@click.argument("file", metavar="FILE")
+@click.option("-o", "--output", type=click.Path(dir_okay=False), default=None, metavar="OUT",
+              help="Output file: .svg .png .pdf or .dot [default: FILE's name with .svg].")
+@click.option("-I", "--import", "imports", multiple=True, metavar="VOCAB",
+              help="Vocabulary visible to a .play script, as if it said `import VOCAB` (repeatable).")
+@click.option("--sim", metavar="NAME", default=None, help="As for `playful run`: implies --import NAME.")
+@click.option("--trace", "trace_path", type=click.Path(dir_okay=False), default=None,
+              metavar="T.jsonl", help="A trace written by `playful run --trace`.")
+@click.option("--at", "times", type=float, multiple=True, metavar="SECONDS",
+              help="Engine time of a snapshot (needs --trace; repeatable).")
+@click.option("--frames", type=click.Path(file_okay=False), default=None, metavar="DIR",
+              help="Write a snapshot every --every seconds over the whole trace into DIR.")
+@click.option("--every", type=click.FloatRange(min=0, min_open=True), default=1.0, show_default=True,
+              metavar="SECONDS", help="Spacing of --frames.")
+@click.option("--format", "frame_format", type=click.Choice(("svg", "png", "pdf", "dot")), default="svg",
+              show_default=True, help="Format of --frames.")
+@guarded
+def graph_command(file, output, imports, sim, trace_path, times, frames, every, frame_format) -> None:
+    from playful.cli.graph import GraphRequest, draw
+
+    request = GraphRequest(Path(file), file, tuple(imports) + ((sim,) if sim else ()),
+                           Path(output) if output else None, Path(trace_path) if trace_path else None,
+                           tuple(times), Path(frames) if frames else None, every, frame_format,
+                           default_format(), use_color(sys.stderr))
+    sys.exit(draw(request))
 
 
 __all__ = ["main", "EXIT_OK", "EXIT_FAILED", "EXIT_USAGE", "EXIT_FAULT_STOP"]

@@ -72,6 +72,7 @@ class _Lowering:
         return {
             "name": definition.name.text,
             "origin": "definition",
+            "source": self.file_index[definition.name.span.file],
             "params": [self.config_item(p, params) for p in definition.params],
             "statements": self.statements(definition.body, params),
             "span": self.span(definition.name.span),
@@ -81,6 +82,7 @@ class _Lowering:
         return {
             "name": included.name,
             "origin": "include",
+            "source": self.file_index[included.file.path],
             "params": [],
             "statements": self.statements(included.file.root_statements, frozenset()),
             "span": self.span(included.span),

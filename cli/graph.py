@@ -1,0 +1,77 @@
+"""``playful graph``: from a request to files written and an exit code."""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from .common import EXIT_FAILED, EXIT_OK, EXIT_USAGE
+
+
+@dataclass
+class GraphRequest:
+    file: Path
+    display: str
+    imports: tuple[str, ...]
+    output: Path | None
+    trace: Path | None
+    times: tuple[float, ...]
+    frames: Path | None
+    every: float
+    frame_format: str
+    diagnostics_format: str
+    color: bool
+
+
+def _fail(message: str, code: int) -> int:
+    print(f"playful: {message}", file=sys.stderr)
+    return code
+
+
+def _targets(request: GraphRequest) -> list[tuple[float | None, Path]]:
+    """(snapshot time or None for the static tree, output path) for every file to write."""
+    output = request.output or request.file.with_suffix(".svg")
+    if len(request.times) == 1:
+        return [(request.times[0], output)]
+    if request.times:
+        return [(t, output.with_name(f"{output.stem}_t{t:g}{output.suffix}")) for t in request.times]
+    return [(None, output)]
+
+
+def draw(request: GraphRequest) -> int:
+    from playful.graph import RenderError, TraceError, build_graph, read_trace, snapshot_at, to_dot, write
+    from playful.graph.snapshot import snapshot_times
+    from playful.runner import LoadError, load
+
+    if (request.times or request.frames) and request.trace is None:
+        return _fail("--at and --frames need --trace T.jsonl (from `playful run --trace`)", EXIT_USAGE)
+    try:
+        loaded = load(request.file, request.display, request.imports)
+    except LoadError as exc:
+        return _fail(str(exc), EXIT_USAGE if exc.usage else EXIT_FAILED)
+    if loaded.ir is None:
+        from playful.diagnostics.render import render
+
+        sys.stderr.write(render(loaded.diagnostics, loaded.result.sources, request.diagnostics_format,
+                                color=request.color))
+        return _fail(f"{request.display} has errors; no graph was drawn", EXIT_FAILED)
+    try:
+        events = read_trace(request.trace) if request.trace else []
+        jobs = _targets(request)
+        if request.frames is not None:
+            jobs = [(t, request.frames / f"frame_{i:04d}.{request.frame_format}")
+                    for i, t in enumerate(snapshot_times(events, request.every))]
+        for t, path in jobs:
+            snapshot = snapshot_at(events, t) if t is not None else None
+            write(to_dot(build_graph(loaded.ir, snapshot)), path)
+    except TraceError as exc:
+        return _fail(str(exc), EXIT_FAILED)
+    except RenderError as exc:
+        return _fail(str(exc), EXIT_USAGE if exc.usage else EXIT_FAILED)
+    except OSError as exc:
+        return _fail(f"cannot write: {exc.strerror or exc}", EXIT_USAGE)
+    written = [str(path) for _, path in jobs]
+    print(f"wrote {written[0]}" if len(written) == 1 else f"wrote {len(written)} files to "
+          f"{Path(written[0]).parent}", file=sys.stderr)
+    return EXIT_OK

@@ -1,0 +1,109 @@
+"""The graph model to DOT text (through the ``graphviz`` package), in a stable order.
+
+One look per node kind, as the paper draws them: composites as rounded boxes,
+leaves in blue with their resources, ``targeting T`` edges dashed and labelled
+with the scheme type, ``switch to`` arrows green between sibling states,
+included files as labelled clusters. In a snapshot: active composites bold,
+running leaves filled blue, resource-blocked leaves orange, inactive nodes faded.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+BLUE, DARK_BLUE, FADED, ORANGE, GREEN, RED = "#2b6cb0", "#1a4e8a", "#b8b8b8", "#dd8a1e", "#2f855a", "#c53030"
+
+
+def _escape(text: str) -> str:
+    return text.replace("\\", "\\\\").replace("\n", "\\n")
+
+
+def _node_style(graph, node: str, data: dict[str, Any]) -> dict[str, str]:
+    snapshot = graph.graph.get("snapshot")
+    label = data["label"]
+    if data.get("key"):
+        label += f"\n{data['key']}"
+    if data["kind"] == "leaf" and data.get("resources"):
+        label += "\n{" + ", ".join(data["resources"]) + "}"
+    style: dict[str, str] = {"label": _escape(label)}
+    if data["kind"] == "root":
+        return {"label": "program", "shape": "plaintext", "fontname": "Helvetica-Bold"}
+    if data["kind"] == "leaf":
+        style.update(shape="box", style="rounded,filled", color=BLUE, fillcolor="#dbeafe",
+                     fontcolor=DARK_BLUE)
+    else:
+        style.update(shape="box", style="rounded")
+    if data.get("state"):
+        style["peripheries"] = "2"
+    if snapshot is not None:
+        style.update(_snapshot_style(snapshot, node, data, style["label"]))
+    elif data.get("key"):
+        style["style"] += ",dashed"
+    return style
+
+
+def _snapshot_style(snapshot, node: str, data: dict[str, Any], label: str) -> dict[str, str]:
+    if node in snapshot.faulted:
+        return {"color": RED, "fontcolor": RED, "penwidth": "2"}
+    if data["kind"] == "leaf":
+        if node in snapshot.running:
+            return {"fillcolor": BLUE, "fontcolor": "white", "color": DARK_BLUE, "penwidth": "2"}
+        if node in snapshot.blocked:
+            resource, holder = snapshot.blocked[node]
+            return {"fillcolor": "#fde8c8", "color": ORANGE, "fontcolor": "#7b4a06", "penwidth": "2",
+                    "label": label + _escape(f"\nblocked: {resource} (held by {holder})")}
+        return {"fillcolor": "white", "color": FADED, "fontcolor": FADED}
+    if node in snapshot.active:
+        return {"penwidth": "2.5", "fontname": "Helvetica-Bold"}
+    return {"color": FADED, "fontcolor": FADED}
+
+
+def _edge_style(graph, source: str, target: str, data: dict[str, Any]) -> dict[str, str]:
+    snapshot = graph.graph.get("snapshot")
+    label = data.get("label", "")
+    if data.get("transition"):
+        return {"label": _escape(label), "color": GREEN, "fontcolor": GREEN, "style": "bold",
+                "constraint": "false", "arrowhead": "vee"}
+    style = {"label": _escape(label)} if label else {}
+    if data.get("targeting"):
+        style["label"] = _escape(f"targeting {data['targeting']}" + (f"\n{label}" if label else ""))
+        style["style"] = "dashed"
+    if snapshot is not None:
+        kind = graph.nodes[target]["kind"]
+        lit = target in (snapshot.running if kind == "leaf" else snapshot.active)
+        if not lit:
+            style.update(color=FADED, fontcolor=FADED)
+    return style
+
+
+def to_dot(graph, title: str | None = None) -> str:
+    """DOT source of a graph built by :func:`.model.build_graph`; identical input, identical text."""
+    import graphviz
+
+    snapshot = graph.graph.get("snapshot")
+    caption = title or graph.graph.get("title", "")
+    if snapshot is not None:
+        caption += f"  (t = {snapshot.t:g} s)"
+    dot = graphviz.Digraph("playful", graph_attr={
+        "rankdir": "TB", "fontname": "Helvetica", "label": _escape(caption), "labelloc": "t",
+        "nodesep": "0.25", "ranksep": "0.45"},
+        node_attr={"fontname": "Helvetica", "fontsize": "11"},
+        edge_attr={"fontname": "Helvetica", "fontsize": "9", "color": "#555555"})
+    # DOT ids are n0, n1, ... in insertion order (paths hold ':' and '[', which DOT would read
+    # as ports); the instance path is each node's tooltip.
+    ids = {node: f"n{i}" for i, node in enumerate(graph.nodes)}
+    clusters: dict[str, list[str]] = {}
+    for node, data in graph.nodes(data=True):
+        if data.get("cluster"):
+            clusters.setdefault(data["cluster"], []).append(node)
+            continue
+        dot.node(ids[node], tooltip=_escape(node or "program"), **_node_style(graph, node, data))
+    for index, (name, nodes) in enumerate(clusters.items()):
+        with dot.subgraph(name=f"cluster_{index}") as sub:
+            sub.attr(label=_escape(f"include \"{name}\""), style="rounded,dashed", color="#8a8a8a",
+                     fontcolor="#555555")
+            for node in nodes:
+                sub.node(ids[node], tooltip=_escape(node), **_node_style(graph, node, graph.nodes[node]))
+    for source, target, data in graph.edges(data=True):
+        dot.edge(ids[source], ids[target], **_edge_style(graph, source, target, data))
+    return dot.source

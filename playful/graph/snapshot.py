@@ -1,0 +1,88 @@
+"""Activation snapshots from a trace (SPEC §8): the tree as it was at one engine time."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any, Iterable
+
+from .model import Snapshot
+
+
+class TraceError(Exception):
+    """A trace file that cannot be read (the message says where)."""
+
+
+def read_trace(path: Path) -> list[dict[str, Any]]:
+    events = []
+    try:
+        lines = path.read_text("utf-8").splitlines()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise TraceError(f"{path}: cannot read: {getattr(exc, 'strerror', None) or exc}") from exc
+    for number, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            event = json.loads(line)
+        except json.JSONDecodeError as exc:
+            raise TraceError(f"{path}:{number}: not JSON: {exc.msg}") from exc
+        if not isinstance(event, dict) or "t" not in event or "ev" not in event:
+            raise TraceError(f"{path}:{number}: not a trace event (needs 't' and 'ev')")
+        events.append(event)
+    return events
+
+
+def snapshot_at(events: Iterable[dict[str, Any]], t: float) -> Snapshot:
+    """Replay events up to and including engine time ``t``.
+
+    A stop at ``t`` (the end of a run) is applied too, so ask for a time
+    inside the run to see what ran then.
+    """
+    snap = Snapshot(t)
+    fault_until: dict[str, float] = {}
+    for e in events:
+        if e["t"] > t + 1e-9:
+            break
+        ev, path = e["ev"], e.get("path")
+        if ev == "start":
+            snap.running.add(path)
+        elif ev == "stop":
+            snap.running.discard(path)
+        elif ev == "active":
+            snap.active.add(path)
+        elif ev == "inactive":
+            snap.active.discard(path)
+        elif ev == "blocked":
+            snap.blocked[path] = (e["resource"], e["by"])
+        elif ev == "unblocked":
+            snap.blocked.pop(path, None)
+        elif ev == "spawn":
+            snap.keys.setdefault(e["key"].split(":", 1)[0], []).append(e["key"])
+        elif ev == "despawn":
+            keys = snap.keys.get(e["key"].split(":", 1)[0], [])
+            if e["key"] in keys and not _still_spawned(events, e, keys):
+                keys.remove(e["key"])
+        elif ev == "initial":
+            snap.states[path] = e["state"]
+        elif ev == "switch":
+            snap.states[path] = e["to"]
+        elif ev == "fault":
+            fault_until[path] = e["t"] + 1.0
+    snap.faulted = {p for p, until in fault_until.items() if until > t}
+    for path in list(snap.blocked):
+        if path in snap.running:
+            del snap.blocked[path]
+    return snap
+
+
+def _still_spawned(events, despawn, keys) -> bool:
+    # Keys are per type; several targeting statements spawn one instance each per key, and
+    # one deletion despawns them all at once, so one despawn event is enough to remove it.
+    return False
+
+
+def snapshot_times(events: list[dict[str, Any]], every: float) -> list[float]:
+    """Evenly spaced times over a trace, for ``--frames``."""
+    end = max((e["t"] for e in events), default=0.0)
+    count = int(end / every + 1e-9)
+    return [round(i * every, 9) for i in range(count + 1)]

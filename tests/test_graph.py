@@ -1,0 +1,154 @@
+"""``playful graph``: golden DOT for static trees and snapshots; SVGs hold every node name.
+
+Regenerate goldens after an intended change with ``PLAYFUL_UPDATE_GOLDEN=1``.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from playful.cli import playful
+from playful.graph import build_graph, snapshot_at, to_dot
+from playful.runner import load
+from playful.testing import Scenario
+
+from helpers import DATA, PAPER
+
+GOLDEN = Path(__file__).parent / "golden" / "graph"
+GRAPHS = DATA / "graph"
+
+
+def golden(name: str, text: str) -> None:
+    path = GOLDEN / name
+    if os.environ.get("PLAYFUL_UPDATE_GOLDEN"):
+        path.write_text(text, "utf-8")
+    assert path.exists(), f"missing golden {path}; run with PLAYFUL_UPDATE_GOLDEN=1"
+    assert text == path.read_text("utf-8")
+
+
+def ir_of(path: Path, display: str, imports=()):
+    loaded = load(path, display, imports)
+    assert loaded.ir is not None, loaded.diagnostics
+    return loaded.ir
+
+
+@pytest.mark.parametrize("name, path, imports", [
+    ("algorithm2", PAPER / "algorithm2.play", ("nao",)),
+    ("machine", GRAPHS / "machine.play", ()),
+    ("nested", GRAPHS / "nested.play", ()),
+    ("include", GRAPHS / "with_include.play", ()),
+])
+def test_static_dot_is_golden_and_stable(name, path, imports):
+    ir = ir_of(path, f"{name}.play", imports)
+    dot = to_dot(build_graph(ir))
+    assert dot == to_dot(build_graph(ir_of(path, f"{name}.play", imports)))  # byte-identical
+    golden(f"{name}.dot", dot)
+
+
+def test_algorithm_2_graph_is_figure_1():
+    graph = build_graph(ir_of(PAPER / "algorithm2.play", "a.play", ("nao",)))
+    leaves = sorted(graph.nodes[n]["label"] for n in graph if graph.nodes[n]["kind"] == "leaf")
+    assert leaves == ["ball_detection", "head_search", "head_search", "look_at", "sit", "turning", "walk_to"]
+    assert graph.edges["ball_chase", "ball_chase/following[ball]"]["targeting"] == "ball"
+    assert graph.edges["ball_chase", "sit"]["transition"] and graph.edges["sit", "ball_chase"]["transition"]
+    assert graph.nodes["ball_chase/following[ball]/walk_to"]["resources"] == ("legs",)
+
+
+def test_include_is_a_labelled_cluster():
+    dot = to_dot(build_graph(ir_of(GRAPHS / "with_include.play", "i.play")))
+    assert 'label="include \\"tracking.play\\""' in dot
+    assert "subgraph cluster_0" in dot
+
+
+def run_nested(tmp_path):
+    script = GRAPHS / "nested.play"
+    engine = Scenario(script).engine(1.0)
+    engine.run()
+    return engine.trace.events
+
+
+@pytest.mark.parametrize("t", [0.0, 0.5])
+def test_snapshot_dot_is_golden(t):
+    events = Scenario(GRAPHS / "nested.play").engine(1.0)
+    events.run()
+    ir = ir_of(GRAPHS / "nested.play", "nested.play")
+    snapshot = snapshot_at(events.trace.events, t)
+    golden(f"nested_at_{t:g}.dot", to_dot(build_graph(ir, snapshot)))
+
+
+def test_snapshot_marks_running_blocked_and_instances():
+    engine = Scenario(GRAPHS / "nested.play").engine(1.0)
+    engine.run()
+    snap = snapshot_at(engine.trace.events, 0.5)
+    assert snap.keys == {"ball": ["ball:green", "ball:red"], "cup": ["cup:c1", "cup:c1"]}
+    assert "follow[ball:green]/legs" in snap.running
+    assert snap.blocked["follow[ball:red]/legs"] == ("legs", "follow[ball:green]/legs")
+    graph = build_graph(ir_of(GRAPHS / "nested.play", "n.play"), snap)
+    assert "follow[ball:red]/tracker[cup:c1]" in graph
+    static = build_graph(ir_of(GRAPHS / "nested.play", "n.play"))
+    assert "follow[ball]/tracker[cup]" in static  # templates before any key exists
+
+
+def test_machine_snapshot_shows_the_current_state(tmp_path):
+    engine = Scenario(GRAPHS / "machine.play").engine(1.0)
+    engine.run()
+    snap = snapshot_at(engine.trace.events, 0.4)
+    assert snap.states[""] == "two"
+    assert snap.active == {"two"} and snap.running == {"two/legs", "two/head"}
+
+
+@pytest.mark.skipif(shutil.which("dot") is None, reason="needs Graphviz's dot (scripts/setup.sh installs it)")
+def test_svg_png_pdf_outputs(tmp_path):
+    runner = CliRunner()
+    svg = tmp_path / "tree.svg"
+    result = runner.invoke(playful.main, ["graph", str(PAPER / "algorithm2.play"), "-I", "nao", "-o", str(svg)])
+    assert result.exit_code == 0, result.output
+    text = svg.read_text()
+    for name in ("ball_chase", "sit", "ball_detection", "following", "looking", "look_at",
+                 "head_search", "walk_to", "searching", "turning"):
+        assert f">{name}<" in text, name
+    for suffix, magic in ((".png", b"\x89PNG"), (".pdf", b"%PDF")):
+        out = tmp_path / f"tree{suffix}"
+        assert runner.invoke(playful.main, ["graph", str(PAPER / "algorithm2.play"), "-I", "nao",
+                                            "-o", str(out)]).exit_code == 0
+        assert out.read_bytes().startswith(magic)
+
+
+def test_snapshots_through_the_cli(tmp_path):
+    runner = CliRunner()
+    trace = tmp_path / "t.jsonl"
+    hello = Path(__file__).parent.parent / "examples" / "hello.play"
+    assert runner.invoke(playful.main, ["run", str(hello), "--fast", "--duration", "3",
+                                        "--trace", str(trace)]).exit_code == 0
+    out = tmp_path / "snap.dot"
+    result = runner.invoke(playful.main, ["graph", str(hello), "--trace", str(trace), "--at", "1.0",
+                                          "--at", "2.5", "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "t = 2.5 s" in (tmp_path / "snap_t2.5.dot").read_text()
+    assert (tmp_path / "snap_t1.dot").exists()
+    frames = tmp_path / "frames"
+    assert runner.invoke(playful.main, ["graph", str(hello), "--trace", str(trace), "--frames", str(frames),
+                                        "--every", "0.5", "--format", "dot"]).exit_code == 0
+    assert len(list(frames.glob("frame_*.dot"))) == 7
+
+
+def test_graph_bad_inputs(tmp_path, monkeypatch):
+    runner = CliRunner()
+    hello = str(Path(__file__).parent.parent / "examples" / "hello.play")
+    assert runner.invoke(playful.main, ["graph", hello, "--at", "1"]).exit_code == 2
+    bad = tmp_path / "t.jsonl"
+    bad.write_text("{not json\n")
+    result = runner.invoke(playful.main, ["graph", hello, "--trace", str(bad), "--at", "1", "-o",
+                                          str(tmp_path / "x.dot")])
+    assert result.exit_code == 1 and "t.jsonl:1: not JSON" in result.output
+    assert runner.invoke(playful.main, ["graph", hello, "-o", str(tmp_path / "x.gif")]).exit_code == 2
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    result = runner.invoke(playful.main, ["graph", hello, "-o", str(tmp_path / "x.svg")])
+    assert result.exit_code == 2 and "apt-get install graphviz" in result.output
+    assert runner.invoke(playful.main, ["graph", hello, "-o", str(tmp_path / "x.dot")]).exit_code == 0
