@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from playful.syntax import ast, dump, parse_text
@@ -32,3 +33,11 @@ def outline(module: ast.Module) -> str:
     for statement in roots:
         visit(statement, 0, ())
     return "\n".join(lines) + "\n"
+
+
+def golden(path: Path, text: str) -> None:
+    """Compare with a golden file; ``PLAYFUL_UPDATE_GOLDEN=1`` rewrites it instead."""
+    if os.environ.get("PLAYFUL_UPDATE_GOLDEN"):
+        path.write_text(text, "utf-8")
+    assert path.exists(), f"missing golden {path}; run with PLAYFUL_UPDATE_GOLDEN=1"
+    assert text == path.read_text("utf-8")

@@ -5,7 +5,6 @@ Regenerate goldens after an intended change with ``PLAYFUL_UPDATE_GOLDEN=1``.
 
 from __future__ import annotations
 
-import os
 import re
 import shutil
 from pathlib import Path
@@ -18,18 +17,14 @@ from playful.graph import build_graph, snapshot_at, to_dot
 from playful.runner import load
 from playful.testing import Scenario
 
-from helpers import DATA, PAPER
+from helpers import golden as check_golden, DATA, PAPER
 
 GOLDEN = Path(__file__).parent / "golden" / "graph"
 GRAPHS = DATA / "graph"
 
 
 def golden(name: str, text: str) -> None:
-    path = GOLDEN / name
-    if os.environ.get("PLAYFUL_UPDATE_GOLDEN"):
-        path.write_text(text, "utf-8")
-    assert path.exists(), f"missing golden {path}; run with PLAYFUL_UPDATE_GOLDEN=1"
-    assert text == path.read_text("utf-8")
+    check_golden(GOLDEN / name, text)
 
 
 def ir_of(path: Path, display: str, imports=()):

@@ -16,7 +16,7 @@ from playful.check import check_file
 from playful.diagnostics.codes import REGISTRY
 from playful.diagnostics.render import FORMATS, render
 
-from helpers import DATA
+from helpers import golden as check_golden, DATA
 
 GOLDEN = Path(__file__).parent / "golden"
 BROKEN = DATA / "golden" / "broken"
@@ -33,11 +33,7 @@ def broken(request):
 
 
 def golden(name: str, text: str) -> None:
-    path = GOLDEN / name
-    if os.environ.get("PLAYFUL_UPDATE_GOLDEN"):
-        path.write_text(text, "utf-8")
-    assert path.exists(), f"missing golden {path}; run with PLAYFUL_UPDATE_GOLDEN=1"
-    assert text == path.read_text("utf-8")
+    check_golden(GOLDEN / name, text)
 
 
 def test_broken_input_codes(broken):

@@ -13,6 +13,7 @@ import operator
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
+from ..ir.paths import segments
 from .bind import BoundEvaluation, BoundLeaf, Bindings
 
 Fn = Callable[[Any], Any]
@@ -201,16 +202,6 @@ def compile_statement(ir: dict[str, Any], segment: str, bindings: Bindings,
         for p in ir["priority"]]
     statement.transitions = [(-1, compiler.compile(s["if"], BOOLEAN)) for s in ir["switch"]]
     return statement
-
-
-def segments(statements: list[dict[str, Any]]) -> list[str]:
-    """Path segments of sibling statements: a later sibling with the same name gets ``#N``."""
-    seen: dict[str, int] = {}
-    out = []
-    for s in statements:
-        n = seen[s["node"]] = seen.get(s["node"], 0) + 1
-        out.append(s["node"] if n == 1 else f"{s['node']}#{n}")
-    return out
 
 
 def compile_program(ir: dict[str, Any], bindings: Bindings) -> CDefinition:

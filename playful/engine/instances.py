@@ -11,15 +11,12 @@ from __future__ import annotations
 from typing import Any, Callable
 
 from ..api import Key
+from ..ir import paths
 from .compile import CDefinition, CStatement, EvalSlot, checker, config_value
 
-_PERCENT = {c: f"%{ord(c):02X}" for c in "/[]#%"}
-
-
 def key_text(key: Key) -> str:
-    """``type:id`` as traces write it; ``/ [ ] # %`` of the id percent-encoded."""
-    ident = "".join(_PERCENT.get(c, c) for c in str(key.id))
-    return f"{key.type}:{ident}"
+    """``type:id`` as traces write it (SPEC §8)."""
+    return paths.key_text(key.type, key.id)
 
 
 class LeafInstance:

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ..ir.paths import segments
 from .expr import clause_text, expr_text
 
 ROOT = ""
@@ -29,15 +30,6 @@ class Snapshot:
     keys: dict[str, list[str]] = field(default_factory=dict)           # scheme type -> live keys
     states: dict[str, str] = field(default_factory=dict)               # machine path -> state
     faulted: set[str] = field(default_factory=set)
-
-
-def _segments(statements: list[dict[str, Any]]) -> list[str]:
-    seen: dict[str, int] = {}
-    out = []
-    for s in statements:
-        n = seen[s["node"]] = seen.get(s["node"], 0) + 1
-        out.append(s["node"] if n == 1 else f"{s['node']}#{n}")
-    return out
 
 
 def _edge_label(statement: dict[str, Any]) -> str:
@@ -65,7 +57,7 @@ class _Builder:
 
     def body(self, parent: str, statements: list[dict[str, Any]], depth: int,
              cluster: str | None, trail: tuple[str, ...]) -> None:
-        names = _segments(statements)
+        names = segments(statements)
         states = {s["node"]: seg for s, seg in zip(statements, names) if s["switch"]}
         for statement, segment in zip(statements, names):
             for path, key in self.instances(parent, statement, segment):
