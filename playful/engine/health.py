@@ -9,8 +9,6 @@ import time
 
 from .instances import LeafInstance
 
-OVERRUN_REPORT_EVERY = 5.0  # wall seconds between overrun warnings
-
 
 class Health:
     def __init__(self, engine) -> None:
@@ -52,7 +50,7 @@ class Health:
 
     def report_overruns(self) -> None:
         now = time.perf_counter()
-        if now - self.last_report < OVERRUN_REPORT_EVERY:
+        if now - self.last_report < self.engine.options.overrun_report_every:
             return
         period_ms = 1000.0 / self.engine.frequency
         slow = sorted(self.slowest.items(), key=lambda item: -item[1])[:3]

@@ -50,6 +50,7 @@ class RunOptions:
     stop_grace: float = 0.5            # wall seconds to wait for a threaded tick at stop()
     starvation_note: float = 10.0      # engine seconds blocked before a note
     watchdog: float = 2.0              # wall seconds a hook may block before a warning
+    overrun_report_every: float = 5.0  # wall seconds between tick-overrun warnings
     stderr: IO[str] | None = None
     metadata: dict[str, Any] = field(default_factory=dict)
 

@@ -149,3 +149,14 @@ def wrong_type(now: float) -> bool:
 def counter(memory) -> float:
     counter.calls = getattr(counter, "calls", 0) + 1
     return 1.0
+
+
+class Dawdler(_Probe):
+    """A tick() that takes ``seconds`` of wall time (not threaded: it blocks the engine)."""
+
+    seconds: float = 0.05
+
+    def tick(self) -> None:
+        import time
+
+        time.sleep(self.seconds)
