@@ -182,3 +182,12 @@ def test_nao_vocabulary_matches_spec_section_9():
         "distance": ("number", "required"), "time_not_seen": ("number", "required"),
     }
     assert nao.problems == []
+
+
+def test_a_diagnostic_in_a_definition_used_twice_is_reported_once_with_the_uses(tmp_path):
+    script = tmp_path / "s.play"
+    script.write_text("import nao\nf:\n  sit, whenever 1\nf\nf, priority of 2\n")
+    result = check_file(script)
+    (d,) = [d for d in result.diagnostics if d.code == "PF201"]
+    lines = [result.sources.position(label.span).line for label in d.labels]
+    assert lines == [4, 5] and all("'f' is used here" in label.message for label in d.labels)

@@ -105,7 +105,9 @@ def _check(path: Path, display: str | None, imports: tuple[str, ...], cwd: Path 
                     + name_diagnostics)
     ctx = Context(program, names, vocabularies)
     run_passes(ctx)
-    diagnostics += ctx.diagnostics
+    from .uses import with_use_labels
+
+    diagnostics += with_use_labels(ctx, ctx.diagnostics)
     kept, suppressed = finish(program, diagnostics)
     return CheckResult(program, names, kept, suppressed=suppressed, symbols=ir_symbols(ctx),
                        context=ctx)

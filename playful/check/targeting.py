@@ -98,7 +98,7 @@ def check_target_needs(ctx: Context) -> None:
     for scope in ctx.scopes:
         if scope.name not in uses:
             continue  # only ever used under targeting (or not used at all)
-        labels = tuple(Label(f"'{scope.name}' is used here outside any targeting branch",
+        labels = tuple(Label(f"'{scope.name}' is used here, outside any targeting branch",
                              use.node.span) for use in uses[scope.name][:MAX_USE_LABELS])
         for statement in scope.statements:
             if statement.targeting is None:
