@@ -69,8 +69,12 @@ def main() -> None:
     playc compile FILE -o OUT.json  the JSON IR of a checked program
     playc explain CODE              what a diagnostic code means, with an example
     playc vocab NAME                a vocabulary's leaves and evaluations
+    playc lsp                       the language server for editors (stdio)
 
     It reads Python vocabularies statically and never runs user code.
+
+    The manual: `man playc`, `man playful` (running scripts), `man 5 playful`
+    (the language and its diagnostic codes).
     """
 
 
@@ -219,6 +223,35 @@ def explain_command(code) -> None:
     if entry.example:
         click.echo("\nExample:\n")
         click.echo("\n".join("    " + line for line in entry.example.splitlines()))
+
+
+LSP_HELP = """Run the Playful language server on stdin/stdout (LSP, for editors).
+
+Diagnostics as `playc check` reports them (on open, change and save), hover,
+go to definition, completion and document symbols for .play files. Editors
+start it themselves; see `man playc` for set-ups (VS Code, Neovim, Helix, Emacs).
+
+\b
+Examples:
+  playc lsp
+  playc lsp -I nao          # every script sees the nao vocabulary
+"""
+
+
+@main.command("lsp", help=LSP_HELP)
+@_import_option
+@click.option("--stdio", is_flag=True,
+              help="Talk over stdin/stdout: the default and only transport (accepted for editors "
+                   "that pass it).")
+@guarded
+def lsp_command(imports, stdio) -> None:
+    try:
+        from playful.lsp import serve
+        import pygls  # noqa: F401 - only to give a clear message when it is missing
+    except ImportError as exc:
+        click.echo(f"playc: the language server needs pygls ({exc}); pip install 'pygls>=2'", err=True)
+        sys.exit(EXIT_USAGE)
+    serve(imports=tuple(imports))
 
 
 if __name__ == "__main__":  # pragma: no cover

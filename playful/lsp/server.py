@@ -1,0 +1,443 @@
+"""``playc lsp``: the Playful language server (pygls 2, stdio).
+
+- Diagnostics: every open ``.play`` buffer is checked as its own program
+  (:func:`playful.check.check_file` on the unsaved text) on open, change and
+  save; its diagnostics are published with their codes, severities, exact ranges
+  and labels as related information. Diagnostics the program has in *other*
+  files (an included ``.play`` file that is not open, PF108 in a vocabulary's
+  Python file) are published to those files. Checks run on one worker thread, so
+  the server keeps reading while one runs; edits that arrive meanwhile are
+  coalesced into one re-check of the newest text, and a result that is already
+  stale is not published.
+- Hover, go to definition, completion, document symbols: see :mod:`.analysis`
+  and :mod:`.completion`.
+- Positions: the client's ``positionEncoding`` is negotiated (utf-16 by default;
+  utf-8 and utf-32 when the client prefers them) and converted to and from the
+  checker's code-point offsets by :mod:`.positions`.
+
+Initialization options (all optional): ``{"imports": ["nao"], "debounce": 0.0}``
+— vocabularies visible to every script (as ``-I``), and a delay in seconds
+before a re-check (0: check at once, coalescing only what arrives meanwhile).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+import sys
+import traceback
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+from urllib.parse import unquote, urlparse
+
+from lsprotocol import types as lsp
+from pygls.lsp.server import LanguageServer
+
+from playful import __version__
+
+from ..diagnostics.codes import Severity
+from ..diagnostics.model import Diagnostic
+from ..syntax import ast
+from .analysis import Analysis, Target, analyse
+from .completion import complete
+from .positions import LineIndex, normalise_encoding
+
+log = logging.getLogger("playful.lsp")
+
+SOURCE = "playc"
+TRIGGER_CHARACTERS = ["|", ",", ";", "=", ":"]
+
+
+# ---------------------------------------------------------------------- uris
+
+
+def uri_to_path(uri: str) -> Path | None:
+    parsed = urlparse(uri)
+    if parsed.scheme != "file":
+        return None
+    return Path(unquote(parsed.path))
+
+
+def path_to_uri(path: Path | str) -> str:
+    p = Path(path)
+    return p.as_uri() if p.is_absolute() else p.resolve().as_uri()
+
+
+@lru_cache(maxsize=32)
+def _index_of(text: str) -> LineIndex:
+    return LineIndex(text)
+
+
+# ---------------------------------------------------------------------- documents
+
+
+@dataclass
+class Document:
+    """An open buffer, kept here (not in pygls's workspace) so its lines follow LSP's rules."""
+
+    uri: str
+    path: Path
+    text: str
+    version: int | None
+    index: LineIndex = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.index = LineIndex(self.text)
+
+    def apply(self, change, encoding: str) -> None:
+        if isinstance(change, lsp.TextDocumentContentChangePartial):
+            r = change.range
+            start = self.index.offset(r.start.line, r.start.character, encoding)
+            end = self.index.offset(r.end.line, r.end.character, encoding)
+            self.text = self.text[:start] + change.text + self.text[max(start, end):]
+        else:
+            self.text = change.text
+        self.index = LineIndex(self.text)
+
+
+class PlayfulServer(LanguageServer):
+    def __init__(self, imports: tuple[str, ...] = (), debounce: float = 0.0) -> None:
+        super().__init__("playc-lsp", __version__)
+        self.imports = tuple(imports)
+        self.debounce = debounce
+        self.documents: dict[str, Document] = {}
+        self.analyses: dict[str, Analysis] = {}
+        self.tasks: dict[str, asyncio.Task] = {}
+        self.contributions: dict[str, dict[str, list[lsp.Diagnostic]]] = {}
+        self.published: set[str] = set()
+        self.encoding = "utf-16"
+        self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="playful-check")
+
+    # ------------------------------------------------------------ checking
+    def schedule(self, uri: str) -> asyncio.Task | None:
+        """Make sure the newest text of ``uri`` gets checked; returns the task doing it."""
+        if uri not in self.documents:
+            return None
+        task = self.tasks.get(uri)
+        if task is None or task.done():
+            task = asyncio.get_running_loop().create_task(self._check_loop(uri))
+            self.tasks[uri] = task
+        return task
+
+    async def _check_loop(self, uri: str) -> Analysis | None:
+        loop = asyncio.get_running_loop()
+        while True:
+            doc = self.documents.get(uri)
+            if doc is None:
+                return None
+            if self.debounce > 0:
+                version = doc.version
+                await asyncio.sleep(self.debounce)
+                if self.documents.get(uri) is not doc or doc.version != version:
+                    continue
+            version, text = doc.version, doc.text
+            try:
+                analysis = await loop.run_in_executor(
+                    self.pool, lambda: analyse(doc.path, text, version, imports=self.imports))
+            except Exception as exc:  # noqa: BLE001 - a checker bug must not end the session
+                self._internal_error(exc)
+                return None
+            current = self.documents.get(uri)
+            if current is None:
+                return None
+            if current.version != version or current.text != text:
+                self.analyses[uri] = analysis  # still good for names in completion
+                continue  # the buffer changed meanwhile: check the newest text instead
+            self.analyses[uri] = analysis
+            self.publish(uri, analysis)
+            return analysis
+
+    async def fresh(self, uri: str) -> Analysis | None:
+        """The analysis of the newest text of ``uri`` (waiting for a check if needed)."""
+        doc = self.documents.get(uri)
+        if doc is None:
+            return None
+        analysis = self.analyses.get(uri)
+        if analysis is not None and analysis.version == doc.version and analysis.text == doc.text:
+            return analysis
+        task = self.schedule(uri)
+        if task is not None:
+            await asyncio.shield(task)
+        return self.analyses.get(uri)
+
+    def recheck_all(self) -> None:
+        for uri in list(self.documents):
+            self.analyses.pop(uri, None)
+            self.schedule(uri)
+
+    def _internal_error(self, exc: BaseException) -> None:
+        text = "".join(traceback.format_exception(exc))
+        print(f"playc lsp: internal error:\n{text}", file=sys.stderr)
+        try:
+            self.window_log_message(lsp.LogMessageParams(
+                type=lsp.MessageType.Error,
+                message=f"playc lsp: internal error: {type(exc).__name__}: {exc} (a bug in Playful)"))
+        except Exception:  # noqa: BLE001
+            pass
+
+    # ------------------------------------------------------------ diagnostics
+    def publish(self, uri: str, analysis: Analysis) -> None:
+        """Publish the program's diagnostics: its own file's to ``uri``, the others' to theirs."""
+        by_uri: dict[str, list[lsp.Diagnostic]] = {uri: []}
+        sources = analysis.result.sources
+        root = analysis.display
+        for d in analysis.result.diagnostics:
+            if d.span.file == root:
+                by_uri[uri].append(self.to_lsp(d, analysis))
+                continue
+            source = sources.get(d.span.file)
+            if source is None:
+                continue
+            target = self.uri_for(source.real_path or Path(source.path))
+            by_uri.setdefault(target, []).append(self.to_lsp(d, analysis))
+        old = self.contributions.get(uri, {})
+        self.contributions[uri] = by_uri
+        doc = self.documents.get(uri)
+        self._send(uri, by_uri[uri], doc.version if doc else None)
+        for other in (set(old) | set(by_uri)) - {uri}:
+            if other in self.documents:
+                continue  # an open script's own check publishes its diagnostics
+            self._send_union(other)
+
+    def _send_union(self, target: str) -> None:
+        merged: dict[tuple, lsp.Diagnostic] = {}
+        for program, parts in self.contributions.items():
+            for d in parts.get(target, ()):
+                key = (d.range.start.line, d.range.start.character, d.range.end.line,
+                       d.range.end.character, d.code, d.message)
+                merged.setdefault(key, d)
+        self._send(target, list(merged.values()), None)
+
+    def _send(self, uri: str, diagnostics: list[lsp.Diagnostic], version: int | None) -> None:
+        self.published.add(uri)
+        self.text_document_publish_diagnostics(
+            lsp.PublishDiagnosticsParams(uri=uri, diagnostics=diagnostics, version=version))
+
+    def forget(self, uri: str) -> None:
+        """A buffer was closed: clear what its program published."""
+        parts = self.contributions.pop(uri, {})
+        task = self.tasks.pop(uri, None)
+        if task is not None:
+            task.cancel()
+        self.analyses.pop(uri, None)
+        self._send(uri, [], None)
+        for other in set(parts) - {uri}:
+            if other not in self.documents:
+                self._send_union(other)
+
+    def uri_for(self, path: Path) -> str:
+        """The URI the client uses for ``path`` if it has it open, else a file URI."""
+        for uri, doc in self.documents.items():
+            if doc.path == path:
+                return uri
+        return path_to_uri(path)
+
+    def range_in(self, text: str, start: int, end: int, index: LineIndex | None = None) -> lsp.Range:
+        index = index or _index_of(text)
+        sl, sc = index.position(start, self.encoding)
+        el, ec = index.position(max(start, end), self.encoding)
+        return lsp.Range(lsp.Position(sl, sc), lsp.Position(el, ec))
+
+    def span_range(self, span, analysis: Analysis) -> tuple[str, lsp.Range] | None:
+        source = analysis.result.sources.get(span.file)
+        if source is None:
+            return None
+        if span.file == analysis.display:
+            doc = self.documents.get(self.uri_for(analysis.path))
+            index = doc.index if doc is not None and doc.text == source.text else None
+            return self.uri_for(analysis.path), self.range_in(source.text, span.start, span.end, index)
+        return self.uri_for(source.real_path or Path(source.path)), self.range_in(source.text, span.start,
+                                                                                   span.end)
+
+    def to_lsp(self, d: Diagnostic, analysis: Analysis) -> lsp.Diagnostic:
+        where = self.span_range(d.span, analysis)
+        rng = where[1] if where else lsp.Range(lsp.Position(0, 0), lsp.Position(0, 0))
+        related = []
+        for label in d.labels:
+            place = self.span_range(label.span, analysis)
+            if place is not None:
+                related.append(lsp.DiagnosticRelatedInformation(
+                    location=lsp.Location(uri=place[0], range=place[1]), message=label.message))
+        message = d.message + (f"\n{d.hint}" if d.hint else "")
+        return lsp.Diagnostic(
+            range=rng, message=message, code=d.code, source=SOURCE,
+            severity=lsp.DiagnosticSeverity.Error if d.severity is Severity.ERROR
+            else lsp.DiagnosticSeverity.Warning,
+            related_information=related or None,
+            tags=[lsp.DiagnosticTag.Unnecessary] if d.code == "PF107" else None,
+            data={"name": d.entry.name})
+
+    # ------------------------------------------------------------ positions
+    def offset_of(self, doc: Document, position: lsp.Position) -> int:
+        return doc.index.offset(position.line, position.character, self.encoding)
+
+    def location_of(self, target: Target) -> lsp.Location:
+        return lsp.Location(uri=self.uri_for(target.path),
+                            range=self.range_in(target.text, target.start, target.end))
+
+
+# ---------------------------------------------------------------------- features
+
+
+def create_server(imports: tuple[str, ...] = (), debounce: float = 0.0) -> PlayfulServer:
+    server = PlayfulServer(imports, debounce)
+
+    @server.feature(lsp.INITIALIZE)
+    def initialize(ls: PlayfulServer, params: lsp.InitializeParams) -> None:
+        ls.encoding = normalise_encoding(ls.workspace.position_encoding)
+        options = params.initialization_options or {}
+        if isinstance(options, dict):
+            extra = options.get("imports") or []
+            if isinstance(extra, list):
+                ls.imports = tuple(dict.fromkeys((*ls.imports, *map(str, extra))))
+            if isinstance(options.get("debounce"), (int, float)):
+                ls.debounce = max(0.0, float(options["debounce"]))
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
+    def did_open(ls: PlayfulServer, params: lsp.DidOpenTextDocumentParams) -> None:
+        item = params.text_document
+        path = uri_to_path(item.uri) or (Path.cwd() / "untitled.play")
+        ls.documents[item.uri] = Document(item.uri, path, item.text, item.version)
+        ls.schedule(item.uri)
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_CHANGE)
+    def did_change(ls: PlayfulServer, params: lsp.DidChangeTextDocumentParams) -> None:
+        doc = ls.documents.get(params.text_document.uri)
+        if doc is None:
+            return
+        for change in params.content_changes:
+            doc.apply(change, ls.encoding)
+        doc.version = params.text_document.version
+        ls.schedule(doc.uri)
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_SAVE, lsp.SaveOptions(include_text=False))
+    def did_save(ls: PlayfulServer, params: lsp.DidSaveTextDocumentParams) -> None:
+        path = uri_to_path(params.text_document.uri)
+        if path is not None and path.suffix != ".play":
+            _forget_caches()
+        ls.recheck_all()  # an included file or a vocabulary may have changed on disk
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_CLOSE)
+    def did_close(ls: PlayfulServer, params: lsp.DidCloseTextDocumentParams) -> None:
+        if ls.documents.pop(params.text_document.uri, None) is not None:
+            ls.forget(params.text_document.uri)
+
+    @server.feature(lsp.WORKSPACE_DID_CHANGE_WATCHED_FILES)
+    def watched(ls: PlayfulServer, params: lsp.DidChangeWatchedFilesParams) -> None:
+        _forget_caches()
+        ls.recheck_all()
+
+    @server.feature(lsp.TEXT_DOCUMENT_HOVER)
+    async def hover(ls: PlayfulServer, params: lsp.HoverParams) -> lsp.Hover | None:
+        doc = ls.documents.get(params.text_document.uri)
+        analysis = await ls.fresh(params.text_document.uri)
+        if doc is None or analysis is None:
+            return None
+        found = analysis.hover(ls.offset_of(doc, params.position))
+        if found is None:
+            return None
+        markdown, (start, end) = found
+        return lsp.Hover(contents=lsp.MarkupContent(kind=lsp.MarkupKind.Markdown, value=markdown),
+                         range=ls.range_in(analysis.text, start, end, doc.index
+                                           if doc.text == analysis.text else None))
+
+    @server.feature(lsp.TEXT_DOCUMENT_DEFINITION)
+    async def definition(ls: PlayfulServer, params: lsp.DefinitionParams) -> list[lsp.Location] | None:
+        doc = ls.documents.get(params.text_document.uri)
+        analysis = await ls.fresh(params.text_document.uri)
+        if doc is None or analysis is None:
+            return None
+        targets = analysis.definition(ls.offset_of(doc, params.position))
+        return [ls.location_of(t) for t in targets] or None
+
+    @server.feature(lsp.TEXT_DOCUMENT_COMPLETION,
+                    lsp.CompletionOptions(trigger_characters=TRIGGER_CHARACTERS))
+    async def completion(ls: PlayfulServer, params: lsp.CompletionParams) -> lsp.CompletionList | None:
+        uri = params.text_document.uri
+        doc = ls.documents.get(uri)
+        if doc is None:
+            return None
+        analysis = ls.analyses.get(uri) or await ls.fresh(uri)
+        items = complete(analysis, doc.text, ls.offset_of(doc, params.position), doc.path.parent)
+        return lsp.CompletionList(is_incomplete=False, items=items)
+
+    @server.feature(lsp.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
+    async def document_symbol(ls: PlayfulServer, params: lsp.DocumentSymbolParams
+                              ) -> list[lsp.DocumentSymbol] | None:
+        analysis = await ls.fresh(params.text_document.uri)
+        if analysis is None:
+            return None
+        return document_symbols(ls, analysis)
+
+    @server.feature(lsp.SHUTDOWN)
+    def shutdown(ls: PlayfulServer, params) -> None:
+        ls.pool.shutdown(wait=False, cancel_futures=True)
+
+    return server
+
+
+def _forget_caches() -> None:
+    """Configuration is cached per directory; a saved pyproject.toml must be read again."""
+    from ..config import load_config
+
+    load_config.cache_clear()
+
+
+def _summary(text: str, statement: ast.Statement) -> str:
+    """The statement's clauses and config as written, on one line (a symbol's detail)."""
+    body = text[statement.node.span.end:statement.span.end]
+    body = " ".join(body.replace("\n", " ").split()).lstrip(", ")
+    if statement.targeting is not None:
+        body = f"targeting {statement.targeting.text}" + (f" · {body}" if body else "")
+    return body if len(body) <= 80 else body[:79] + "…"
+
+
+def document_symbols(ls: PlayfulServer, analysis: Analysis) -> list[lsp.DocumentSymbol]:
+    module = analysis.root.module
+    text = analysis.text
+    index = _index_of(text)
+
+    def rng(span) -> lsp.Range:
+        return ls.range_in(text, span.start, span.end, index)
+
+    def statement_symbol(statement: ast.Statement) -> lsp.DocumentSymbol:
+        return lsp.DocumentSymbol(
+            name=statement.node.text, detail=_summary(text, statement) or None,
+            kind=lsp.SymbolKind.Field, range=rng(statement.span),
+            selection_range=rng(statement.node.span))
+
+    out: list[tuple[int, lsp.DocumentSymbol]] = []
+    for directive in module.includes:
+        out.append((directive.span.start, lsp.DocumentSymbol(
+            name=f'include "{directive.path}"', kind=lsp.SymbolKind.File, range=rng(directive.span),
+            selection_range=rng(directive.path_span))))
+    for imp in module.imports:
+        out.append((imp.span.start, lsp.DocumentSymbol(
+            name=f"import {imp.target}", kind=lsp.SymbolKind.Package, range=rng(imp.span),
+            selection_range=rng(imp.target_span))))
+    for definition in module.definitions:
+        from .analysis import definition_header
+
+        out.append((definition.span.start, lsp.DocumentSymbol(
+            name=definition.name.text, detail=definition_header(definition),
+            kind=lsp.SymbolKind.Class, range=rng(definition.span),
+            selection_range=rng(definition.name.span),
+            children=[statement_symbol(s) for s in definition.body])))
+    for statement in module.statements:
+        out.append((statement.span.start, statement_symbol(statement)))
+    out.sort(key=lambda pair: pair[0])
+    return [symbol for _, symbol in out]
+
+
+def serve(imports: tuple[str, ...] = (), debounce: float = 0.0) -> None:
+    """Run the server on stdin/stdout until the client says exit."""
+    logging.basicConfig(level=logging.WARNING, stream=sys.stderr,
+                        format="playc lsp: %(levelname)s: %(message)s")
+    stdin, stdout = sys.stdin.buffer, sys.stdout.buffer
+    sys.stdout = sys.stderr  # nothing may print into the protocol stream
+    create_server(imports, debounce).start_io(stdin, stdout)
+
+
+__all__ = ["PlayfulServer", "create_server", "serve", "document_symbols", "uri_to_path", "path_to_uri"]
