@@ -11,6 +11,7 @@ import asyncio
 import sys
 import textwrap
 from pathlib import Path
+from urllib.parse import unquote, urlparse
 
 import pytest
 import pytest_lsp
@@ -27,25 +28,91 @@ REPO = Path(__file__).parent.parent
 SERVER = [sys.executable, "-m", "playful.cli.playc", "lsp"]
 TIMEOUT = 20.0
 
+# A vocabulary of the tests' own, so what hover and completion must say does not depend on
+# the details of the stdlib's (which follow the simulation).
+VOCABULARY = textwrap.dedent('''\
+    from playful import Key, Leaf, SchemeType, evaluation
+
+
+    class Detector(Leaf):
+        """Push one scheme per object seen, id = its colour."""
+        out: SchemeType = "blob"
+
+
+    class Tracker(Leaf):
+        """Keep the target centred in the head camera."""
+        resources = ("head",)
+        aliases = ("tracking",)
+        frequency = 20.0
+        gain: float = 0.5
+        target: Key
+
+
+    class Stepper(Leaf):
+        """Walk to the target; stop near it."""
+        resources = ("legs",)
+        speed: float = 0.1
+        stop_distance: float = 0.25
+        target: Key
+
+
+    class Scan(Leaf):
+        """Sweep the head."""
+        resources = ("head",)
+        period: float = 4.0
+
+
+    class Spin(Leaf):
+        resources = ("legs",)
+        rate: float = 0.4
+
+
+    class Rest(Leaf):
+        resources = ("legs",)
+
+
+    @evaluation
+    def near(target: Key, memory, threshold: float = 0.3) -> bool:
+        """True when the target is closer than `threshold` metres."""
+        return False
+
+
+    @evaluation
+    def seen_ago(target: Key, memory, now: float) -> float:
+        """Seconds since the target was last seen."""
+        return 0.0
+
+
+    @evaluation
+    def tired(robot, level: float = 0.2) -> bool:
+        """The battery is below `level`."""
+        return False
+
+
+    @evaluation
+    def fresh(robot):
+        return True
+    ''')
+
 CHASE = textwrap.dedent("""\
-    import nao
+    import "robot_nodes.py"
 
-    ball_chase, switch to sit if battery_low
-    sit, switch to ball_chase if battery_high
+    chase, switch to rest if tired
+    rest, switch to chase if fresh
 
-    ball_chase:
-      ball_detection | out=ball
-      targeting ball: following, whenever time_ago < 2, priority of 2 + 1/distance
+    chase:
+      detector | out=blob
+      targeting blob: following, whenever seen_ago < 2, priority of 2 + 1/seen_ago
       searching, priority of 1
 
     following | speed=0.1:
-      look_at, whenever time_ago < 1, priority of 2
-      walk_to, whenever far | speed=speed
-      head_search, priority of 1
+      tracker, whenever seen_ago < 1, priority of 2
+      stepper, whenever not near | speed=speed
+      scan, priority of 1
 
     searching:
-      turning
-      head_search
+      spin
+      scan
     """)
 
 
@@ -96,6 +163,8 @@ async def published(client: LanguageClient, uri: str, version: int | None = None
 
 
 def open_doc(client: LanguageClient, path: Path, text: str, version: int = 1) -> str:
+    """Write ``text`` to ``path`` (with the tests' vocabulary beside it) and open it."""
+    (path.parent / "robot_nodes.py").write_text(VOCABULARY, "utf-8")
     path.write_text(text, "utf-8")
     uri = path.as_uri()
     client.text_document_did_open(lsp.DidOpenTextDocumentParams(
@@ -212,66 +281,112 @@ async def test_included_file_gets_the_diagnostics_found_in_it(client, tmp_path):
     assert list(main.diagnostics) == []
 
 
+async def test_rapid_edits_are_coalesced_and_only_the_newest_text_is_published(client, tmp_path):
+    uri = open_doc(client, tmp_path / "typing.play", "import nao\n")
+    await published(client, uri, version=1)
+    mark = len(client.published)
+    text = "import nao\n"
+    for version, char in enumerate("turnin", start=2):  # typing `turnin`: PF101 at the end
+        text += char
+        change_doc(client, uri, version, text)
+    final = await published(client, uri, version=7, after=mark)
+    assert [d.code for d in final.diagnostics] == ["PF101"]
+    assert "did you mean 'turning'?" in final.diagnostics[0].message
+    versions = [p.version for p in client.published[mark:] if p.uri == uri]
+    assert versions == sorted(versions) and versions[-1] == 7
+
+
+async def test_closing_a_buffer_clears_its_diagnostics(client, tmp_path):
+    uri = open_doc(client, tmp_path / "closing.play", "import nao\nlook_att\n")
+    params = await published(client, uri, version=1)
+    assert params.diagnostics
+    mark = len(client.published)
+    client.text_document_did_close(lsp.DidCloseTextDocumentParams(text_document=ident(uri)))
+    params = await published(client, uri, after=mark)
+    assert list(params.diagnostics) == []
+
+
 # ---------------------------------------------------------------------- hover
+
+
+async def hover_text(client, uri, position) -> str:
+    result = await client.text_document_hover_async(lsp.HoverParams(text_document=ident(uri),
+                                                                     position=position))
+    if result is None:
+        return ""
+    assert result.contents.kind == lsp.MarkupKind.Markdown
+    return result.contents.value
 
 
 async def test_hover_on_a_leaf_shows_signature_resources_target_and_doc(client, tmp_path):
     uri = open_doc(client, tmp_path / "chase.play", CHASE)
     await published(client, uri, version=1)
     hover = await client.text_document_hover_async(lsp.HoverParams(
-        text_document=ident(uri), position=pos(CHASE, "walk_to", delta=2)))
+        text_document=ident(uri), position=pos(CHASE, "tracker", delta=2)))
     value = hover.contents.value
-    assert hover.contents.kind == lsp.MarkupKind.Markdown
-    assert "**leaf** `walk_to`" in value
-    assert "resources: `legs`" in value
+    assert "```playful\ntracker | gain: float = 0.5\n```" in value  # the signature
+    assert "**leaf** `tracker`" in value
+    assert "resources: `head`" in value
     assert "needs a target" in value
-    assert "speed: float" in value
-    assert "aliases: `walking_to`" in value
-    assert hover.range.start == pos(CHASE, "walk_to")
+    assert "aliases: `tracking`" in value
+    assert "ticks at 20 Hz" in value
+    assert "Keep the target centred in the head camera." in value  # the docstring
+    assert hover.range.start == pos(CHASE, "tracker")
+    assert hover.range.end == pos(CHASE, "tracker", delta=len("tracker"))
+    scan = await hover_text(client, uri, pos(CHASE, "scan"))
+    assert "resources: `head`" in scan and "needs a target" not in scan
+
+
+async def test_hover_on_a_stdlib_leaf(client, tmp_path):
+    text = "import nao\ntargeting ball: look_at\nball_detection\n"
+    uri = open_doc(client, tmp_path / "nao.play", text)
+    await published(client, uri, version=1)
+    value = await hover_text(client, uri, pos(text, "look_at"))
+    assert "**leaf** `look_at`" in value and "resources: `head`" in value and "needs a target" in value
 
 
 async def test_hover_on_an_evaluation_shows_return_type_and_parameters(client, tmp_path):
     uri = open_doc(client, tmp_path / "chase2.play", CHASE)
     await published(client, uri, version=1)
-    hover = await client.text_document_hover_async(lsp.HoverParams(
-        text_document=ident(uri), position=pos(CHASE, "time_ago")))
-    value = hover.contents.value
-    assert "time_ago(" in value and "-> number" in value
+    value = await hover_text(client, uri, pos(CHASE, "seen_ago"))
+    assert "```playful\nseen_ago() -> number\n```" in value
     assert "needs a target" in value
-    assert "Seconds since the target was last seen" in value  # the docstring
-    hover = await client.text_document_hover_async(lsp.HoverParams(
-        text_document=ident(uri), position=pos(CHASE, "battery_low")))
-    assert "-> bool" in hover.contents.value
+    assert "passed by the engine: `target`, `memory`, `now`" in value
+    assert "Seconds since the target was last seen." in value
+    value = await hover_text(client, uri, pos(CHASE, "tired"))
+    assert "tired(level: float = 0.2) -> bool" in value
+    assert "needs a target" not in value
+    value = await hover_text(client, uri, pos(CHASE, "fresh"))
+    assert "returns: untyped" in value and "PF203" in value
 
 
 async def test_hover_on_definitions_parameters_config_keys_and_scheme_types(client, tmp_path):
     uri = open_doc(client, tmp_path / "chase3.play", CHASE)
     await published(client, uri, version=1)
-
-    async def hover_at(position):
-        result = await client.text_document_hover_async(lsp.HoverParams(text_document=ident(uri),
-                                                                         position=position))
-        return result.contents.value if result else ""
-
-    use = await hover_at(pos(CHASE, "following"))
-    assert "**definition** `following`" in use and "speed: float = 0.1" in use
-    assert "children: `look_at`, `walk_to`, `head_search`" in use
-    param = await hover_at(pos(CHASE, "speed=speed", delta=7))
-    assert "parameter of definition `following`" in param
-    key = await hover_at(pos(CHASE, "out=ball"))
-    assert "parameter of leaf `ball_detection`" in key and "SchemeType" in key
-    scheme = await hover_at(pos(CHASE, "targeting ball", delta=11))
-    assert "**scheme type** `ball`" in scheme and "`ball_detection`" in scheme
+    use = await hover_text(client, uri, pos(CHASE, "following"))
+    assert "```playful\nfollowing | speed=0.1:\n```" in use
+    assert "**definition** `following`" in use and "`speed: float = 0.1`" in use
+    assert "children: `tracker`, `stepper`, `scan`" in use
+    header = await hover_text(client, uri, pos(CHASE, "following |"))
+    assert header == use
+    param = await hover_text(client, uri, pos(CHASE, "speed=speed", delta=7))
+    assert "speed: float = 0.1" in param and "parameter of definition `following`" in param
+    key = await hover_text(client, uri, pos(CHASE, "speed=speed"))
+    assert "parameter of leaf `stepper`" in key and "speed: float = 0.1" in key
+    out = await hover_text(client, uri, pos(CHASE, "out=blob"))
+    assert 'out: SchemeType = "blob"' in out and "parameter of leaf `detector`" in out
+    scheme = await hover_text(client, uri, pos(CHASE, "targeting blob", delta=11))
+    assert "**scheme type** `blob`, produced by:" in scheme and "`detector` (line 7)" in scheme
+    state = await hover_text(client, uri, pos(CHASE, "switch to rest", delta=11))
+    assert "**state** `rest` (line 4)" in state
 
 
 async def test_hover_on_a_diagnostic_shows_the_registry_explanation(client, tmp_path):
     text = "import nao\nlook_att\n"
     uri = open_doc(client, tmp_path / "explain.play", text)
     await published(client, uri, version=1)
-    hover = await client.text_document_hover_async(lsp.HoverParams(
-        text_document=ident(uri), position=lsp.Position(1, 3)))
-    value = hover.contents.value
-    assert "**PF101** `unknown-node`" in value
+    value = await hover_text(client, uri, lsp.Position(1, 3))
+    assert "**PF101** `unknown-node` (error): unknown node 'look_att'" in value
     assert REGISTRY["PF101"].explanation in value
     assert "did you mean 'look_at'?" in value
 
@@ -280,10 +395,13 @@ async def test_hover_on_a_diagnostic_shows_the_registry_explanation(client, tmp_
 
 
 async def test_definition_into_play_definitions_python_vocabulary_and_includes(client, tmp_path):
-    (tmp_path / "extra.play").write_text("turning\n", "utf-8")
-    text = CHASE.replace("import nao\n", 'import nao\ninclude "extra.play"\n') + "extra\n"
+    (tmp_path / "extra.play").write_text("spin\n", "utf-8")
+    text = CHASE.replace('import "robot_nodes.py"\n', 'import "robot_nodes.py"\ninclude "extra.play"\n') \
+        + "extra\n"
     uri = open_doc(client, tmp_path / "goto.play", text)
     await published(client, uri, version=1)
+    vocabulary = (tmp_path / "robot_nodes.py").as_uri()
+    lines = VOCABULARY.splitlines()
 
     async def goto(position):
         result = await client.text_document_definition_async(lsp.DefinitionParams(
@@ -293,76 +411,102 @@ async def test_definition_into_play_definitions_python_vocabulary_and_includes(c
     [here] = await goto(pos(text, "following", delta=3))
     assert here.uri == uri and here.range.start == pos(text, "following |")
 
-    [leaf] = await goto(pos(text, "look_at"))
-    leaves = REPO / "stdlib" / "nao" / "leaves.py"
-    assert Path(leaf.uri.removeprefix("file://")).resolve() == leaves.resolve()
-    source = leaves.read_text("utf-8").splitlines()
-    assert source[leaf.range.start.line].startswith("class LookAt")
+    [leaf] = await goto(pos(text, "tracker"))
+    assert leaf.uri == vocabulary and lines[leaf.range.start.line] == "class Tracker(Leaf):"
 
-    [evaluation] = await goto(pos(text, "battery_low"))
-    assert evaluation.uri.endswith("/stdlib/nao/evaluations.py")
-    line = (REPO / "stdlib/nao/evaluations.py").read_text("utf-8").splitlines()[evaluation.range.start.line]
-    assert "def battery_low" in line or line.startswith("@evaluation")
+    [evaluation] = await goto(pos(text, "tired"))
+    assert evaluation.uri == vocabulary
+    assert lines[evaluation.range.start.line] in ("@evaluation", "def tired(robot, level: float = 0.2) -> bool:")
+
+    [key] = await goto(pos(text, "speed=speed"))  # a leaf parameter: its line in the class
+    assert key.uri == vocabulary and lines[key.range.start.line].strip() == "speed: float = 0.1"
+    assert key.range.start.character == 4
 
     [included] = await goto(pos(text, "extra.play", delta=1))
     assert included.uri == (tmp_path / "extra.play").as_uri()
     [root] = await goto(pos(text, "\nextra", delta=2))
     assert root.uri == (tmp_path / "extra.play").as_uri()
 
-    [state] = await goto(pos(text, "switch to sit", delta=11))
-    assert state.range.start == pos(text, "sit, switch")
+    [state] = await goto(pos(text, "switch to rest", delta=11))
+    assert state.range.start == pos(text, "rest, switch")
 
     [param] = await goto(pos(text, "speed=speed", delta=7))
     assert param.range.start == pos(text, "speed=0.1")
+
+    [producer] = await goto(pos(text, "targeting blob", delta=11))
+    assert producer.range.start == pos(text, "blob")  # `out=blob` of the detector
+
+
+async def test_definition_into_the_stdlib_vocabulary(client, tmp_path):
+    text = "import nao\ntargeting ball: look_at\nball_detection\n"
+    uri = open_doc(client, tmp_path / "nao_goto.play", text)
+    await published(client, uri, version=1)
+    [leaf] = await client.text_document_definition_async(lsp.DefinitionParams(
+        text_document=ident(uri), position=pos(text, "look_at")))
+    leaves = Path(unquote(urlparse(leaf.uri).path))
+    assert leaves.resolve() == (REPO / "stdlib" / "nao" / "leaves.py").resolve()
+    assert leaves.read_text("utf-8").splitlines()[leaf.range.start.line].startswith("class ")
 
 
 # ---------------------------------------------------------------------- completion
 
 
 async def complete_at(client, uri, text, marker="@"):
+    """Completion items at ``marker`` once the buffer holds ``text`` (without the marker)."""
     offset = text.index(marker)
     clean = text.replace(marker, "", 1)
-    change_doc(client, uri, 100 + len(clean), clean)
-    line = clean.count("\n", 0, offset)
-    column = offset - (clean.rfind("\n", 0, offset) + 1)
+    complete_at.version += 1
+    change_doc(client, uri, complete_at.version, clean)
+    position = lsp.Position(clean.count("\n", 0, offset), offset - (clean.rfind("\n", 0, offset) + 1))
     result = await client.text_document_completion_async(lsp.CompletionParams(
-        text_document=ident(uri), position=lsp.Position(line, column)))
+        text_document=ident(uri), position=position))
     items = result.items if isinstance(result, lsp.CompletionList) else result
     return {item.label: item for item in items}
+
+
+complete_at.version = 1
 
 
 async def test_completion_of_nodes_evaluations_keys_and_scheme_types(client, tmp_path):
     uri = open_doc(client, tmp_path / "complete.play", CHASE)
     await published(client, uri, version=1)
 
-    nodes = await complete_at(client, uri, CHASE + "\nsearching_more:\n  loo@\n")
-    assert {"look_at", "following", "searching", "head_search", "walk_to"} <= set(nodes)
-    assert nodes["look_at"].kind == lsp.CompletionItemKind.Class
+    nodes = await complete_at(client, uri, CHASE + "\nsearching_more:\n  tra@\n")
+    assert {"tracker", "tracking", "following", "searching", "scan", "stepper"} <= set(nodes)
+    assert nodes["tracker"].kind == lsp.CompletionItemKind.Class
     assert nodes["following"].kind == lsp.CompletionItemKind.Module
-    assert "battery_low" not in nodes  # an evaluation is no node
+    assert "tired" not in nodes  # an evaluation is no node
+    assert "targeting" in nodes
 
-    evaluations = await complete_at(client, uri, CHASE + "\nx | gain=1.0:\n  turning, whenever @\n")
-    assert {"battery_low", "far", "time_ago", "always", "gain"} <= set(evaluations)
-    assert evaluations["battery_low"].kind == lsp.CompletionItemKind.Function
-    assert "-> bool" in evaluations["battery_low"].detail
-    assert "look_at" not in evaluations
+    evaluations = await complete_at(client, uri, CHASE + "\nx | gain=1.0:\n  spin, whenever @\n")
+    assert {"tired", "near", "seen_ago", "always", "never", "gain"} <= set(evaluations)
+    assert evaluations["tired"].kind == lsp.CompletionItemKind.Function
+    assert evaluations["tired"].detail == "tired(level: float = 0.2) -> bool"
+    assert evaluations["gain"].kind == lsp.CompletionItemKind.Variable
+    assert "tracker" not in evaluations
 
-    keys = await complete_at(client, uri, CHASE + "\nwalk_to, whenever far | @\n")
-    assert "speed" in keys and keys["speed"].insert_text == "speed="
-    assert "threshold" in keys  # far's parameter: config goes to the evaluations too
-    assert "target" not in keys
-    given = await complete_at(client, uri, CHASE + "\nwalk_to | speed=0.2, @\n")
+    keys = await complete_at(client, uri, CHASE + "\ntargeting blob: stepper, whenever near | @\n")
+    assert {"speed", "stop_distance", "threshold"} <= set(keys)  # the leaf's and near's
+    assert keys["speed"].insert_text == "speed="
+    assert "target" not in keys and "level" not in keys
+    given = await complete_at(client, uri, CHASE + "\nstepper | speed=0.2, @\n")
     assert "speed" not in given and "stop_distance" in given
+    defined = await complete_at(client, uri, CHASE + "\nfollowing | @\n")
+    assert set(defined) == {"speed"}
 
     schemes = await complete_at(client, uri, CHASE + "\ntargeting @\n")
-    assert "ball" in schemes and schemes["ball"].kind == lsp.CompletionItemKind.Enum
-    assert schemes["ball"].sort_text < schemes["filtered_ball"].sort_text  # produced first
+    assert "blob" in schemes and schemes["blob"].kind == lsp.CompletionItemKind.Enum
+    values = await complete_at(client, uri, CHASE + "\ndetector | out=@\n")
+    assert "blob" in values
 
-    states = await complete_at(client, uri, CHASE.replace("switch to sit", "switch to @"))
-    assert set(states) == {"sit"}
+    states = await complete_at(client, uri, CHASE.replace("switch to rest", "switch to @"))
+    assert set(states) == {"rest"}
 
-    clauses = await complete_at(client, uri, CHASE + "\nturning, @\n")
+    clauses = await complete_at(client, uri, CHASE + "\nspin, @\n")
     assert {"whenever", "priority of", "switch to"} <= set(clauses)
+
+    nothing = await complete_at(client, uri, CHASE + "\nspin  # a comment @\n")
+    assert nothing == {}
 
 
 # ---------------------------------------------------------------------- symbols
@@ -374,14 +518,16 @@ async def test_document_symbols_are_definitions_and_top_level_statements(client,
     symbols = await client.text_document_document_symbol_async(lsp.DocumentSymbolParams(
         text_document=ident(uri)))
     names = [(s.name, s.kind) for s in symbols]
-    assert names == [("import nao", lsp.SymbolKind.Package), ("ball_chase", lsp.SymbolKind.Field),
-                     ("sit", lsp.SymbolKind.Field), ("ball_chase", lsp.SymbolKind.Class),
+    assert names == [('import robot_nodes.py', lsp.SymbolKind.Package), ("chase", lsp.SymbolKind.Field),
+                     ("rest", lsp.SymbolKind.Field), ("chase", lsp.SymbolKind.Class),
                      ("following", lsp.SymbolKind.Class), ("searching", lsp.SymbolKind.Class)]
     following = symbols[4]
-    assert [c.name for c in following.children] == ["look_at", "walk_to", "head_search"]
+    assert [c.name for c in following.children] == ["tracker", "stepper", "scan"]
     assert following.detail == "following | speed=0.1:"
-    assert symbols[1].detail == "switch to sit if battery_low"
-    assert symbols[3].children[1].detail.startswith("targeting ball · whenever time_ago < 2")
+    assert following.range.start == pos(CHASE, "following |")
+    assert following.range.end == pos(CHASE, "scan, priority of 1", delta=len("scan, priority of 1"))
+    assert symbols[1].detail == "switch to rest if tired"
+    assert symbols[3].children[1].detail.startswith("targeting blob · whenever seen_ago < 2")
 
 
 # ---------------------------------------------------------------------- other encodings
