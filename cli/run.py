@@ -8,7 +8,7 @@ from pathlib import Path
 
 from .common import EXIT_FAILED, EXIT_FAULT_STOP, EXIT_OK, EXIT_USAGE
 
-SIMS = ("nao",)
+SIMS = ("nao", "none")
 
 
 @dataclass
@@ -45,42 +45,64 @@ def _show_diagnostics(loaded, request: RunRequest) -> None:
 
 
 def execute(request: RunRequest) -> int:
-    from playful.engine import BindError, Engine, RunOptions
+    from playful.engine import BindError
     from playful.engine.bind import bind
     from playful.runner import LoadError, load
 
+    imports = request.imports
+    if request.sim in ("none", "null"):  # --sim none: no robot, and no vocabulary of that name
+        imports = tuple(i for i in imports if i != request.sim)
     try:
-        loaded = load(request.file, request.display, request.imports)
+        loaded = load(request.file, request.display, imports)
     except LoadError as exc:
         return _fail(str(exc), EXIT_USAGE if exc.usage else EXIT_FAILED)
     _show_diagnostics(loaded, request)
     if loaded.ir is None:
         return _fail(f"{request.display} has errors; nothing was run", EXIT_FAILED)
-    if request.sim is not None and request.sim not in SIMS:
+    if request.sim is not None and request.sim not in SIMS + ("null",):
         return _fail(f"unknown simulation {request.sim!r}; available: {', '.join(SIMS)}", EXIT_USAGE)
     try:
         bindings = bind(loaded.ir)
     except BindError as exc:
         return _fail(str(exc), EXIT_FAILED)
-    needed = bindings.requires_sim() - ({request.sim} if request.sim else set())
+    sim = request.sim if request.sim not in ("none", "null") else None
+    needed = bindings.requires_sim() - ({sim} if sim else set())
     if needed:
         sims = ", ".join(sorted(needed))
         return _fail(f"the vocabulary of {request.display} drives a robot: run it with --sim {sims}",
                      EXIT_FAILED)
-    if request.sim is not None:
-        return _fail(f"the {request.sim!r} simulation backend is not available in this installation",
-                     EXIT_FAILED)
+    if sim is None and (request.record or request.viewer or request.sim_options):
+        what = "--record" if request.record else "--viewer" if request.viewer else "--sim-option"
+        return _fail(f"{what} needs a simulation: add --sim nao", EXIT_FAILED)
+    if sim is None:
+        return _run(request, loaded, bindings, None)
+    return _run_sim(request, loaded, bindings, sim)
+
+
+def _run(request: RunRequest, loaded, bindings, robot, session=None, summary=None) -> int:
+    from playful.engine import Engine, RunOptions
+
     trace_file = None
+    reason = "duration"
+    engine = None
     try:
         if request.trace_path:
             try:
                 trace_file = open(request.trace_path, "w", encoding="utf-8")
             except OSError as exc:
+                if session is not None:
+                    session.close_unused()
                 return _fail(f"cannot write {request.trace_path}: {exc.strerror or exc}", EXIT_USAGE)
+        metadata = {"seed": request.seed, "fast": request.fast}
+        if request.sim is not None:
+            metadata.update(sim=request.sim, sim_options=dict(sorted(request.sim_options.items())))
         options = RunOptions(frequency=request.frequency, duration=request.duration, fast=request.fast,
-                             on_fault=request.on_fault, trace=trace_file,
-                             metadata={"seed": request.seed, "fast": request.fast})
-        engine = Engine(loaded.ir, options, bindings=bindings)
+                             on_fault=request.on_fault, trace=trace_file, metadata=metadata)
+        engine = Engine(loaded.ir, options, bindings=bindings, robot=robot)
+        if session is not None:
+            if summary is not None:
+                summary.listen(engine.trace)
+            session.attach(engine)
         if request.monitor:
             from playful.engine.monitor import attach_monitor
 
@@ -89,10 +111,110 @@ def execute(request: RunRequest) -> int:
         else:
             reason = engine.run()
     finally:
+        if session is not None:
+            session.finish(engine)
         if trace_file is not None:
             trace_file.close()
+    if session is not None and summary is not None and engine is not None:
+        print(summary.text(sim=request.sim, seed=request.seed, engine_seconds=engine.clock.now,
+                           wall_seconds=session.wall_seconds, outputs=session.outputs(request)),
+              file=sys.stderr)
     if reason == "fault":
         return _fail("a fault ended the run (--on-fault stop)", EXIT_FAULT_STOP)
     if reason == "interrupt":
-        print("playful: interrupted; every leaf was stopped", file=sys.stderr)
+        print("playful: interrupted; every leaf was stopped" +
+              ("; the robot is in its safe posture" if session is not None else ""), file=sys.stderr)
     return EXIT_OK
+
+
+class _CliSession:
+    """The sim side of one ``playful run --sim``: backend, recorder, viewer, progress bar."""
+
+    def __init__(self, request: RunRequest, backend, recorder, viewer) -> None:
+        self.request = request
+        self.backend = backend
+        self.recorder = recorder
+        self.viewer = viewer
+        self.session = None
+
+    def attach(self, engine) -> None:
+        from playful.sim.session import Progress, SimSession, wants_progress
+
+        progress = None
+        if not self.request.monitor and not self.viewer and wants_progress(self.request.duration, self.request.fast):
+            progress = Progress(self.request.duration)
+        self.session = SimSession(engine, self.backend, recorder=self.recorder, viewer=self.viewer,
+                                  progress=progress)
+
+    def finish(self, engine) -> None:
+        if self.session is not None:
+            self.backend.set_event_sink(None)  # the trace is closed: the safe posture is not traced
+            self.session.finish()
+        else:
+            self.close_unused()
+
+    def close_unused(self) -> None:
+        for thing in (self.recorder, self.viewer, self.backend):
+            if thing is not None:
+                thing.close()
+
+    @property
+    def wall_seconds(self) -> float:
+        return self.session.wall_seconds if self.session is not None else 0.0
+
+    def outputs(self, request: RunRequest) -> list[str]:
+        out = []
+        if request.trace_path:
+            out.append(request.trace_path)
+        if self.recorder is not None:
+            out.append(f"{self.recorder.path} ({self.recorder.seconds:.1f} s of video)")
+        return out
+
+
+def _run_sim(request: RunRequest, loaded, bindings, name: str) -> int:
+    from playful.sim import SimError, configure_gl, create
+    from playful.sim.summary import RunSummary
+
+    viewer_wanted = request.viewer
+    if viewer_wanted:
+        from playful.sim.viewer import display_problem
+
+        problem = display_problem()
+        if problem is not None:
+            print(f"playful: --viewer: {problem}; running headless "
+                  "(--record run.mp4 writes a video instead)", file=sys.stderr)
+            viewer_wanted = False
+        else:
+            configure_gl(window=True)
+    try:
+        backend = create(name, seed=request.seed, options=request.sim_options)
+    except SimError as exc:
+        return _fail(str(exc), EXIT_FAILED)
+    recorder = viewer = None
+    try:
+        backend.check_period(request.frequency)
+        if request.record:
+            from playful.sim.recording import Recorder
+
+            settings = backend.settings
+            try:
+                recorder = Recorder(request.record, settings.get("record_size", (640, 480)),
+                                    settings.get("record_fps", 25.0))
+            except OSError as exc:
+                backend.close()
+                return _fail(f"cannot write {request.record}: {exc.strerror or exc}", EXIT_USAGE)
+            if backend.frame(recorder.width, recorder.height) is None:
+                print(f"playful: the {name!r} simulation draws no pictures; nothing recorded", file=sys.stderr)
+                recorder.close()
+                recorder = None
+        if viewer_wanted:
+            target = backend.viewer_target()
+            if target is not None:
+                from playful.sim.viewer import Viewer
+
+                viewer = Viewer(*target)
+    except SimError as exc:
+        _CliSession(request, backend, recorder, viewer).close_unused()
+        return _fail(str(exc), EXIT_FAILED)
+    session = _CliSession(request, backend, recorder, viewer)
+    return _run(request, loaded, bindings, backend.robot, session=session, summary=RunSummary())

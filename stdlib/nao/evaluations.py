@@ -12,25 +12,25 @@ def _distance(robot, memory, target) -> float:
     if scheme is None:
         return math.inf
     x, y, _ = robot.pose()
-    return math.hypot(scheme.position[0] - x, scheme.position[1] - y)
+    return float(math.hypot(scheme.position[0] - x, scheme.position[1] - y))
 
 
 @evaluation
 def battery_low(robot, threshold: float = 0.2) -> bool:
     """The battery is below ``threshold`` (default 0.2)."""
-    return robot.battery < threshold
+    return bool(robot.battery < threshold)
 
 
 @evaluation
 def battery_high(robot, threshold: float = 0.9) -> bool:
     """The battery is above ``threshold`` (default 0.9)."""
-    return robot.battery > threshold
+    return bool(robot.battery > threshold)
 
 
 @evaluation
-def far(target: Key, memory, robot, threshold: float = 0.4) -> bool:
-    """The target is farther than ``threshold`` metres."""
-    return _distance(robot, memory, target) > threshold
+def far(target: Key, memory, robot, threshold: float = 0.3) -> bool:
+    """The target is farther than ``threshold`` metres (centre to centre; ``walk_to`` stops at 0.25)."""
+    return bool(_distance(robot, memory, target) > threshold)
 
 
 @evaluation
@@ -41,7 +41,7 @@ def time_ago(target: Key, memory, now: float) -> float:
     stamp = getattr(scheme, "time_stamp", None)
     if stamp is None:
         stamp = memory.stamp(target)
-    return math.inf if stamp is None else now - stamp
+    return math.inf if stamp is None else float(now - stamp)
 
 
 @evaluation
@@ -58,4 +58,4 @@ def time_not_seen(target: Key, memory, robot, now: float) -> float:
         return math.inf
     if robot.in_view(scheme.position):
         return 0.0
-    return now - scheme.time_stamp
+    return float(now - scheme.time_stamp)

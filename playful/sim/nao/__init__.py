@@ -1,0 +1,227 @@
+"""``--sim nao``: the MuJoCo Nao backend (scene, driver, perception, battery, recording camera).
+
+    from playful.sim.nao import NaoBackend
+    sim = NaoBackend(seed=3, options={"balls": "2", "perception": "render"})
+    sim.check_period(50)              # physics steps per engine period (SimError if not whole)
+    sim.robot                         # -> leaves' self.robot (MujocoNao)
+    sim.step(0.02); sim.sample()      # one engine period; SPEC §9 ground truth
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ..backend import Backend
+from ..options import Option, SimError, bounded, choice, parse_bool, parse_floats, parse_options, parse_size
+from . import scene
+from .driver import NaoDriver
+from .perception import GeometricPerception, RenderPerception
+from .robot import Battery, MujocoNao
+
+OPTIONS = (
+    Option("balls", bounded(int, 0, len(scene.BALL_COLORS)), 1, "number of balls (colours red, green, blue, "
+           "yellow in that order), placed 0.8-2.0 m from the robot, >= 0.5 m apart, on clear straight paths", "int"),
+    Option("perception", choice("geometric", "render"), "geometric",
+           "geometric (field of view + occlusion rays + noise, no OpenGL) or render (head camera images, "
+           "colour segmentation)", "geometric|render"),
+    Option("battery", bounded(float, 0.0, 1.0), 1.0, "initial state of charge (0..1)", "float"),
+    Option("battery_drain", bounded(float, 0.0), 1 / 5400, "minimum drain per second while not sitting "
+           "(walking at full speed doubles it); 1/5400 = a 90 min autonomy", "float"),
+    Option("battery_charge", bounded(float, 0.0), 1 / 3600, "charge per second while sitting", "float"),
+    *(Option(color, parse_floats((2,)), None, f"X,Y: put the {color} ball there (world metres; adds it)", "x,y")
+      for color in scene.BALL_COLORS),
+    Option("robot", parse_floats((2, 3)), (0.0, 0.0, 0.0), "X,Y[,YAW]: the robot's start pose", "x,y[,yaw]"),
+    Option("noise", bounded(float, 0.0), 1.0, "geometric perception: pixel noise sigma (px)", "float"),
+    Option("dropout", bounded(float, 0.0, 1.0), 0.05, "geometric perception: probability of missing a ball "
+           "up to 2.5 m (rising to 0.5 at 4 m)", "float"),
+    Option("bottom_camera", parse_bool, True, "use CameraBottom for balls the top camera does not see",
+           "true|false"),
+    Option("camera_size", parse_size, (160, 120), "head camera resolution WIDTHxHEIGHT", "WxH"),
+    Option("timestep", bounded(float, 1e-4, 0.02), 0.002, "physics step in seconds (the engine period must be "
+           "a whole multiple)", "float"),
+    Option("obstacles", parse_bool, True, "include the crates and the pillar", "true|false"),
+    Option("record_size", parse_size, (640, 480), "--record video size WIDTHxHEIGHT", "WxH"),
+    Option("record_fps", bounded(float, 1.0, 60.0), 25.0, "--record frames per second of engine time", "float"),
+    Option("record_shadows", parse_bool, True, "--record with shadows (false: about 3x cheaper frames)",
+           "true|false"),
+)
+
+#: Obstacles as circles (x, y, radius) for path clearance.
+_OBSTACLE_CIRCLES = tuple((x, y, math.hypot(*size[:2]) if kind == "box" else size[0])
+                          for _, kind, x, y, size, _ in scene.OBSTACLES)
+
+
+def _segment_distance(p, a, b) -> float:
+    ax, ay = a
+    bx, by = b
+    dx, dy = bx - ax, by - ay
+    length2 = dx * dx + dy * dy
+    t = 0.0 if length2 == 0 else max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / length2))
+    return math.hypot(p[0] - (ax + t * dx), p[1] - (ay + t * dy))
+
+
+def place_balls(rng: np.random.Generator, start: tuple[float, float, float], colors: tuple[str, ...],
+                fixed: dict[str, tuple[float, float]], obstacles: bool = True) -> dict[str, tuple[float, float]]:
+    """Seeded ball positions: 0.8-2.0 m from the start, >= 0.5 m apart, clear straight paths."""
+    x0, y0, yaw0 = start
+    placed = dict(fixed)
+    circles = _OBSTACLE_CIRCLES if obstacles else ()
+    limit = scene.ARENA_HALF - 0.3
+
+    def clear(color: str, p: tuple[float, float]) -> bool:
+        if abs(p[0]) > limit or abs(p[1]) > limit:
+            return False
+        for ox, oy, r in circles:
+            if math.hypot(p[0] - ox, p[1] - oy) < r + 0.35 or _segment_distance((ox, oy), (x0, y0), p) < r + 0.3:
+                return False
+        for other, q in placed.items():
+            if other == color:
+                continue
+            if math.hypot(p[0] - q[0], p[1] - q[1]) < 0.5:
+                return False
+            if _segment_distance(q, (x0, y0), p) < 0.25 or _segment_distance(p, (x0, y0), q) < 0.25:
+                return False
+        return True
+
+    for color in colors:
+        if color in placed:
+            continue
+        for _ in range(2000):
+            r = rng.uniform(0.8, 2.0)
+            a = yaw0 + rng.uniform(-math.pi, math.pi)
+            p = (x0 + r * math.cos(a), y0 + r * math.sin(a))
+            if clear(color, p):
+                placed[color] = p
+                break
+        else:
+            raise SimError(f"cannot place the {color} ball 0.8-2.0 m from the robot with a clear path; "
+                           "give its position with --sim-option " + color + "=X,Y")
+    return {c: placed[c] for c in colors}
+
+
+class NaoBackend(Backend):
+    """The MuJoCo Nao: ``robot`` for the leaves, lock-step ``step``, ground-truth ``sample``."""
+
+    name = "nao"
+
+    def __init__(self, seed: int = 0, options: dict[str, str] | None = None) -> None:
+        values = parse_options(OPTIONS, dict(options or {}), "nao")
+        self.settings = values
+        self.seed = seed
+        placement_seq, perception_seq = np.random.SeedSequence(seed).spawn(2)
+        count = values["balls"]
+        wanted = set(scene.BALL_COLORS[:count]) | {c for c in scene.BALL_COLORS if values[c] is not None}
+        colors = tuple(c for c in scene.BALL_COLORS if c in wanted)
+        self.timestep = float(values["timestep"])
+        self.driver = driver = NaoDriver(colors, self.timestep, values["obstacles"])
+        start = tuple(values["robot"]) + (0.0,) * (3 - len(values["robot"]))
+        driver.place_robot(*start)
+        fixed = {c: tuple(values[c]) for c in colors if values[c] is not None}
+        for color, p in place_balls(np.random.default_rng(placement_seq), start, colors, fixed,
+                                    values["obstacles"]).items():
+            driver.place_ball(color, *p)
+        width, height = values["camera_size"]
+        if values["perception"] == "render":
+            self.perception = RenderPerception(driver, width=width, height=height, bottom=values["bottom_camera"])
+        else:
+            self.perception = GeometricPerception(driver, np.random.default_rng(perception_seq), values["noise"],
+                                                  values["dropout"], width=width, height=height,
+                                                  bottom=values["bottom_camera"])
+        self.battery = Battery(values["battery"], values["battery_drain"], values["battery_charge"])
+        self.robot = MujocoNao(driver, self.perception, self.battery)
+        self._steps: int | None = None
+        self._k = 0
+        self._frequency = None
+        self._events = None
+        self._frame = None  # third-person renderer and camera
+
+    # ------------------------------------------------------------------ lock-step
+
+    def check_period(self, frequency: float) -> int:
+        self._steps = super().check_period(frequency)
+        self._frequency = float(frequency)
+        return self._steps
+
+    def set_event_sink(self, sink) -> None:
+        self._events = sink
+        self.driver.events = sink
+
+    def step(self, seconds: float) -> None:
+        steps = self._steps
+        if steps is None:
+            steps = self.check_period(1.0 / seconds)
+        self.driver.step(seconds, steps)
+        self._k += 1
+        self.driver.time = self._k / self._frequency if self._frequency else self._k * seconds
+        if self.battery.update(self.driver, seconds) and self._events is not None:
+            self._events("battery_empty")
+        if self.battery.empty:
+            self.driver.set_walk(0.0, 0.0, 0.0)
+
+    def sample(self) -> dict[str, Any]:
+        d = self.driver
+        x, y, yaw = d.pose()
+        head_yaw, head_pitch = d.head()
+        balls = []
+        for color in d.balls:
+            bx, by, _ = d.ball_position(color)
+            balls.append({"color": color, "x": round(bx, 4), "y": round(by, 4)})
+        return {"robot": {"x": round(x, 4), "y": round(y, 4), "yaw": round(yaw, 4),
+                          "head_yaw": round(head_yaw, 4), "head_pitch": round(head_pitch, 4),
+                          "battery": round(self.battery.level, 4), "sitting": d.sitting},
+                "balls": balls}
+
+    def safe_posture(self, max_seconds: float = 2.0, on_step=None) -> None:
+        d = self.driver
+        d.set_walk(0.0, 0.0, 0.0)
+        d.set_head(0.0, 0.0, 0.3)
+        d.go_posture("sit")
+        period = 1.0 / self._frequency if self._frequency else 0.02
+        steps = self._steps or max(1, round(period / self.timestep))
+        t = 0.0
+        while t < max_seconds and not (d.sitting and not np.any(np.abs(d.walk.velocity) > 1e-6)):
+            d.step(period, steps)
+            t += period
+            if on_step is not None:
+                on_step()
+
+    # ------------------------------------------------------------------ pictures
+
+    def frame(self, width: int, height: int):
+        import mujoco
+
+        m, d = self.driver.model, self.driver.data
+        if self._frame is None or self._frame[0].width != width or self._frame[0].height != height:
+            if self._frame is not None:
+                self._frame[0].close()
+            m.vis.quality.offsamples = 0  # MSAA doubles the cost of a frame in software GL
+            try:
+                renderer = mujoco.Renderer(m, height, width)
+            except Exception as exc:
+                raise SimError(f"--record needs headless OpenGL (MUJOCO_GL=egl or osmesa): {exc}") from None
+            renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = int(self.settings.get("record_shadows", True))
+            camera = mujoco.MjvCamera()
+            camera.type = mujoco.mjtCamera.mjCAMERA_FREE
+            camera.distance, camera.azimuth, camera.elevation = 2.4, 215.0, -30.0
+            x, y, _ = self.driver.pose()
+            camera.lookat[:] = (x, y, 0.2)
+            self._frame = (renderer, camera)
+        renderer, camera = self._frame
+        x, y, _ = self.driver.pose()
+        # Follow the robot smoothly; keep it and the balls near it in the picture.
+        camera.lookat[0] += 0.15 * (x - camera.lookat[0])
+        camera.lookat[1] += 0.15 * (y - camera.lookat[1])
+        renderer.update_scene(d, camera=camera)
+        return renderer.render()
+
+    def viewer_target(self):
+        return self.driver.model, self.driver.data
+
+    def close(self) -> None:
+        self.perception.close()
+        if self._frame is not None:
+            self._frame[0].close()
+            self._frame = None

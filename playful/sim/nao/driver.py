@@ -1,0 +1,357 @@
+"""The MuJoCo Nao driver: joint commands with NAOqi-like speed limits, the walking base,
+postures, the kick, the battery, and lock-step stepping.
+
+Everything here runs on the engine's thread, once per engine period (``step``), and is
+vectorised over the 25 motors (a per-joint Python loop would cost as much as the physics).
+Time is engine time: the driver counts periods, it never reads a clock.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from . import scene
+
+# Max joint speeds (rad/s, NAOqi/Webots model values) per joint group (nao_facts.md).
+VMAX = {
+    "HeadYaw": 8.27, "HeadPitch": 7.19, "ShoulderPitch": 8.27, "ShoulderRoll": 7.19, "ElbowYaw": 8.27,
+    "ElbowRoll": 7.19, "WristYaw": 24.6, "Hand": 8.33, "HipYawPitch": 4.16, "HipRoll": 4.16,
+    "AnkleRoll": 4.16, "HipPitch": 6.40, "KneePitch": 6.40, "AnklePitch": 6.40,
+}
+
+# Walk limits (nao_facts.md, "values chosen for the simulator").
+VX_RANGE = (-0.06, 0.10)
+VY_MAX = 0.07
+WZ_MAX = 0.5
+ACCEL = 0.3        # m/s^2
+ACCEL_YAW = 1.5    # rad/s^2
+
+# HeadPitch limits (deg) as a function of |HeadYaw| (deg): keeps the head off the shell.
+_PITCH_TABLE = np.array([
+    (0.0, -38.5, 29.5), (27.9, -38.5, 24.2), (43.3, -31.4, 21.2), (51.7, -27.5, 18.9),
+    (62.5, -24.6, 17.2), (87.5, -18.9, 11.5), (119.5, -25.7, 18.9),
+])
+
+_ARMS_STAND = {"LShoulderPitch": 1.40, "LShoulderRoll": 0.25, "LElbowYaw": -1.30, "LElbowRoll": -0.95,
+               "LWristYaw": 0.0, "LHand": 0.25}
+_ARMS_SIT = {"LShoulderPitch": 0.95, "LShoulderRoll": 0.12, "LElbowYaw": -1.35, "LElbowRoll": -0.75,
+             "LWristYaw": 0.0, "LHand": 0.0}
+_LEGS_STAND = {"LHipYawPitch": 0.0, "LHipRoll": 0.0, "LHipPitch": -0.45, "LKneePitch": 0.70,
+               "LAnklePitch": -0.25, "LAnkleRoll": 0.0}
+_LEGS_SIT = {"LHipYawPitch": 0.0, "LHipRoll": 0.0, "LHipPitch": -0.87, "LKneePitch": 2.11,
+             "LAnklePitch": -1.18, "LAnkleRoll": 0.0}
+_MIRRORED = ("ShoulderRoll", "ElbowYaw", "ElbowRoll", "WristYaw", "HipRoll", "AnkleRoll", "HipYawPitch")
+
+
+def _posture(*parts: dict[str, float]) -> dict[str, float]:
+    out = {"HeadYaw": 0.0, "HeadPitch": 0.0}
+    for part in parts:
+        for name, value in part.items():
+            out[name] = value
+            group = name[1:]
+            mirrored = -value if group in _MIRRORED else value
+            if group != "HipYawPitch":
+                out["R" + group] = mirrored
+    return out
+
+
+POSTURES = {
+    "stand": _posture(_ARMS_STAND, _LEGS_STAND),
+    "sit": _posture(_ARMS_SIT, _LEGS_SIT),
+}
+
+#: Where the ball must be (body frame, metres) for a kick with each foot.
+KICK_SPOT = {"left": (0.175, 0.056), "right": (0.175, -0.056)}
+
+#: Kick calibration: swing speed (fraction of max joint speed) -> roll distance (m), measured
+#: in this scene at the shipped timestep (``bench/sim_bench.py --kick-table`` re-measures it).
+KICK_TABLE = ((0.10, 0.10), (0.15, 0.16), (0.25, 0.29), (0.30, 0.40), (0.35, 0.49), (0.40, 0.64), (0.45, 0.78),
+              (0.50, 0.97), (0.55, 1.25), (0.60, 1.47), (0.70, 2.27), (1.00, 3.30))
+
+
+@dataclass
+class WalkState:
+    command: np.ndarray   # desired (vx, vy, wz), body frame, clipped
+    velocity: np.ndarray  # current (vx, vy, wz) after the acceleration limits
+
+
+class NaoDriver:
+    """Owns ``MjModel``/``MjData`` of the Nao scene and drives them one engine period at a time."""
+
+    def __init__(self, balls: tuple[str, ...], timestep: float = 0.002, obstacles: bool = True) -> None:
+        spec = mujoco.MjSpec.from_file(str(scene.SCENE_FILE))
+        for color in scene.BALL_COLORS:
+            if color not in balls:
+                spec.delete(spec.body(f"ball_{color}"))
+        if not obstacles:
+            for name, *_ in scene.OBSTACLES:
+                spec.delete(spec.geom(name))
+        spec.option.timestep = timestep
+        self.model = m = spec.compile()
+        self.data = d = mujoco.MjData(m)
+        self.timestep = timestep
+        self.balls = tuple(c for c in scene.BALL_COLORS if c in balls)
+        jid = lambda name: m.joint(name).id  # noqa: E731
+        self.q_x, self.q_y, self.q_z, self.q_yaw = (m.jnt_qposadr[jid(n)] for n in ("base_x", "base_y", "base_z", "base_yaw"))
+        self.v_x, self.v_y, self.v_yaw = (m.jnt_dofadr[jid(n)] for n in ("base_x", "base_y", "base_yaw"))
+        self.q_head = np.array([m.jnt_qposadr[jid("HeadYaw")], m.jnt_qposadr[jid("HeadPitch")]])
+        self.motor_names = scene.MOTORS
+        self.index = {name: i for i, name in enumerate(scene.MOTORS)}
+        self.act_motors = np.array([m.actuator(n).id for n in scene.MOTORS])
+        self.q_motors = np.array([m.jnt_qposadr[jid(n)] for n in scene.MOTORS])
+        self.act_walk = np.array([m.actuator(n).id for n in ("walk_x", "walk_y", "walk_yaw")])
+        self.act_z = m.actuator("torso_z").id
+        self.vmax = np.array([VMAX[n if n.startswith("Head") else n[1:]] for n in scene.MOTORS])
+        lo = np.array([scene.LIMITS[n][0] for n in scene.MOTORS])
+        hi = np.array([scene.LIMITS[n][1] for n in scene.MOTORS])
+        self.lower, self.upper = lo, hi
+        self.ball_bodies = {c: m.body(f"ball_{c}").id for c in self.balls}
+        self.ball_geoms = {c: m.geom(f"ball_{c}").id for c in self.balls}
+        self.ball_qpos = {c: m.jnt_qposadr[m.joint(f"ball_{c}").id] for c in self.balls}
+        self.ball_qvel = {c: m.jnt_dofadr[m.joint(f"ball_{c}").id] for c in self.balls}
+        self.head_body = m.body("Head").id
+        self.torso_body = m.body("torso").id
+        robot_bodies = {b for b in range(m.nbody) if self._under(b, self.torso_body)}
+        self.robot_geom = np.array([m.geom_bodyid[g] in robot_bodies for g in range(m.ngeom)])
+        self.obstacle_geom = np.array([m.geom_bodyid[g] == 0 and m.geom(g).name not in ("floor",)
+                                       for g in range(m.ngeom)])
+        self.cam_top = m.camera("CameraTop").id
+        self.cam_bottom = m.camera("CameraBottom").id
+        # Command state.
+        self.target = np.array([POSTURES["stand"][n] for n in scene.MOTORS])
+        self.command = self.target.copy()
+        self.fraction = np.full(len(scene.MOTORS), 0.3)
+        self.walk = WalkState(np.zeros(3), np.zeros(3))
+        self.posture = "stand"
+        self.posture_settled = True
+        self.gait_phase = 0.0
+        self.gait_amp = 0.0
+        self.kick_state: dict | None = None
+        self.time = 0.0
+        self.ticks = 0
+        self.events = None  # sink(ev, **fields)
+        self.contacts_with: set[str] = set()
+        self._legs = np.array([self.index[n] for n in scene.MOTORS if "Hip" in n or "Knee" in n or "Ankle" in n])
+        self._arms = np.array([self.index[n] for n in scene.MOTORS if n[1:] in
+                               ("ShoulderPitch", "ShoulderRoll", "ElbowYaw", "ElbowRoll", "WristYaw", "Hand")])
+        d.qpos[self.q_motors] = self.command
+        d.ctrl[self.act_motors] = self.command
+        d.ctrl[self.act_z] = self.torso_height_offset(self.command)
+        mujoco.mj_forward(m, d)
+
+    def _under(self, body: int, root: int) -> bool:
+        while body > 0:
+            if body == root:
+                return True
+            body = self.model.body_parentid[body]
+        return False
+
+    # ------------------------------------------------------------------ state
+
+    def place_robot(self, x: float, y: float, yaw: float) -> None:
+        d = self.data
+        d.qpos[self.q_x], d.qpos[self.q_y], d.qpos[self.q_yaw] = x, y, yaw
+        mujoco.mj_forward(self.model, d)
+
+    def place_ball(self, color: str, x: float, y: float) -> None:
+        adr = self.ball_qpos[color]
+        self.data.qpos[adr:adr + 7] = (x, y, scene.BALL_RADIUS, 1, 0, 0, 0)
+        dof = self.ball_qvel[color]
+        self.data.qvel[dof:dof + 6] = 0
+        mujoco.mj_forward(self.model, self.data)
+
+    def pose(self) -> tuple[float, float, float]:
+        q = self.data.qpos
+        yaw = math.atan2(math.sin(q[self.q_yaw]), math.cos(q[self.q_yaw]))
+        return float(q[self.q_x]), float(q[self.q_y]), yaw
+
+    def head(self) -> tuple[float, float]:
+        q = self.data.qpos[self.q_head]
+        return float(q[0]), float(q[1])
+
+    def ball_position(self, color: str) -> tuple[float, float, float]:
+        adr = self.ball_qpos[color]
+        x, y, z = self.data.qpos[adr:adr + 3]
+        return float(x), float(y), float(z)
+
+    def ball_speed(self, color: str) -> float:
+        dof = self.ball_qvel[color]
+        return float(np.linalg.norm(self.data.qvel[dof:dof + 3]))
+
+    # ------------------------------------------------------------------ commands
+
+    def set_joints(self, names, values, fraction: float) -> None:
+        """NAOqi ``setAngles``: targets clipped to the limits, reached at ``fraction`` of max speed."""
+        for name, value in zip(names, values):
+            i = self.index[name]
+            self.target[i] = min(max(value, self.lower[i]), self.upper[i])
+            self.fraction[i] = min(max(fraction, 0.01), 1.0)
+
+    def set_head(self, yaw: float, pitch: float, fraction: float = 0.3) -> None:
+        yaw = min(max(yaw, self.lower[0]), self.upper[0])
+        lo, hi = pitch_limits(yaw)
+        self.set_joints(("HeadYaw", "HeadPitch"), (yaw, min(max(pitch, lo), hi)), fraction)
+
+    def set_walk(self, vx: float, vy: float, wz: float) -> None:
+        self.walk.command[:] = (min(max(vx, VX_RANGE[0]), VX_RANGE[1]), min(max(vy, -VY_MAX), VY_MAX),
+                                min(max(wz, -WZ_MAX), WZ_MAX))
+
+    def go_posture(self, name: str, fraction: float = 0.3) -> None:
+        if name == self.posture and self.posture_settled:
+            return
+        self.posture = name
+        self.posture_settled = False
+        self.kick_state = None
+        goal = POSTURES[name]
+        for i in np.concatenate([self._legs, self._arms]):
+            self.target[i] = goal[scene.MOTORS[i]]
+            self.fraction[i] = fraction
+
+    @property
+    def can_walk(self) -> bool:
+        return self.posture == "stand" and self.posture_settled and self.kick_state is None
+
+    @property
+    def sitting(self) -> bool:
+        return self.posture == "sit" and self.posture_settled
+
+    def kick(self, foot: str, fraction: float) -> bool:
+        """Start a swing kick with ``foot`` at ``fraction`` of max joint speed; False if not possible now."""
+        if not self.can_walk or self.kick_state is not None or foot not in KICK_SPOT:
+            return False
+        side = "L" if foot == "left" else "R"
+        fraction = min(max(fraction, 0.05), 1.0)
+        self.kick_state = {"side": side, "fraction": fraction, "phase": 0, "t": 0.0}
+        self.walk.command[:] = 0
+        self._emit("kick", foot=foot, strength=round(fraction, 3))
+        return True
+
+    @property
+    def kicking(self) -> bool:
+        return self.kick_state is not None
+
+    # ------------------------------------------------------------------ stepping
+
+    def torso_height_offset(self, command: np.ndarray) -> float:
+        """base_z servo target from leg forward kinematics (torso upright, feet on the floor)."""
+        best = 0.0
+        for side in ("L", "R"):
+            h = command[self.index[side + "HipPitch"]]
+            k = command[self.index[side + "KneePitch"]]
+            best = max(best, 0.1 * math.cos(h) + 0.1029 * math.cos(h + k))
+        return 0.085 + best + 0.04519 - scene.STAND_HEIGHT
+
+    def _kick_update(self, period: float) -> None:
+        ks = self.kick_state
+        side = ks["side"]
+        names = (side + "HipPitch", side + "KneePitch", side + "AnklePitch")
+        phases = (  # (hip, knee, ankle), fraction, hold seconds after reaching
+            ((0.0, 1.05, -1.05), 0.45, 0.12),
+            ((-0.85, 0.25, 0.60), ks["fraction"], 0.10),
+            ((POSTURES["stand"][names[0]], POSTURES["stand"][names[1]], POSTURES["stand"][names[2]]), 0.35, 0.15),
+        )
+        goal, fraction, hold = phases[ks["phase"]]
+        if ks["t"] == 0.0:
+            self.set_joints(names, goal, fraction)
+        idx = [self.index[n] for n in names]
+        reached = np.all(np.abs(self.command[idx] - np.array(goal)) < 1e-6)
+        ks["t"] += period
+        if reached:
+            ks.setdefault("reached", ks["t"])
+            if ks["t"] - ks["reached"] >= hold:
+                ks["phase"] += 1
+                ks["t"] = 0.0
+                ks.pop("reached", None)
+                if ks["phase"] == len(phases):
+                    self.kick_state = None
+
+    def step(self, period: float, steps: int) -> None:
+        """One engine period: update commands, then ``steps`` physics steps."""
+        m, d = self.model, self.data
+        # Posture transitions and the kick.
+        if self.kick_state is not None:
+            self._kick_update(period)
+        # Speed-limited joint commands (vectorised).
+        delta = self.target - self.command
+        limit = self.vmax * self.fraction * period
+        self.command += np.clip(delta, -limit, limit)
+        if not self.posture_settled and np.all(np.abs(self.target[self._legs] - self.command[self._legs]) < 1e-9):
+            q = d.qpos[self.q_motors[self._legs]]
+            if np.all(np.abs(q - self.command[self._legs]) < 0.08):
+                self.posture_settled = True
+                self._emit("posture", posture=self.posture)
+        # Walking base: clip, acceleration limits, body -> world.
+        walk = self.walk
+        wanted = walk.command if self.can_walk else np.zeros(3)
+        dv = wanted - walk.velocity
+        lim = np.array((ACCEL, ACCEL, ACCEL_YAW)) * period
+        walk.velocity += np.clip(dv, -lim, lim)
+        vx, vy, wz = walk.velocity
+        yaw = d.qpos[self.q_yaw]
+        c, s = math.cos(yaw), math.sin(yaw)
+        d.ctrl[self.act_walk[0]] = c * vx - s * vy
+        d.ctrl[self.act_walk[1]] = s * vx + c * vy
+        d.ctrl[self.act_walk[2]] = wz
+        # Cosmetic gait: leg swing in phase with the walk speed (the base carries the robot).
+        command = self.command
+        amp_goal = min(1.0, max(abs(vx) / 0.1, abs(vy) / VY_MAX, abs(wz) / WZ_MAX))
+        self.gait_amp += max(-4 * period, min(4 * period, amp_goal - self.gait_amp))
+        if self.gait_amp > 1e-3:
+            self.gait_phase = (self.gait_phase + 2 * math.pi * 1.8 * period) % (2 * math.pi)
+            command = command.copy()
+            phase, amp = self.gait_phase, self.gait_amp
+            swing = 0.10 * amp * math.cos(phase) * (1.0 if vx >= -1e-3 else -1.0)
+            for side, lift, sw in (("L", max(0.0, math.sin(phase)), swing), ("R", max(0.0, -math.sin(phase)), -swing)):
+                lift *= amp
+                ih, ik, ia = (self.index[side + n] for n in ("HipPitch", "KneePitch", "AnklePitch"))
+                command[ih] += -0.25 * lift - sw
+                command[ik] += 0.50 * lift
+                command[ia] += -0.25 * lift + sw
+                command[self.index[side + "ShoulderPitch"]] += 2.0 * sw
+        d.ctrl[self.act_motors] = command
+        d.ctrl[self.act_z] = min(0.03, max(-0.12, self.torso_height_offset(self.command)))
+        mujoco.mj_step(m, d, steps)
+        # Positions of the new state for cameras, rays and renderers.
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_camlight(m, d)
+        self.ticks += 1
+        self._contacts()
+
+    def _contacts(self) -> None:
+        """``bump`` events when the robot starts touching an obstacle (the base pushes, it cannot fall)."""
+        d = self.data
+        touching = set()
+        if d.ncon:
+            geoms = d.contact.geom[: d.ncon]
+            robot = self.robot_geom[geoms]
+            obstacle = self.obstacle_geom[geoms]
+            hit = (robot[:, 0] & obstacle[:, 1]) | (robot[:, 1] & obstacle[:, 0])
+            for pair in geoms[hit]:
+                other = pair[1] if self.robot_geom[pair[0]] else pair[0]
+                touching.add(self.model.geom(int(other)).name)
+        for name in sorted(touching - self.contacts_with):
+            self._emit("bump", obstacle=name)
+        self.contacts_with = touching
+
+    def _emit(self, ev: str, **fields) -> None:
+        if self.events is not None:
+            self.events(ev, **fields)
+
+
+def pitch_limits(yaw: float) -> tuple[float, float]:
+    """(min, max) HeadPitch (rad) at this HeadYaw, interpolated in NAOqi's table."""
+    a = min(abs(math.degrees(yaw)), _PITCH_TABLE[-1, 0])
+    lo = float(np.interp(a, _PITCH_TABLE[:, 0], _PITCH_TABLE[:, 1]))
+    hi = float(np.interp(a, _PITCH_TABLE[:, 0], _PITCH_TABLE[:, 2]))
+    return math.radians(lo), math.radians(hi)
+
+
+def kick_fraction(distance: float) -> float:
+    """Swing speed for a roll of ``distance`` metres (interpolated in :data:`KICK_TABLE`)."""
+    fr = [f for f, _ in KICK_TABLE]
+    dist = [x for _, x in KICK_TABLE]
+    return float(np.interp(distance, dist, fr))

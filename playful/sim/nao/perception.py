@@ -1,0 +1,245 @@
+"""Ball perception for the MuJoCo Nao: the same sightings from geometry or from pixels.
+
+- :class:`GeometricPerception` (default, no OpenGL): each ball centre is taken into each
+  head camera's frame, kept when inside the field of view and nearer than 4 m, checked
+  for occlusion with ``mj_ray`` (first hit must be the ball; the head is excluded), projected
+  to pixels, given seeded noise (pixel sigma, detection probability falling with range).
+- :class:`RenderPerception` (``perception=render``): the camera is rendered headless
+  (160x120 by default; shadows, reflections and MSAA off) and each colour is segmented by
+  chromaticity; the blob centroid is the measurement.
+
+Both turn a pixel (u, v) into a world position the same way: the camera ray through the
+pixel, intersected with the plane z = ball radius. CameraTop is looked at first; CameraBottom
+serves the colours the top camera did not see (the top camera's blind zone is closer than
+about 0.36 m: a robot standing at a ball sees it only with the bottom camera).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from . import scene
+
+MAX_RANGE = 4.0
+FOVY = math.radians(43.7)
+
+
+@dataclass(frozen=True)
+class Sighting:
+    """One ball seen in one camera image (BallSighting of the vocabulary, with image data)."""
+
+    color: str
+    position: tuple[float, float, float]  # world frame, on the ground plane z = ball radius
+    camera: str                           # "top" or "bottom"
+    u: float                              # pixels, from the left
+    v: float                              # pixels, from the top
+    ang_x: float                          # rad from the optical axis, + = right
+    ang_y: float                          # rad, + = up
+    distance: float                       # m from the camera along the ray
+
+
+class CameraModel:
+    """Pinhole model of one head camera at the current state of MjData."""
+
+    def __init__(self, driver, cam_id: int, name: str, width: int, height: int) -> None:
+        self.driver = driver
+        self.cam = cam_id
+        self.name = name
+        self.width, self.height = width, height
+        self.f = (height / 2) / math.tan(FOVY / 2)
+        self.tan_x = (width / 2) / self.f
+        self.tan_y = (height / 2) / self.f
+
+    def frame(self) -> tuple[np.ndarray, np.ndarray]:
+        d = self.driver.data
+        return d.cam_xpos[self.cam].copy(), d.cam_xmat[self.cam].reshape(3, 3).copy()
+
+    def project(self, point) -> tuple[float, float, float] | None:
+        """(u, v, depth) of a world point, or None behind the camera."""
+        c, r = self.frame()
+        local = r.T @ (np.asarray(point, dtype=float) - c)
+        depth = -local[2]
+        if depth <= 1e-6:
+            return None
+        return (self.width / 2 + self.f * local[0] / depth, self.height / 2 - self.f * local[1] / depth, depth)
+
+    def angles(self, point) -> tuple[float, float]:
+        """(ang_x, ang_y) of a world point from the optical axis (+ right, + up), any depth."""
+        c, r = self.frame()
+        local = r.T @ (np.asarray(point, dtype=float) - c)
+        return math.atan2(local[0], -local[2]), math.atan2(local[1], math.hypot(local[0], local[2]))
+
+    def in_view(self, point, margin: float = 0.0) -> bool:
+        c, r = self.frame()
+        local = r.T @ (np.asarray(point, dtype=float) - c)
+        depth = -local[2]
+        return (depth > 0.05 and abs(local[0]) < (self.tan_x - margin) * depth
+                and abs(local[1]) < (self.tan_y - margin) * depth)
+
+    def sighting(self, color: str, u: float, v: float) -> Sighting | None:
+        """Back-project pixel (u, v) onto the ball plane."""
+        c, r = self.frame()
+        x, y = (u - self.width / 2) / self.f, -(v - self.height / 2) / self.f
+        direction = r @ np.array((x, y, -1.0))
+        if direction[2] > -1e-6:
+            return None  # at or above the horizon: no ground intersection
+        t = (scene.BALL_RADIUS - c[2]) / direction[2]
+        p = c + t * direction
+        return Sighting(color, (float(p[0]), float(p[1]), scene.BALL_RADIUS), self.name, float(u), float(v),
+                        math.atan(x), math.atan(y), float(t * np.linalg.norm(direction)))
+
+
+class Perception:
+    """Common part: cameras, the top-then-bottom policy, caching per engine tick."""
+
+    mode = "?"
+
+    def __init__(self, driver, width: int = 160, height: int = 120, bottom: bool = True) -> None:
+        self.driver = driver
+        self.cameras = [CameraModel(driver, driver.cam_top, "top", width, height)]
+        if bottom:
+            self.cameras.append(CameraModel(driver, driver.cam_bottom, "bottom", width, height))
+        self._cache: tuple[int, list[Sighting]] | None = None
+        self.frames = 0  # camera images processed (rendered, or computed)
+
+    def sightings(self) -> list[Sighting]:
+        tick = self.driver.ticks
+        if self._cache is not None and self._cache[0] == tick:
+            return self._cache[1]
+        found: dict[str, Sighting] = {}
+        for camera in self.cameras:
+            missing = [c for c in self.driver.balls if c not in found]
+            if not missing:
+                break
+            for s in self.detect(camera, missing):
+                found.setdefault(s.color, s)
+        result = [found[c] for c in self.driver.balls if c in found]
+        self._cache = (tick, result)
+        return result
+
+    def detect(self, camera: CameraModel, colors: list[str]) -> list[Sighting]:
+        raise NotImplementedError
+
+    def close(self) -> None:
+        pass
+
+
+class GeometricPerception(Perception):
+    """Field of view + occlusion rays + seeded noise; no OpenGL."""
+
+    mode = "geometric"
+
+    def __init__(self, driver, rng: np.random.Generator, noise: float = 1.0, dropout: float = 0.05,
+                 **kwargs) -> None:
+        super().__init__(driver, **kwargs)
+        self.rng = rng
+        self.noise = noise
+        self.dropout = dropout
+        self._geomid = np.zeros(1, dtype=np.int32)
+
+    def detection_probability(self, distance: float) -> float:
+        near = 1.0 - self.dropout
+        if distance <= 2.5:
+            return near
+        return near + (min(distance, MAX_RANGE) - 2.5) / 1.5 * (min(near, 0.5) - near)
+
+    def detect(self, camera: CameraModel, colors: list[str]) -> list[Sighting]:
+        m, d = self.driver.model, self.driver.data
+        self.frames += 1
+        c, r = camera.frame()
+        out = []
+        for color in colors:
+            p = d.xpos[self.driver.ball_bodies[color]]
+            rel = p - c
+            dist = float(np.linalg.norm(rel))
+            local = r.T @ rel
+            depth = -local[2]
+            if depth < 0.05 or dist > MAX_RANGE:
+                continue
+            if abs(local[0]) >= camera.tan_x * depth or abs(local[1]) >= camera.tan_y * depth:
+                continue
+            hit = mujoco.mj_ray(m, d, c, rel / dist, None, 1, self.driver.head_body, self._geomid)
+            if hit < 0 or self._geomid[0] != self.driver.ball_geoms[color]:
+                continue
+            u = camera.width / 2 + camera.f * local[0] / depth
+            v = camera.height / 2 - camera.f * local[1] / depth
+            if self.noise > 0 or self.dropout > 0:
+                # Always draw the same numbers per candidate, so runs stay comparable.
+                du, dv, roll = self.rng.normal(0.0, 1.0), self.rng.normal(0.0, 1.0), self.rng.random()
+                if roll >= self.detection_probability(dist):
+                    continue
+                u += self.noise * du
+                v += self.noise * dv
+            s = camera.sighting(color, u, v)
+            if s is not None:
+                out.append(s)
+        return out
+
+
+#: Chromaticity thresholds per ball colour (int16 r, g, b arrays).
+def _masks(img: np.ndarray) -> dict[str, np.ndarray]:
+    r = img[:, :, 0].astype(np.int16)
+    g = img[:, :, 1].astype(np.int16)
+    b = img[:, :, 2].astype(np.int16)
+    return {
+        "red": (r > 50) & (r > 2 * g) & (r > 2 * b),
+        "green": (g > 40) & (g > 2 * r) & (g > 2 * b),
+        "blue": (b > 50) & (b > 2 * r) & (b > g + g // 2),
+        "yellow": (r > 60) & (g > 50) & (2 * b < g) & (2 * b < r) & (4 * g > 3 * r),
+    }
+
+
+class RenderPerception(Perception):
+    """The head cameras rendered headless, colour-segmented."""
+
+    mode = "render"
+    MIN_PIXELS = 3
+
+    def __init__(self, driver, **kwargs) -> None:
+        super().__init__(driver, **kwargs)
+        m = driver.model
+        camera = self.cameras[0]
+        m.vis.quality.offsamples = 0  # before the context exists: MSAA off
+        try:
+            self.renderer = mujoco.Renderer(m, camera.height, camera.width)
+        except Exception as exc:  # no OpenGL
+            from ..options import SimError
+
+            raise SimError(f"perception=render needs headless OpenGL (MUJOCO_GL=egl or osmesa): {exc}") from None
+        flags = self.renderer.scene.flags
+        for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION,
+                     mujoco.mjtRndFlag.mjRND_SKYBOX, mujoco.mjtRndFlag.mjRND_HAZE):
+            flags[flag] = 0
+        self.option = mujoco.MjvOption()
+        self._rows = np.arange(camera.height, dtype=np.float64)[:, None]
+        self._cols = np.arange(camera.width, dtype=np.float64)[None, :]
+
+    def image(self, camera: CameraModel) -> np.ndarray:
+        self.renderer.update_scene(self.driver.data, camera=camera.cam, scene_option=self.option)
+        self.frames += 1
+        return self.renderer.render()
+
+    def detect(self, camera: CameraModel, colors: list[str]) -> list[Sighting]:
+        img = self.image(camera)
+        masks = _masks(img)
+        out = []
+        for color in colors:
+            mask = masks[color]
+            n = int(np.count_nonzero(mask))
+            if n < self.MIN_PIXELS:
+                continue
+            v = float((mask * self._rows).sum() / n) + 0.5
+            u = float((mask * self._cols).sum() / n) + 0.5
+            s = camera.sighting(color, u, v)
+            if s is not None and s.distance <= MAX_RANGE + 0.5:
+                out.append(s)
+        return out
+
+    def close(self) -> None:
+        renderer, self.renderer = getattr(self, "renderer", None), None
+        if renderer is not None:
+            renderer.close()

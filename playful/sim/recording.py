@@ -1,0 +1,118 @@
+"""``--record FILE.mp4``: a headless third-person video of the run.
+
+MP4 (H.264) goes through the ffmpeg executable that the ``imageio-ffmpeg`` wheel ships;
+where no encoder is available, the same path with a ``.gif`` suffix is written instead
+(Pillow), and the user is told. Each frame carries a caption: engine time, battery, the
+leaves running.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def mp4_encoder() -> str | None:
+    """The ffmpeg executable to encode MP4 with, or None."""
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        return None
+    try:
+        return imageio_ffmpeg.get_ffmpeg_exe()
+    except Exception:  # no binary for this platform
+        return None
+
+
+class Recorder:
+    def __init__(self, path: str | Path, size: tuple[int, int] = (640, 480), fps: float = 25.0,
+                 stderr=None, caption: bool = True) -> None:
+        self.requested = Path(path)
+        self.width, self.height = (size[0] // 16) * 16 or 16, (size[1] // 16) * 16 or 16
+        self.fps = float(fps)
+        self.caption = caption
+        self.stderr = stderr or sys.stderr
+        self.frames = 0
+        self._writer = None
+        self._gif: list[Any] = []
+        self._font = None
+        exe = mp4_encoder() if self.requested.suffix.lower() != ".gif" else None
+        if exe is not None:
+            import imageio_ffmpeg
+
+            self.path = self.requested
+            self.format = "mp4"
+            self._writer = imageio_ffmpeg.write_frames(
+                str(self.path), (self.width, self.height), fps=self.fps, codec="libx264", quality=7,
+                pix_fmt_in="rgb24", pix_fmt_out="yuv420p", macro_block_size=16, ffmpeg_log_level="error",
+                output_params=["-movflags", "+faststart"])
+            self._writer.send(None)
+        else:
+            self.path = self.requested.with_suffix(".gif")
+            self.format = "gif"
+            if self.requested.suffix.lower() != ".gif":
+                print(f"playful: no MP4 encoder (install imageio-ffmpeg); writing {self.path} instead",
+                      file=self.stderr)
+            self.gif_every = max(1, round(self.fps / 10))  # GIFs at about 10 frames per second
+
+    def add(self, backend, engine, t: float, final: bool = False) -> None:
+        frame = backend.frame(self.width, self.height)
+        if frame is None:
+            return
+        if self.caption:
+            frame = self._captioned(frame, backend, engine, t, final)
+        self.frames += 1
+        if self._writer is not None:
+            self._writer.send(np.ascontiguousarray(frame).tobytes())
+        elif (self.frames - 1) % self.gif_every == 0:
+            from PIL import Image
+
+            image = Image.fromarray(frame).convert("P", palette=Image.Palette.ADAPTIVE, colors=128)
+            self._gif.append(image)
+
+    def _captioned(self, frame: np.ndarray, backend, engine, t: float, final: bool) -> np.ndarray:
+        try:
+            from PIL import Image, ImageDraw, ImageFont
+        except ImportError:
+            return frame
+        if self._font is None:
+            try:
+                self._font = ImageFont.load_default(size=max(12, self.height // 32))
+            except TypeError:  # older Pillow
+                self._font = ImageFont.load_default()
+        robot = backend.robot
+        running = []
+        for leaf in getattr(engine, "running_order", ()):
+            name = leaf.path.rsplit("/", 1)[-1]
+            if name not in running:
+                running.append(name)
+        state = "safe posture (end of run)" if final else ", ".join(running) or "-"
+        battery = getattr(robot, "battery", None)
+        line1 = f"t = {t:5.1f} s" + (f"   battery {battery * 100:3.0f}%" if battery is not None else "")
+        posture = getattr(robot, "posture", None)
+        if posture:
+            line1 += f"   {posture}"
+        image = Image.fromarray(frame)
+        draw = ImageDraw.Draw(image, "RGBA")
+        size = self._font.size if hasattr(self._font, "size") else 12
+        draw.rectangle((0, 0, self.width, 2 * size + 14), fill=(0, 0, 0, 120))
+        draw.text((8, 4), line1, fill=(255, 255, 255, 255), font=self._font)
+        draw.text((8, size + 9), state, fill=(255, 235, 160, 255), font=self._font)
+        return np.asarray(image)
+
+    def close(self) -> None:
+        if self._writer is not None:
+            writer, self._writer = self._writer, None
+            writer.close()
+        elif self._gif:
+            frames, self._gif = self._gif, []
+            duration = int(round(1000 * self.gif_every / self.fps))
+            frames[0].save(self.path, save_all=True, append_images=frames[1:], duration=duration, loop=0,
+                           optimize=False)
+
+    @property
+    def seconds(self) -> float:
+        return self.frames / self.fps

@@ -1,0 +1,76 @@
+"""Seeded simulation scenarios for tests: a script on a sim, lock-step, trace in memory.
+
+    from playful.sim.scenario import run_sim
+    run = run_sim("examples/algorithm2.play", duration=30, seed=1, options={"balls": "1"})
+    run.reached("red", 0.35)          # engine time the robot came within 0.35 m, or None
+    run.samples[-1]["robot"]["x"]     # SPEC §9 ground truth, 10 Hz
+    run.ran("ball_chase/sit")         # RunResult's questions work too
+
+Built on :class:`playful.testing.Scenario` (same compile path as ``playful run``) and
+:class:`playful.sim.session.SimSession` (same stepping as ``playful run --sim``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from playful.testing import RunResult, Scenario
+
+from . import create
+from .session import SimSession
+
+
+@dataclass
+class SimResult(RunResult):
+    samples: list[dict[str, Any]] = field(default_factory=list)
+    wall_seconds: float = 0.0
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        self.samples = [e for e in self.events if e["ev"] == "sample"]
+
+    def distances(self, color: str) -> list[tuple[float, float]]:
+        """(t, robot-to-ball distance) at every sample."""
+        out = []
+        for s in self.samples:
+            r = s["robot"]
+            for b in s["balls"]:
+                if b["color"] == color:
+                    out.append((s["t"], math.hypot(b["x"] - r["x"], b["y"] - r["y"])))
+        return out
+
+    def reached(self, color: str, within: float = 0.35) -> float | None:
+        """First engine time the robot's centre came within ``within`` m of the ball's."""
+        return next((t for t, d in self.distances(color) if d < within), None)
+
+    def ball(self, color: str, t: float | None = None) -> tuple[float, float]:
+        """Ground-truth ball position at the last sample at or before ``t`` (default: the end)."""
+        best = None
+        for s in self.samples:
+            if t is not None and s["t"] > t + 1e-9:
+                break
+            best = next(b for b in s["balls"] if b["color"] == color)
+        return best["x"], best["y"]
+
+
+def run_sim(script: str | Path, duration: float, *, seed: int = 0, options: dict[str, Any] | None = None,
+            sim: str = "nao", imports: tuple[str, ...] = ("nao",), frequency: float = 50.0,
+            text: str | None = None) -> SimResult:
+    """Run ``script`` lock-step on ``sim`` for ``duration`` seconds of engine time."""
+    import time
+
+    backend = create(sim, seed=seed, options={k: str(v) for k, v in (options or {}).items()})
+    scenario = Scenario(script, text=text, imports=imports, robot=backend.robot, frequency=frequency)
+    engine = scenario.engine(duration)
+    session = SimSession(engine, backend)
+    start = time.perf_counter()
+    try:
+        reason = engine.run()
+    finally:
+        wall = time.perf_counter() - start
+        backend.set_event_sink(None)
+        session.finish()
+    return SimResult(engine.trace.events, engine, reason, wall_seconds=wall)
