@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Set up everything Playful needs on a fresh Debian/Ubuntu machine (idempotent):
-# system packages (python3-venv, graphviz) when missing, a virtual environment in
+# system packages (python3-venv, graphviz, groff-base, man-db) when missing, a virtual environment in
 # .venv, and the project installed into it in editable mode with its dev extras.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -8,6 +8,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 PYTHON=${PYTHON:-python3}
 apt_packages=()
 command -v dot >/dev/null 2>&1 || apt_packages+=(graphviz)
+command -v groff >/dev/null 2>&1 || apt_packages+=(groff-base)   # man pages: render and test them
+command -v man >/dev/null 2>&1 || apt_packages+=(man-db)
 "$PYTHON" -c 'import ensurepip, venv' >/dev/null 2>&1 || apt_packages+=(python3-venv)
 
 if [ ${#apt_packages[@]} -gt 0 ]; then

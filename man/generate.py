@@ -1,0 +1,302 @@
+"""Keep the man pages in step with the code: the parts that can drift are generated.
+
+The pages in this folder are hand-written roff, except for blocks between
+``.\\" BEGIN GENERATED <what>`` and ``.\\" END GENERATED <what>`` lines, which this
+script writes:
+
+- ``synopsis`` (playc.1, playful.1): one usage line per command, from click;
+- ``options <command>`` (playc.1, playful.1): every option of that command
+  (names, metavar, help, choices, default), from the click command tree of
+  ``playful.cli.playc.main`` and ``playful.cli.playful.main``;
+- ``codes`` (playful.5): every diagnostic code of the registry
+  (``playful.diagnostics.codes.REGISTRY``) with its name, severity,
+  explanation and example;
+- the ``.TH`` line of every page (the version).
+
+Usage::
+
+    python man/generate.py           # rewrite the generated blocks in place
+    python man/generate.py --check   # exit 1 (and say what) if a page is out of date
+    python man/generate.py --install .venv   # copy the pages to .venv/share/man/man{1,5}
+
+An installed package (``pip install .``) puts the pages in ``share/man`` of its
+environment (setuptools data-files), where ``man`` finds them from ``PATH``. An
+editable install (``pip install -e .``) does not install data files: use
+``--install`` (above), or ``man -l man/playc.1``, or install them anywhere and
+point ``MANPATH`` at that ``share/man`` (``MANPATH="$PREFIX/share/man:" man playc``;
+the trailing colon keeps the system's pages).
+
+``tests/test_man_pages.py`` runs the check, so a new option or code without an
+updated page fails the suite.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from pathlib import Path
+
+import click
+
+HERE = Path(__file__).resolve().parent
+MARK_BEGIN = '.\\" BEGIN GENERATED '
+MARK_END = '.\\" END GENERATED '
+
+# page -> (program name, section, title line text, import of its click group)
+PAGES = {
+    "playc.1": ("playc", "1", "playful.cli.playc"),
+    "playful.1": ("playful", "1", "playful.cli.playful"),
+    "playful.5": ("playful", "5", None),
+}
+MANUAL = "Playful Manual"
+
+_SPECIAL = {"\u2014": "\\(em", "\u2013": "\\(en", "\u00a7": "\\(sc", "\u2026": "...", "\u2192": "\\(->",
+            "\u2264": "\\(<=", "\u2265": "\\(>=", "\u00d7": "\\(mu", "\u2018": "\\(oq", "\u2019": "\\(cq",
+            "\u201c": "\\(lq", "\u201d": "\\(rq"}
+
+
+# ---------------------------------------------------------------------- roff
+
+
+def roff_text(text: str, *, code_bold: bool = True) -> str:
+    """Plain text as roff: escapes, `code` in bold, non-ASCII as named glyphs, no leading dot."""
+    text = text.replace("\\", "\\e")
+    out = []
+    for ch in text:
+        if ord(ch) < 128:
+            out.append(ch)
+        else:
+            out.append(_SPECIAL.get(ch, f"\\[u{ord(ch):04X}]"))
+    text = "".join(out)
+    if code_bold:
+        text = re.sub(r"`([^`]+)`", lambda m: "\\fB" + m.group(1).replace("-", "\\-") + "\\fR", text)
+    # options named in prose (--import, -I) keep ASCII hyphens, so they can be copied
+    text = re.sub(r"(?<![\w\\-])--?[A-Za-z][\w-]*", lambda m: m.group().replace("-", "\\-"), text)
+    lines = []
+    for line in text.split("\n"):
+        if line.startswith((".", "'")):
+            line = "\\&" + line
+        lines.append(line)
+    return "\n".join(lines)
+
+
+def roff_literal(text: str) -> str:
+    """Text for a no-fill block (examples): escapes only; hyphens kept as minus signs."""
+    lines = []
+    for line in text.split("\n"):
+        line = roff_text(line, code_bold=False).replace("-", "\\-")
+        lines.append(line if line else "\\&")
+    return "\n".join(lines)
+
+
+def opt(name: str) -> str:
+    return "\\fB" + name.replace("-", "\\-") + "\\fR"
+
+
+# ---------------------------------------------------------------------- click
+
+
+def load_group(module: str) -> click.Group:
+    import importlib
+
+    return importlib.import_module(module).main
+
+
+def iter_commands(group: click.Command, prog: str, parent: click.Context | None = None):
+    """(full name, command, its click context) for every command of the tree, the group first.
+
+    Contexts are chained as on the command line, so settings a group gives its
+    subcommands (``-h`` for help) show.
+    """
+    ctx = click.Context(group, info_name=prog.split()[-1], parent=parent, **group.context_settings)
+    yield prog, group, ctx
+    if isinstance(group, click.Group):
+        for name in sorted(group.commands):
+            yield from iter_commands(group.commands[name], f"{prog} {name}", ctx)
+
+
+def option_names(command: click.Command, ctx: click.Context) -> list[str]:
+    """Every option spelling of a command (``-I``, ``--import``, ``--help``, ...)."""
+    names = []
+    for param in command.get_params(ctx):
+        if isinstance(param, click.Option):
+            names += [*param.opts, *param.secondary_opts]
+    return names
+
+
+def _help_of(param: click.Option, ctx: click.Context) -> str:
+    text = " ".join((param.help or "").split())
+    if isinstance(param.type, click.Choice) and param.metavar:
+        choices = "|".join(map(str, param.type.choices))
+        if choices not in text:
+            text += f" One of: {choices}."
+    if param.show_default and param.default is not None and not param.is_flag:
+        default = param.default
+        if isinstance(default, float) and default.is_integer():
+            default = f"{default:g}"
+        if "[default:" not in text:
+            text += f" [default: {default}]"
+    return text
+
+
+def options_block(command: click.Command, ctx: click.Context) -> str:
+    out = []
+    for param in command.get_params(ctx):
+        if not isinstance(param, click.Option):
+            continue
+        names = ", ".join(opt(n) for n in [*param.opts, *param.secondary_opts])
+        if not param.is_flag:
+            metavar = param.metavar or (param.type.name.upper() if not isinstance(param.type, click.Choice)
+                                        else "|".join(map(str, param.type.choices)))
+            names += " \\fI" + roff_text(metavar, code_bold=False).replace("-", "\\-") + "\\fR"
+        out += [".TP", names, roff_text(_help_of(param, ctx))]
+    return "\n".join(out)
+
+
+def synopsis_block(group: click.Group, prog: str) -> str:
+    out = []
+    for full, command, ctx in iter_commands(group, prog):
+        if isinstance(command, click.Group) and full == prog:
+            out += [f".B {prog}", "[\\fB\\-\\-version\\fR] [\\fB\\-h\\fR|\\fB\\-\\-help\\fR]", ".br"]
+            continue
+        pieces = []
+        for param in command.get_params(ctx):
+            if isinstance(param, click.Argument):
+                metavar = param.metavar or param.name.upper()
+                if param.nargs == -1 and not metavar.endswith("..."):
+                    metavar += "..."
+                pieces.append(f"\\fI{roff_text(metavar, code_bold=False)}\\fR")
+        out += [f".B {full}", "[\\fIoptions\\fR]" + ("" if not pieces else " " + " ".join(pieces)), ".br"]
+    if out and out[-1] == ".br":
+        out.pop()
+    return "\n".join(out)
+
+
+# ---------------------------------------------------------------------- registry
+
+
+def codes_block() -> str:
+    from playful.diagnostics.codes import REGISTRY, Severity
+
+    out = []
+    for severity, title in ((Severity.ERROR, "Errors"), (Severity.WARNING, "Warnings")):
+        out += [f".SS {title}"]
+        if severity is Severity.WARNING:
+            out += ["Warnings do not change the exit status unless \\fB\\-\\-warnings\\-as\\-errors\\fR "
+                    "is given."]
+        for code in REGISTRY.values():
+            if code.severity is not severity:
+                continue
+            name = roff_text(code.name).replace("-", "\\-")
+            out += [".TP", f"\\fB{code.code}\\fR {name}"]
+            paragraphs = code.explanation.split("\n\n")
+            out.append(roff_text(paragraphs[0]))
+            for paragraph in paragraphs[1:]:
+                out += [".IP", roff_text(paragraph)]
+            if code.example:
+                out += [".IP", "Example:", ".RS", ".PP", ".nf", roff_literal(code.example), ".fi", ".RE"]
+    return "\n".join(out)
+
+
+# ---------------------------------------------------------------------- pages
+
+
+def th_line(page: str) -> str:
+    from playful import __version__
+
+    prog, section, _ = PAGES[page]
+    return f'.TH {prog.upper()} {section} "" "Playful {__version__}" "{MANUAL}"'
+
+
+def generated(page: str) -> dict[str, str]:
+    """What each generated block of ``page`` must hold."""
+    prog, _, module = PAGES[page]
+    blocks: dict[str, str] = {}
+    if module is not None:
+        group = load_group(module)
+        blocks["synopsis"] = synopsis_block(group, prog)
+        for full, command, ctx in iter_commands(group, prog):
+            name = full[len(prog):].strip() or prog
+            blocks[f"options {name}"] = options_block(command, ctx)
+    if page == "playful.5":
+        blocks["codes"] = codes_block()
+    return blocks
+
+
+def blocks_in(text: str) -> dict[str, str]:
+    """The generated blocks a page holds now: name -> content."""
+    found = {}
+    pattern = re.compile(re.escape(MARK_BEGIN) + r"(.+)\n(.*?)\n?" + re.escape(MARK_END) + r"\1\n",
+                         re.DOTALL)
+    for m in pattern.finditer(text):
+        found[m.group(1)] = m.group(2)
+    return found
+
+
+def render(page: str, text: str) -> str:
+    """``text`` with its generated blocks and .TH line rewritten."""
+    wanted = generated(page)
+    for name, content in wanted.items():
+        begin, end = f"{MARK_BEGIN}{name}\n", f"{MARK_END}{name}\n"
+        if begin not in text:
+            raise SystemExit(f"{page}: no block '{MARK_BEGIN}{name}' to fill; add the markers")
+        head, rest = text.split(begin, 1)
+        _, tail = rest.split(end, 1)
+        text = head + begin + content + "\n" + end + tail
+    return re.sub(r"^\.TH .*$", lambda _: th_line(page), text, count=1, flags=re.MULTILINE)
+
+
+def problems(folder: Path = HERE) -> list[str]:
+    out = []
+    for page in PAGES:
+        path = folder / page
+        if not path.exists():
+            out.append(f"{page}: missing")
+            continue
+        text = path.read_text("utf-8")
+        current = blocks_in(text)
+        for name, content in generated(page).items():
+            if name not in current:
+                out.append(f"{page}: no generated block '{name}'")
+            elif current[name] != content:
+                out.append(f"{page}: block '{name}' is out of date")
+        extra = set(current) - set(generated(page))
+        out += [f"{page}: block '{name}' matches nothing any more" for name in sorted(extra)]
+        if not text.startswith(th_line(page) + "\n") and th_line(page) + "\n" not in text:
+            out.append(f"{page}: .TH line out of date")
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description="Generate the man pages' drifting parts.")
+    parser.add_argument("--check", action="store_true", help="only check; exit 1 when out of date")
+    parser.add_argument("--install", metavar="PREFIX", type=Path, default=None,
+                        help="copy the pages into PREFIX/share/man/man1 and man5 (nothing is generated)")
+    args = parser.parse_args(argv)
+    if args.install is not None:
+        for page, (_, section, _) in PAGES.items():
+            folder = args.install / "share" / "man" / f"man{section}"
+            folder.mkdir(parents=True, exist_ok=True)
+            (folder / page).write_bytes((HERE / page).read_bytes())
+            print(f"installed {folder / page}")
+        return 0
+    if args.check:
+        found = problems()
+        for line in found:
+            print(line, file=sys.stderr)
+        if found:
+            print("run: python man/generate.py", file=sys.stderr)
+        return 1 if found else 0
+    for page in PAGES:
+        path = HERE / page
+        text = path.read_text("utf-8")
+        new = render(page, text)
+        if new != text:
+            path.write_text(new, "utf-8")
+            print(f"updated {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
