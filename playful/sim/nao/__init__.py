@@ -43,6 +43,8 @@ OPTIONS = (
     Option("timestep", bounded(float, 1e-4, 0.02), 0.002, "physics step in seconds (the engine period must be "
            "a whole multiple)", "float"),
     Option("obstacles", parse_bool, True, "include the crates and the pillar", "true|false"),
+    Option("sensors", parse_bool, False, "compute the MJCF sensors (torso odometry, IMU, foot bumpers) each step",
+           "true|false"),
     Option("record_size", parse_size, (640, 480), "--record video size WIDTHxHEIGHT", "WxH"),
     Option("record_fps", bounded(float, 1.0, 60.0), 25.0, "--record frames per second of engine time", "float"),
     Option("record_shadows", parse_bool, True, "--record with shadows (false: about 3x cheaper frames)",
@@ -116,7 +118,7 @@ class NaoBackend(Backend):
         wanted = set(scene.BALL_COLORS[:count]) | {c for c in scene.BALL_COLORS if values[c] is not None}
         colors = tuple(c for c in scene.BALL_COLORS if c in wanted)
         self.timestep = float(values["timestep"])
-        self.driver = driver = NaoDriver(colors, self.timestep, values["obstacles"])
+        self.driver = driver = NaoDriver(colors, self.timestep, values["obstacles"], values["sensors"])
         start = tuple(values["robot"]) + (0.0,) * (3 - len(values["robot"]))
         driver.place_robot(*start)
         fixed = {c: tuple(values[c]) for c in colors if values[c] is not None}

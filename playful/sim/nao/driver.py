@@ -82,7 +82,8 @@ class WalkState:
 class NaoDriver:
     """Owns ``MjModel``/``MjData`` of the Nao scene and drives them one engine period at a time."""
 
-    def __init__(self, balls: tuple[str, ...], timestep: float = 0.002, obstacles: bool = True) -> None:
+    def __init__(self, balls: tuple[str, ...], timestep: float = 0.002, obstacles: bool = True,
+                 sensors: bool = False) -> None:
         spec = mujoco.MjSpec.from_file(str(scene.SCENE_FILE))
         for color in scene.BALL_COLORS:
             if color not in balls:
@@ -92,6 +93,8 @@ class NaoDriver:
                 spec.delete(spec.geom(name))
         spec.option.timestep = timestep
         self.model = m = spec.compile()
+        if not sensors:  # odometry, IMU, foot bumpers: in the MJCF, computed only on request
+            m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SENSOR
         self.data = d = mujoco.MjData(m)
         self.timestep = timestep
         self.balls = tuple(c for c in scene.BALL_COLORS if c in balls)

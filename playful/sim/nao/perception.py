@@ -180,17 +180,35 @@ class GeometricPerception(Perception):
         return out
 
 
-#: Chromaticity thresholds per ball colour (int16 r, g, b arrays).
-def _masks(img: np.ndarray) -> dict[str, np.ndarray]:
-    r = img[:, :, 0].astype(np.int16)
-    g = img[:, :, 1].astype(np.int16)
-    b = img[:, :, 2].astype(np.int16)
-    return {
-        "red": (r > 50) & (r > 2 * g) & (r > 2 * b),
-        "green": (g > 40) & (g > 2 * r) & (g > 2 * b),
-        "blue": (b > 50) & (b > 2 * r) & (b > g + g // 2),
-        "yellow": (r > 60) & (g > 50) & (2 * b < g) & (2 * b < r) & (4 * g > 3 * r),
-    }
+#: Chromaticity thresholds per ball colour, on int16 r, g, b planes (robot, floor, walls and
+#: obstacles are kept unsaturated, so ratios suffice).
+_MASKS = {
+    "red": lambda r, g, b: (r > 50) & (r > 2 * g) & (r > 2 * b),
+    "green": lambda r, g, b: (g > 40) & (g > 2 * r) & (g > 2 * b),
+    "blue": lambda r, g, b: (b > 50) & (b > 2 * r) & (2 * b > 3 * g),
+    "yellow": lambda r, g, b: (r > 60) & (g > 50) & (2 * b < g) & (2 * b < r) & (4 * g > 3 * r),
+}
+
+
+def _blob_centre(rows: np.ndarray, cols: np.ndarray, width: int, height: int) -> tuple[float, float] | None:
+    """(u, v) of a ball's centre from its pixels. A blob cut by the image border is completed
+    as a disc (its radius from the uncut extent); None when that centre lies outside the
+    image (the ball is mostly out of view), or the blob is cut on two sides."""
+    r0, r1, c0, c1 = int(rows.min()), int(rows.max()), int(cols.min()), int(cols.max())
+    u, v = float(cols.mean()) + 0.5, float(rows.mean()) + 0.5
+    cut_x = (c0 == 0) + (c1 == width - 1)
+    cut_y = (r0 == 0) + (r1 == height - 1)
+    if cut_x and cut_y or cut_x == 2 or cut_y == 2:
+        return None
+    if cut_x:
+        rho = (r1 - r0 + 1) / 2
+        u = (c1 + 1) - rho if c0 == 0 else c0 + rho
+    elif cut_y:
+        rho = (c1 - c0 + 1) / 2
+        v = (r1 + 1) - rho if r0 == 0 else r0 + rho
+    if not (0.0 <= u <= width and 0.0 <= v <= height):
+        return None
+    return u, v
 
 
 class RenderPerception(Perception):
@@ -203,20 +221,24 @@ class RenderPerception(Perception):
         super().__init__(driver, **kwargs)
         m = driver.model
         camera = self.cameras[0]
-        m.vis.quality.offsamples = 0  # before the context exists: MSAA off
+        # Read when the GL context is made: MSAA off, coarser spheres and capsules (at 160x120
+        # a ball is at most a few dozen pixels wide; 12x8 facets cost half of MuJoCo's 28x16).
+        quality = m.vis.quality
+        saved = quality.offsamples, quality.numslices, quality.numstacks
+        quality.offsamples, quality.numslices, quality.numstacks = 0, 12, 8
         try:
             self.renderer = mujoco.Renderer(m, camera.height, camera.width)
         except Exception as exc:  # no OpenGL
             from ..options import SimError
 
             raise SimError(f"perception=render needs headless OpenGL (MUJOCO_GL=egl or osmesa): {exc}") from None
+        finally:
+            quality.offsamples, quality.numslices, quality.numstacks = saved
         flags = self.renderer.scene.flags
         for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION,
                      mujoco.mjtRndFlag.mjRND_SKYBOX, mujoco.mjtRndFlag.mjRND_HAZE):
             flags[flag] = 0
         self.option = mujoco.MjvOption()
-        self._rows = np.arange(camera.height, dtype=np.float64)[:, None]
-        self._cols = np.arange(camera.width, dtype=np.float64)[None, :]
 
     def image(self, camera: CameraModel) -> np.ndarray:
         self.renderer.update_scene(self.driver.data, camera=camera.cam, scene_option=self.option)
@@ -225,16 +247,18 @@ class RenderPerception(Perception):
 
     def detect(self, camera: CameraModel, colors: list[str]) -> list[Sighting]:
         img = self.image(camera)
-        masks = _masks(img)
+        channels = img.astype(np.int16)
         out = []
         for color in colors:
-            mask = masks[color]
-            n = int(np.count_nonzero(mask))
+            mask = _MASKS[color](channels[:, :, 0], channels[:, :, 1], channels[:, :, 2])
+            rows, cols = np.nonzero(mask)
+            n = rows.size
             if n < self.MIN_PIXELS:
                 continue
-            v = float((mask * self._rows).sum() / n) + 0.5
-            u = float((mask * self._cols).sum() / n) + 0.5
-            s = camera.sighting(color, u, v)
+            centre = _blob_centre(rows, cols, camera.width, camera.height)
+            if centre is None:
+                continue
+            s = camera.sighting(color, *centre)
             if s is not None and s.distance <= MAX_RANGE + 0.5:
                 out.append(s)
         return out

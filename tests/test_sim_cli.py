@@ -1,0 +1,130 @@
+"""``playful run --sim nao`` end to end: options, errors, traces, video, viewer, safe posture."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from playful.cli import playc, playful
+
+REPO = Path(__file__).parent.parent
+ALG2 = REPO / "examples" / "algorithm2.play"
+HELLO = REPO / "examples" / "hello.play"
+
+
+def run(*args, **kwargs):
+    return CliRunner().invoke(playful.main, [str(a) for a in args], **kwargs)
+
+
+def events(path: Path) -> list[dict]:
+    return [json.loads(line) for line in path.read_text("utf-8").splitlines()]
+
+
+def test_a_sim_run_writes_samples_and_prints_a_summary(tmp_path):
+    trace = tmp_path / "t.jsonl"
+    result = run("run", ALG2, "--sim", "nao", "--fast", "--duration", "4", "--seed", "9", "--trace", trace)
+    assert result.exit_code == 0, result.output
+    assert "--sim nao --seed 9: 4.0 s of engine time" in result.output
+    assert "red ball:" in result.output
+    evs = events(trace)
+    assert evs[0]["ev"] == "run" and evs[0]["sim"] == "nao" and evs[0]["seed"] == 9
+    samples = [e for e in evs if e["ev"] == "sample"]
+    assert [round(s["t"], 6) for s in samples] == [round(0.1 * k, 6) for k in range(40)]  # 10 Hz
+    first = samples[0]
+    assert set(first["robot"]) == {"x", "y", "yaw", "head_yaw", "head_pitch", "battery", "sitting"}
+    assert first["robot"]["battery"] == 1.0 and first["robot"]["sitting"] is False
+    assert [b["color"] for b in first["balls"]] == ["red"]
+    assert any(e["ev"] == "start" and e["path"] == "ball_chase/ball_detection" for e in evs)
+
+
+def test_same_seed_same_trace_bytes_and_the_ir_runs_alike(tmp_path):
+    traces = [tmp_path / f"{i}.jsonl" for i in range(3)]
+    for out in traces[:2]:
+        result = run("run", ALG2, "--sim", "nao", "--fast", "--duration", "6", "--seed", "4",
+                     "--sim-option", "balls=2", "--trace", out)
+        assert result.exit_code == 0, result.output
+    assert traces[0].read_bytes() == traces[1].read_bytes()
+    ir = tmp_path / "alg2.json"
+    compiled = CliRunner().invoke(playc.main, ["compile", "-I", "nao", str(ALG2), "-o", str(ir)])
+    assert compiled.exit_code == 0, compiled.output
+    result = run("run", ir, "--sim", "nao", "--fast", "--duration", "6", "--seed", "4",
+                 "--sim-option", "balls=2", "--trace", traces[2])
+    assert result.exit_code == 0, result.output
+    assert traces[2].read_bytes() == traces[0].read_bytes()
+
+
+@pytest.mark.parametrize("args, message", [
+    (("--frequency", "30"), "not a whole multiple of the physics step"),
+    (("--sim-option", "bals=2"), "unknown --sim-option 'bals'"),
+    (("--sim-option", "balls=9"), "--sim-option balls=9"),
+    (("--perception", "sonar"), "perception=sonar"),
+])
+def test_bad_sim_settings_are_clear_errors(args, message):
+    result = run("run", ALG2, "--sim", "nao", "--fast", "--duration", "1", *args)
+    assert result.exit_code == 1
+    assert message in result.output and "Traceback" not in result.output
+
+
+def test_sim_none_and_sim_only_options(tmp_path):
+    result = run("run", HELLO, "--sim", "none", "--fast", "--duration", "2")
+    assert result.exit_code == 0, result.output
+    assert "Hello, world!" in result.output
+    result = run("run", HELLO, "--fast", "--duration", "1", "--record", tmp_path / "x.mp4")
+    assert result.exit_code == 1 and "needs a simulation" in result.output
+    result = run("run", ALG2, "--sim", "gazebo", "--fast", "--duration", "1")
+    assert result.exit_code != 0 and "gazebo" in result.output
+
+
+def test_record_writes_an_mp4(tmp_path):
+    video = tmp_path / "run.mp4"
+    result = run("run", ALG2, "--sim", "nao", "--fast", "--duration", "2", "--record", video,
+                 "--sim-option", "record_size=320x240", "--sim-option", "record_fps=10")
+    assert result.exit_code == 0, result.output
+    data = video.read_bytes()
+    assert data[4:8] == b"ftyp" and len(data) > 5000
+    assert f"{video} (" in result.output
+
+
+def test_record_falls_back_to_gif_without_an_encoder(tmp_path, monkeypatch):
+    import playful.sim.recording as recording
+
+    monkeypatch.setattr(recording, "mp4_encoder", lambda: None)
+    video = tmp_path / "run.mp4"
+    result = run("run", ALG2, "--sim", "nao", "--fast", "--duration", "1", "--record", video,
+                 "--sim-option", "record_size=160x128", "--sim-option", "record_fps=10")
+    assert result.exit_code == 0, result.output
+    assert "no MP4 encoder" in result.output and not video.exists()
+    assert (tmp_path / "run.gif").read_bytes()[:6] == b"GIF89a"
+
+
+def test_viewer_without_a_display_is_a_message_not_a_crash(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    result = run("run", ALG2, "--sim", "nao", "--fast", "--duration", "1", "--viewer")
+    assert result.exit_code == 0, result.output
+    assert "--viewer: no display" in result.output and "running headless" in result.output
+
+
+def test_interrupt_and_end_of_run_leave_the_robot_sitting():
+    from playful.sim import create
+    from playful.sim.session import SimSession
+    from playful.testing import Scenario
+
+    for interrupt in (True, False):
+        backend = create("nao", seed=1)
+        engine = Scenario(ALG2, imports=("nao",), robot=backend.robot).engine(6.0)
+        session = SimSession(engine, backend)
+
+        def ctrl_c(engine):
+            if interrupt and engine.clock.now >= 3.0:
+                raise KeyboardInterrupt
+
+        engine.before_tick.append(ctrl_c)
+        reason = engine.run()
+        assert reason == ("interrupt" if interrupt else "duration")
+        assert not backend.robot.sitting
+        session.finish()
+        assert backend.robot.sitting and backend.robot.walk_velocity() == (0.0, 0.0, 0.0)
