@@ -263,6 +263,31 @@ async def test_non_ascii_before_the_culprit_utf16(client, tmp_path):
     assert (hover.range.start.character, hover.range.end.character) == (18, 23)
 
 
+async def test_crlf_line_endings_and_form_feeds(client, tmp_path):
+    # LSP lines end at \r\n, \r or \n; a form feed (Python's str.splitlines would split there)
+    # inside a comment ends nothing.
+    text = "import nao\r\n# page\x0cbreak\r\nlook_att\r\n"
+    uri = open_doc(client, tmp_path / "crlf.play", text)
+    params = await published(client, uri, version=1)
+    [d] = params.diagnostics
+    assert (d.code, d.range.start.line, d.range.start.character, d.range.end.character) == ("PF101", 2, 0, 8)
+    mark = len(client.published)
+    change_doc(client, uri, 2, edit=(lsp.Range(lsp.Position(2, 7), lsp.Position(2, 8)), ""))  # look_at
+    params = await published(client, uri, version=2, after=mark)
+    assert [d.code for d in params.diagnostics] == ["PF502"]  # look_at needs a target
+
+
+async def test_hover_and_definition_on_an_import(client, tmp_path):
+    text = 'import "robot_nodes.py"\nspin\n'
+    uri = open_doc(client, tmp_path / "imports.play", text)
+    await published(client, uri, version=1)
+    value = await hover_text(client, uri, pos(text, "robot_nodes", delta=2))
+    assert "**vocabulary** `robot_nodes.py`" in value and "`tracker`" in value and "`tired`" in value
+    [target] = await client.text_document_definition_async(lsp.DefinitionParams(
+        text_document=ident(uri), position=pos(text, "robot_nodes", delta=2)))
+    assert target.uri == (tmp_path / "robot_nodes.py").as_uri()
+
+
 async def test_included_file_gets_the_diagnostics_found_in_it(client, tmp_path):
     (tmp_path / "part.play").write_text("turning, whenever batery_low\n", "utf-8")
     text = 'import nao\ninclude "part.play"\npart\n'
@@ -507,6 +532,12 @@ async def test_completion_of_nodes_evaluations_keys_and_scheme_types(client, tmp
 
     nothing = await complete_at(client, uri, CHASE + "\nspin  # a comment @\n")
     assert nothing == {}
+
+    (tmp_path / "other.play").write_text("spin\n", "utf-8")
+    files = await complete_at(client, uri, 'include "@\n' + CHASE)
+    assert "other.play" in files and files["other.play"].kind == lsp.CompletionItemKind.File
+    vocabularies = await complete_at(client, uri, "import @\n" + CHASE)
+    assert {"nao", "console"} <= set(vocabularies)
 
 
 # ---------------------------------------------------------------------- symbols

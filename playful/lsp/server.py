@@ -34,6 +34,8 @@ from urllib.parse import unquote, urlparse
 
 from lsprotocol import types as lsp
 from pygls.lsp.server import LanguageServer
+from pygls.protocol import LanguageServerProtocol
+from pygls.protocol.language_server import lsp_method
 
 from playful import __version__
 
@@ -97,9 +99,25 @@ class Document:
         self.index = LineIndex(self.text)
 
 
+class PlayfulProtocol(LanguageServerProtocol):
+    """pygls's protocol, without its own copy of changed documents.
+
+    pygls splits a document's lines with ``str.splitlines`` (which also breaks at a
+    form feed or U+2028) and, converting a change's range, *rewrites the positions
+    in the received params* when they lie past its idea of a line's end; our
+    handler would then apply a corrupted range. The server keeps its documents
+    itself (:class:`Document`), so pygls's copy is not updated at all.
+    """
+
+    @lsp_method(lsp.TEXT_DOCUMENT_DID_CHANGE)
+    def lsp_text_document__did_change(self, params: lsp.DidChangeTextDocumentParams):
+        if (user_handler := self.fm.features.get(lsp.TEXT_DOCUMENT_DID_CHANGE)) is not None:
+            yield user_handler, (params,), None
+
+
 class PlayfulServer(LanguageServer):
     def __init__(self, imports: tuple[str, ...] = (), debounce: float = 0.0) -> None:
-        super().__init__("playc-lsp", __version__)
+        super().__init__("playc-lsp", __version__, protocol_cls=PlayfulProtocol)
         self.imports = tuple(imports)
         self.debounce = debounce
         self.documents: dict[str, Document] = {}
