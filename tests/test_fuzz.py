@@ -425,7 +425,8 @@ def cli_check(workdir, content, fmt, extra=()):
     if fmt is not None:
         args[1:1] = ["--format", fmt]
     result = invoke(args)
-    lib = check_file(path, display=str(path))
+    imports = tuple(extra[i + 1] for i, arg in enumerate(extra) if arg == "-I")
+    lib = check_file(path, display=str(path), imports=imports)
     failed = lib.failed("--warnings-as-errors" in extra)
     assert result.exit_code == (1 if failed else 0), (result.exit_code, result.stdout)
     if isinstance(content, bytes):
