@@ -177,7 +177,12 @@ class PlayfulServer(LanguageServer):
             return analysis
         task = self.schedule(uri)
         if task is not None:
-            await asyncio.shield(task)
+            try:
+                await asyncio.shield(task)
+            except asyncio.CancelledError:
+                if uri in self.documents:
+                    raise  # this request was cancelled, not the check
+                return None  # the buffer was closed meanwhile
         return self.analyses.get(uri)
 
     def recheck_all(self) -> None:
