@@ -583,3 +583,21 @@ async def test_negotiated_position_encodings(encoding, character, tmp_path):
         await client.shutdown_session()
     finally:
         await client.stop()
+
+
+async def test_vocabularies_from_the_command_line_and_initialization_options(tmp_path):
+    config = ClientServerConfig(server_command=SERVER + ["-I", "console"], client_factory=make_client)
+    client = await config.start()
+    try:
+        capabilities = client_capabilities("neovim")
+        await client.initialize_session(lsp.InitializeParams(
+            capabilities=capabilities, initialization_options={"imports": ["nao"], "debounce": 0.01}))
+        text = "say, priority of 2\nturning, priority of 1\n"  # no import: console from -I, nao from options
+        uri = open_doc(client, tmp_path / "noimport.play", text)
+        params = await published(client, uri, version=1)
+        assert list(params.diagnostics) == []
+        value = await hover_text(client, uri, lsp.Position(0, 1))
+        assert "**leaf** `say`" in value
+        await client.shutdown_session()
+    finally:
+        await client.stop()
