@@ -82,14 +82,22 @@ def test_low_battery_sits_recharges_and_resumes():
 def test_multiple_balls_variant_follows_the_closest(near, far_):
     positions = {near: "1.0,-0.35", far_: "1.7,0.3"}
     run = run_example("multiple_balls.play", 14.0, 0, tuple(sorted(positions.items())))
-    walks = [e for e in run.of("start") if e["path"].endswith("/walk_to")]
-    assert walks and f"[ball:{near}]" in walks[0]["path"]
-    assert run.reached(near, 0.35) is not None
+    both_known = max(e["t"] for e in run.of("spawn"))
+    assert both_known < 1.0
+    reached = run.reached(near, 0.35)
+    assert reached is not None
+    # From the moment both balls are known until the near one is reached, the legs are its.
+    walks = [e for e in run.of("start") if e["path"].endswith("/walk_to") and e["t"] >= both_known]
+    assert walks and all(f"[ball:{near}]" in e["path"] for e in walks if e["t"] < reached)
+    holder = f"ball_chase/following[ball:{near}]/walk_to"
+    assert run.holder("legs", (both_known + reached) / 2) == holder
     assert run.reached(far_, 0.35) is None
-    # Algorithm 2 (no distance in the priority) follows the older key: red, whatever its distance.
+    # Algorithm 2 (no distance in the priority) keeps following the older key: here the far
+    # ball, which the top camera sees first (the near one is below its field of view).
     plain = run_sim(ALG2, 3.0, seed=0, options=positions)
-    first = [e for e in plain.of("start") if e["path"].endswith("/walk_to")][0]
-    assert "[ball:red]" in first["path"]
+    first_seen = plain.of("spawn")[0]["key"]
+    assert first_seen == f"ball:{far_}"
+    assert plain.holder("legs", 2.9) == f"ball_chase/following[ball:{far_}]/walk_to"
 
 
 def test_filter_variant_follows_the_filtered_ball():

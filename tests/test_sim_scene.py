@@ -45,9 +45,12 @@ def test_robot_structure_matches_the_nao():
         assert m.cam_bodyid[c.id] == m.body("Head").id
         assert m.cam_fovy[c.id] == pytest.approx(43.7)
         assert m.cam_pos[c.id][2] == pytest.approx(z)
-    # Collision filtering: robot geoms touch balls and obstacles, not the floor, not each other.
+    # Collision filtering: robot geoms touch balls and obstacles, not the floor, not each other
+    # (head and arm geoms, which cannot reach a ball, collide with nothing).
     robot = [g for g in range(m.ngeom) if m.geom_bodyid[g] != 0 and not m.geom(g).name.startswith("ball")]
-    assert all(m.geom_contype[g] == 2 and m.geom_conaffinity[g] == 0 for g in robot)
+    assert all(m.geom_contype[g] in (0, 2) and m.geom_conaffinity[g] == 0 for g in robot)
+    robot = [g for g in robot if m.geom_contype[g] == 2]
+    assert {"LSole", "RSole", "chest", "pelvis"} <= {m.geom(g).name for g in robot}
     floor = m.geom("floor").id
     assert m.geom_contype[floor] & m.geom_conaffinity[m.geom("ball_red").id]
     assert m.geom_contype[robot[0]] & m.geom_conaffinity[m.geom("ball_red").id]

@@ -37,8 +37,9 @@ OPTIONS = (
     Option("noise", bounded(float, 0.0), 1.0, "geometric perception: pixel noise sigma (px)", "float"),
     Option("dropout", bounded(float, 0.0, 1.0), 0.05, "geometric perception: probability of missing a ball "
            "up to 2.5 m (rising to 0.5 at 4 m)", "float"),
-    Option("bottom_camera", parse_bool, True, "use CameraBottom for balls the top camera does not see",
-           "true|false"),
+    Option("cameras", choice("switch", "both", "top"), "switch", "which head camera looks: switch (one image "
+           "per detection from the active camera, which changes while a ball is missing; like NAOqi), both "
+           "(top, then bottom for the balls the top one missed), top (CameraTop only)", "switch|both|top"),
     Option("camera_size", parse_size, (160, 120), "head camera resolution WIDTHxHEIGHT", "WxH"),
     Option("timestep", bounded(float, 1e-4, 0.02), 0.002, "physics step in seconds (the engine period must be "
            "a whole multiple)", "float"),
@@ -127,11 +128,11 @@ class NaoBackend(Backend):
             driver.place_ball(color, *p)
         width, height = values["camera_size"]
         if values["perception"] == "render":
-            self.perception = RenderPerception(driver, width=width, height=height, bottom=values["bottom_camera"])
+            self.perception = RenderPerception(driver, width=width, height=height, cameras=values["cameras"])
         else:
             self.perception = GeometricPerception(driver, np.random.default_rng(perception_seq), values["noise"],
                                                   values["dropout"], width=width, height=height,
-                                                  bottom=values["bottom_camera"])
+                                                  cameras=values["cameras"])
         self.battery = Battery(values["battery"], values["battery_drain"], values["battery_charge"])
         self.robot = MujocoNao(driver, self.perception, self.battery)
         self._steps: int | None = None

@@ -122,6 +122,8 @@ class NaoDriver:
         self.robot_geom = np.array([m.geom_bodyid[g] in robot_bodies for g in range(m.ngeom)])
         self.obstacle_geom = np.array([m.geom_bodyid[g] == 0 and m.geom(g).name not in ("floor",)
                                        for g in range(m.ngeom)])
+        self._robot_geoms = frozenset(int(g) for g in np.flatnonzero(self.robot_geom))
+        self._obstacle_geoms = frozenset(int(g) for g in np.flatnonzero(self.obstacle_geom))
         self.cam_top = m.camera("CameraTop").id
         self.cam_bottom = m.camera("CameraBottom").id
         # Command state.
@@ -329,16 +331,16 @@ class NaoDriver:
         d = self.data
         touching = set()
         if d.ncon:
-            geoms = d.contact.geom[: d.ncon]
-            robot = self.robot_geom[geoms]
-            obstacle = self.obstacle_geom[geoms]
-            hit = (robot[:, 0] & obstacle[:, 1]) | (robot[:, 1] & obstacle[:, 0])
-            for pair in geoms[hit]:
-                other = pair[1] if self.robot_geom[pair[0]] else pair[0]
-                touching.add(self.model.geom(int(other)).name)
-        for name in sorted(touching - self.contacts_with):
-            self._emit("bump", obstacle=name)
-        self.contacts_with = touching
+            robot, obstacle = self._robot_geoms, self._obstacle_geoms
+            for g1, g2 in d.contact.geom[: d.ncon].tolist():
+                if g1 in robot and g2 in obstacle:
+                    touching.add(g2)
+                elif g2 in robot and g1 in obstacle:
+                    touching.add(g1)
+        if touching != self.contacts_with:
+            for g in sorted(touching - self.contacts_with):
+                self._emit("bump", obstacle=self.model.geom(g).name)
+            self.contacts_with = touching
 
     def _emit(self, ev: str, **fields) -> None:
         if self.events is not None:

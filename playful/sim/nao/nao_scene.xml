@@ -26,6 +26,12 @@
     <default class="joint">
       <geom contype="2" conaffinity="0" group="1" rgba="0.42 0.43 0.46 1"/>
     </default>
+    <default class="shell_visual">
+      <geom contype="0" conaffinity="0" group="1" rgba="0.93 0.93 0.92 1"/>
+    </default>
+    <default class="joint_visual">
+      <geom contype="0" conaffinity="0" group="1" rgba="0.42 0.43 0.46 1"/>
+    </default>
     <default class="ball">
       <geom type="sphere" size="0.04" mass="0.05" condim="6" friction="0.8 0.005 0.002"
             solref="0.01 0.5" contype="1" conaffinity="3"/>
@@ -59,17 +65,17 @@
              castshadow="true" diffuse="0.45 0.45 0.45" specular="0.05 0.05 0.05" attenuation="1 0 0"/>
       <body name="Neck" pos="0 0 0.1265" gravcomp="1">
         <joint name="HeadYaw" axis="0 0 1" range="-2.0857 2.0857"/>
-        <geom class="joint" type="cylinder" size="0.018 0.012" pos="0 0 -0.006" mass="0.078"/>
+        <geom class="joint_visual" type="cylinder" size="0.018 0.012" pos="0 0 -0.006" mass="0.078"/>
         <body name="Head" gravcomp="1">
           <joint name="HeadPitch" axis="0 1 0" range="-0.672 0.5149"/>
-          <geom name="head" class="shell" type="ellipsoid" size="0.055 0.064 0.06" pos="0 0 0.058" mass="0.58"/>
-          <geom name="eye_l" class="joint" type="cylinder" size="0.012 0.003" pos="0.05 0.028 0.05"
+          <geom name="head" class="shell_visual" type="ellipsoid" size="0.055 0.064 0.06" pos="0 0 0.058" mass="0.58"/>
+          <geom name="eye_l" class="joint_visual" type="cylinder" size="0.012 0.003" pos="0.05 0.028 0.05"
                 quat="0.7071 0 0.7071 0" rgba="0.15 0.15 0.18 1" mass="0.005"/>
-          <geom name="eye_r" class="joint" type="cylinder" size="0.012 0.003" pos="0.05 -0.028 0.05"
+          <geom name="eye_r" class="joint_visual" type="cylinder" size="0.012 0.003" pos="0.05 -0.028 0.05"
                 quat="0.7071 0 0.7071 0" rgba="0.15 0.15 0.18 1" mass="0.005"/>
-          <geom name="ear_l" class="joint" type="cylinder" size="0.022 0.006" pos="0 0.062 0.05"
+          <geom name="ear_l" class="joint_visual" type="cylinder" size="0.022 0.006" pos="0 0.062 0.05"
                 quat="0.7071 0.7071 0 0" mass="0.0075"/>
-          <geom name="ear_r" class="joint" type="cylinder" size="0.022 0.006" pos="0 -0.062 0.05"
+          <geom name="ear_r" class="joint_visual" type="cylinder" size="0.022 0.006" pos="0 -0.062 0.05"
                 quat="0.7071 0.7071 0 0" mass="0.0075"/>
           <camera name="CameraTop" pos="0.05871 0 0.06364" fovy="43.7" xyaxes="0 -1 0 0.020942 0 0.999781"/>
           <camera name="CameraBottom" pos="0.05071 0 0.01774" fovy="43.7" xyaxes="0 -1 0 0.638768 0 0.769400"/>
@@ -77,23 +83,23 @@
       </body>
       <body name="LShoulder" pos="0 0.098 0.100" gravcomp="1">
         <joint name="LShoulderPitch" axis="0 1 0" range="-2.0857 2.0857"/>
-        <geom class="shell" type="sphere" size="0.032" mass="0.093"/>
+        <geom class="shell_visual" type="sphere" size="0.032" mass="0.093"/>
         <body name="LBicep" gravcomp="1">
           <joint name="LShoulderRoll" axis="0 0 1" range="-0.3142 1.3265"/>
-          <geom class="shell" type="capsule" size="0.026" fromto="0.01 0 0 0.095 0.015 0" mass="0.158"/>
+          <geom class="shell_visual" type="capsule" size="0.026" fromto="0.01 0 0 0.095 0.015 0" mass="0.158"/>
           <body name="LElbow" pos="0.105 0.015 0" gravcomp="1">
             <joint name="LElbowYaw" axis="1 0 0" range="-2.0857 2.0857"/>
             <inertial pos="0 0 0" mass="0.065" diaginertia="2e-5 2e-5 2e-5"/>
             <body name="LForeArm" gravcomp="1">
               <joint name="LElbowRoll" axis="0 0 1" range="-1.5446 -0.0349"/>
-              <geom class="joint" type="sphere" size="0.024" mass="0.01"/>
-              <geom class="shell" type="capsule" size="0.022" fromto="0.01 0 0 0.056 0 0" mass="0.068"/>
+              <geom class="joint_visual" type="sphere" size="0.024" mass="0.01"/>
+              <geom class="shell_visual" type="capsule" size="0.022" fromto="0.01 0 0 0.056 0 0" mass="0.068"/>
               <body name="LWrist" pos="0.05595 0 0" gravcomp="1">
                 <joint name="LWristYaw" axis="1 0 0" range="-1.8238 1.8238"/>
-                <geom class="joint" type="capsule" size="0.019" fromto="0.005 0 0 0.045 0 -0.009" mass="0.185"/>
+                <geom class="joint_visual" type="capsule" size="0.019" fromto="0.005 0 0 0.045 0 -0.009" mass="0.185"/>
                 <body name="LFinger" pos="0.05 0 -0.01" gravcomp="1">
                   <joint name="LHand" axis="0 0 1" range="0 1"/>
-                  <geom class="joint" type="capsule" size="0.008" fromto="0 0 0 0.02 0 -0.004" mass="0.01"/>
+                  <geom class="joint_visual" type="capsule" size="0.008" fromto="0 0 0 0.02 0 -0.004" mass="0.01"/>
                 </body>
               </body>
             </body>
@@ -102,23 +108,23 @@
       </body>
       <body name="RShoulder" pos="0 -0.098 0.100" gravcomp="1">
         <joint name="RShoulderPitch" axis="0 1 0" range="-2.0857 2.0857"/>
-        <geom class="shell" type="sphere" size="0.032" mass="0.093"/>
+        <geom class="shell_visual" type="sphere" size="0.032" mass="0.093"/>
         <body name="RBicep" gravcomp="1">
           <joint name="RShoulderRoll" axis="0 0 1" range="-1.3265 0.3142"/>
-          <geom class="shell" type="capsule" size="0.026" fromto="0.01 0 0 0.095 -0.015 0" mass="0.158"/>
+          <geom class="shell_visual" type="capsule" size="0.026" fromto="0.01 0 0 0.095 -0.015 0" mass="0.158"/>
           <body name="RElbow" pos="0.105 -0.015 0" gravcomp="1">
             <joint name="RElbowYaw" axis="1 0 0" range="-2.0857 2.0857"/>
             <inertial pos="0 0 0" mass="0.065" diaginertia="2e-5 2e-5 2e-5"/>
             <body name="RForeArm" gravcomp="1">
               <joint name="RElbowRoll" axis="0 0 1" range="0.0349 1.5446"/>
-              <geom class="joint" type="sphere" size="0.024" mass="0.01"/>
-              <geom class="shell" type="capsule" size="0.022" fromto="0.01 0 0 0.056 0 0" mass="0.068"/>
+              <geom class="joint_visual" type="sphere" size="0.024" mass="0.01"/>
+              <geom class="shell_visual" type="capsule" size="0.022" fromto="0.01 0 0 0.056 0 0" mass="0.068"/>
               <body name="RWrist" pos="0.05595 0 0" gravcomp="1">
                 <joint name="RWristYaw" axis="1 0 0" range="-1.8238 1.8238"/>
-                <geom class="joint" type="capsule" size="0.019" fromto="0.005 0 0 0.045 0 -0.009" mass="0.185"/>
+                <geom class="joint_visual" type="capsule" size="0.019" fromto="0.005 0 0 0.045 0 -0.009" mass="0.185"/>
                 <body name="RFinger" pos="0.05 0 -0.01" gravcomp="1">
                   <joint name="RHand" axis="0 0 1" range="0 1"/>
-                  <geom class="joint" type="capsule" size="0.008" fromto="0 0 0 0.02 0 -0.004" mass="0.01"/>
+                  <geom class="joint_visual" type="capsule" size="0.008" fromto="0 0 0 0.02 0 -0.004" mass="0.01"/>
                 </body>
               </body>
             </body>

@@ -9,9 +9,9 @@
   chromaticity; the blob centroid is the measurement.
 
 Both turn a pixel (u, v) into a world position the same way: the camera ray through the
-pixel, intersected with the plane z = ball radius. CameraTop is looked at first; CameraBottom
-serves the colours the top camera did not see (the top camera's blind zone is closer than
-about 0.36 m: a robot standing at a ball sees it only with the bottom camera).
+pixel, intersected with the plane z = ball radius. Which camera looks is a policy shared
+by both modes (:class:`Perception`): the top camera's blind zone is closer than about
+0.36 m, so a robot standing at a ball sees it only with the bottom camera.
 """
 
 from __future__ import annotations
@@ -94,15 +94,25 @@ class CameraModel:
 
 
 class Perception:
-    """Common part: cameras, the top-then-bottom policy, caching per engine tick."""
+    """Common part: the two cameras, which of them looks (``cameras``), caching per tick.
+
+    ``cameras``:
+    - ``switch`` (default; NAOqi's "active camera"): one image per detection, from the active
+      camera; it stays active while it sees every ball, else the other camera becomes active
+      for the next frame (so a lost ball is looked for in both, at half the rate each);
+    - ``both``: every detection looks through CameraTop, then CameraBottom for the balls the
+      top one did not see;
+    - ``top``: CameraTop only.
+    """
 
     mode = "?"
 
-    def __init__(self, driver, width: int = 160, height: int = 120, bottom: bool = True) -> None:
+    def __init__(self, driver, width: int = 160, height: int = 120, cameras: str = "switch") -> None:
         self.driver = driver
-        self.cameras = [CameraModel(driver, driver.cam_top, "top", width, height)]
-        if bottom:
-            self.cameras.append(CameraModel(driver, driver.cam_bottom, "bottom", width, height))
+        self.policy = cameras
+        self.cameras = [CameraModel(driver, driver.cam_top, "top", width, height),
+                        CameraModel(driver, driver.cam_bottom, "bottom", width, height)]
+        self.active = 0
         self._cache: tuple[int, list[Sighting]] | None = None
         self.frames = 0  # camera images processed (rendered, or computed)
 
@@ -110,14 +120,21 @@ class Perception:
         tick = self.driver.ticks
         if self._cache is not None and self._cache[0] == tick:
             return self._cache[1]
+        balls = self.driver.balls
         found: dict[str, Sighting] = {}
-        for camera in self.cameras:
-            missing = [c for c in self.driver.balls if c not in found]
-            if not missing:
-                break
-            for s in self.detect(camera, missing):
+        if self.policy == "switch":
+            for s in self.detect(self.cameras[self.active], list(balls)):
                 found.setdefault(s.color, s)
-        result = [found[c] for c in self.driver.balls if c in found]
+            if len(found) < len(balls):
+                self.active = 1 - self.active
+        else:
+            for camera in self.cameras[: 1 if self.policy == "top" else 2]:
+                missing = [c for c in balls if c not in found]
+                if not missing:
+                    break
+                for s in self.detect(camera, missing):
+                    found.setdefault(s.color, s)
+        result = [found[c] for c in balls if c in found]
         self._cache = (tick, result)
         return result
 
@@ -239,6 +256,7 @@ class RenderPerception(Perception):
                      mujoco.mjtRndFlag.mjRND_SKYBOX, mujoco.mjtRndFlag.mjRND_HAZE):
             flags[flag] = 0
         self.option = mujoco.MjvOption()
+        self.option.flags[mujoco.mjtVisFlag.mjVIS_TEXTURE] = 0  # plain floor: cheaper, segments alike
 
     def image(self, camera: CameraModel) -> np.ndarray:
         self.renderer.update_scene(self.driver.data, camera=camera.cam, scene_option=self.option)

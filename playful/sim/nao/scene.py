@@ -13,8 +13,9 @@ Design (``shared/nao_sim_notes.md``):
   (a slide servoed to the height the legs give) and ``base_yaw`` — slides before the
   hinge, so the slides stay world-aligned. Walking is the velocity actuators
   ``walk_x/walk_y/walk_yaw`` (the driver rotates body-frame commands by the yaw);
-- every robot body has ``gravcomp="1"``; robot geoms are ``contype=2 conaffinity=0``:
+- every robot body has ``gravcomp="1"``; torso and leg geoms are ``contype=2 conaffinity=0``:
   they touch balls and obstacles (``conaffinity=3``) but neither the floor nor each other;
+  head and arm geoms collide with nothing (they cannot reach a ball; 10% of a physics step);
 - 26 hinges, ``RHipYawPitch`` coupled to ``LHipYawPitch`` by an equality: 25 motors;
 - ``CameraTop``/``CameraBottom`` on the head at the V4+ poses, ``fovy`` 43.7° (V6).
 """
@@ -113,23 +114,23 @@ def _arm(side: str) -> str:
     return f"""
       <body name="{side}Shoulder" pos="0 {_f(0.098 * s)} 0.100" gravcomp="1">
         <joint name="{side}ShoulderPitch" axis="0 1 0" range="{_f(*LIMITS[side + 'ShoulderPitch'])}"/>
-        <geom class="shell" type="sphere" size="0.032" mass="0.093"/>
+        <geom class="shell_visual" type="sphere" size="0.032" mass="0.093"/>
         <body name="{side}Bicep" gravcomp="1">
           <joint name="{side}ShoulderRoll" axis="0 0 1" range="{_f(*LIMITS[side + 'ShoulderRoll'])}"/>
-          <geom class="shell" type="capsule" size="0.026" fromto="0.01 0 0 0.095 {_f(0.015 * s)} 0" mass="0.158"/>
+          <geom class="shell_visual" type="capsule" size="0.026" fromto="0.01 0 0 0.095 {_f(0.015 * s)} 0" mass="0.158"/>
           <body name="{side}Elbow" pos="0.105 {_f(0.015 * s)} 0" gravcomp="1">
             <joint name="{side}ElbowYaw" axis="1 0 0" range="{_f(*LIMITS[side + 'ElbowYaw'])}"/>
             <inertial pos="0 0 0" mass="0.065" diaginertia="2e-5 2e-5 2e-5"/>
             <body name="{side}ForeArm" gravcomp="1">
               <joint name="{side}ElbowRoll" axis="0 0 1" range="{_f(*LIMITS[side + 'ElbowRoll'])}"/>
-              <geom class="joint" type="sphere" size="0.024" mass="0.01"/>
-              <geom class="shell" type="capsule" size="0.022" fromto="0.01 0 0 0.056 0 0" mass="0.068"/>
+              <geom class="joint_visual" type="sphere" size="0.024" mass="0.01"/>
+              <geom class="shell_visual" type="capsule" size="0.022" fromto="0.01 0 0 0.056 0 0" mass="0.068"/>
               <body name="{side}Wrist" pos="0.05595 0 0" gravcomp="1">
                 <joint name="{side}WristYaw" axis="1 0 0" range="{_f(*LIMITS[side + 'WristYaw'])}"/>
-                <geom class="joint" type="capsule" size="0.019" fromto="0.005 0 0 0.045 0 -0.009" mass="0.185"/>
+                <geom class="joint_visual" type="capsule" size="0.019" fromto="0.005 0 0 0.045 0 -0.009" mass="0.185"/>
                 <body name="{side}Finger" pos="0.05 0 -0.01" gravcomp="1">
                   <joint name="{side}Hand" axis="0 0 1" range="0 1"/>
-                  <geom class="joint" type="capsule" size="0.008" fromto="0 0 0 0.02 0 -0.004" mass="0.01"/>
+                  <geom class="joint_visual" type="capsule" size="0.008" fromto="0 0 0 0.02 0 -0.004" mass="0.01"/>
                 </body>
               </body>
             </body>
@@ -253,6 +254,12 @@ def build(colors=BALL_COLORS, timestep: float = 0.002) -> str:
     <default class="joint">
       <geom contype="2" conaffinity="0" group="1" rgba="0.42 0.43 0.46 1"/>
     </default>
+    <default class="shell_visual">
+      <geom contype="0" conaffinity="0" group="1" rgba="0.93 0.93 0.92 1"/>
+    </default>
+    <default class="joint_visual">
+      <geom contype="0" conaffinity="0" group="1" rgba="0.42 0.43 0.46 1"/>
+    </default>
     <default class="ball">
       <geom type="sphere" size="{BALL_RADIUS}" mass="{BALL_MASS}" condim="6" friction="0.8 0.005 0.002"
             solref="0.01 0.5" contype="1" conaffinity="3"/>
@@ -280,17 +287,17 @@ def build(colors=BALL_COLORS, timestep: float = 0.002) -> str:
              castshadow="true" diffuse="0.45 0.45 0.45" specular="0.05 0.05 0.05" attenuation="1 0 0"/>
       <body name="Neck" pos="0 0 0.1265" gravcomp="1">
         <joint name="HeadYaw" axis="0 0 1" range="{_f(*LIMITS['HeadYaw'])}"/>
-        <geom class="joint" type="cylinder" size="0.018 0.012" pos="0 0 -0.006" mass="0.078"/>
+        <geom class="joint_visual" type="cylinder" size="0.018 0.012" pos="0 0 -0.006" mass="0.078"/>
         <body name="Head" gravcomp="1">
           <joint name="HeadPitch" axis="0 1 0" range="{_f(*LIMITS['HeadPitch'])}"/>
-          <geom name="head" class="shell" type="ellipsoid" size="0.055 0.064 0.06" pos="0 0 0.058" mass="0.58"/>
-          <geom name="eye_l" class="joint" type="cylinder" size="0.012 0.003" pos="0.05 0.028 0.05"
+          <geom name="head" class="shell_visual" type="ellipsoid" size="0.055 0.064 0.06" pos="0 0 0.058" mass="0.58"/>
+          <geom name="eye_l" class="joint_visual" type="cylinder" size="0.012 0.003" pos="0.05 0.028 0.05"
                 quat="0.7071 0 0.7071 0" rgba="0.15 0.15 0.18 1" mass="0.005"/>
-          <geom name="eye_r" class="joint" type="cylinder" size="0.012 0.003" pos="0.05 -0.028 0.05"
+          <geom name="eye_r" class="joint_visual" type="cylinder" size="0.012 0.003" pos="0.05 -0.028 0.05"
                 quat="0.7071 0 0.7071 0" rgba="0.15 0.15 0.18 1" mass="0.005"/>
-          <geom name="ear_l" class="joint" type="cylinder" size="0.022 0.006" pos="0 0.062 0.05"
+          <geom name="ear_l" class="joint_visual" type="cylinder" size="0.022 0.006" pos="0 0.062 0.05"
                 quat="0.7071 0.7071 0 0" mass="0.0075"/>
-          <geom name="ear_r" class="joint" type="cylinder" size="0.022 0.006" pos="0 -0.062 0.05"
+          <geom name="ear_r" class="joint_visual" type="cylinder" size="0.022 0.006" pos="0 -0.062 0.05"
                 quat="0.7071 0.7071 0 0" mass="0.0075"/>
           {top}
           {bottom}
