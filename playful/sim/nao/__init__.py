@@ -208,17 +208,32 @@ class NaoBackend(Backend):
             renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = int(self.settings.get("record_shadows", True))
             camera = mujoco.MjvCamera()
             camera.type = mujoco.mjtCamera.mjCAMERA_FREE
-            camera.distance, camera.azimuth, camera.elevation = 2.4, 215.0, -30.0
-            x, y, _ = self.driver.pose()
-            camera.lookat[:] = (x, y, 0.2)
+            camera.azimuth, camera.elevation = 215.0, -32.0
+            centre, distance = self._framing()
+            camera.lookat[:] = centre
+            camera.distance = distance
             self._frame = (renderer, camera)
         renderer, camera = self._frame
-        x, y, _ = self.driver.pose()
-        # Follow the robot smoothly; keep it and the balls near it in the picture.
-        camera.lookat[0] += 0.15 * (x - camera.lookat[0])
-        camera.lookat[1] += 0.15 * (y - camera.lookat[1])
+        # Keep the robot and the balls near it in the picture, smoothly.
+        centre, distance = self._framing()
+        camera.lookat[:] += 0.06 * (np.asarray(centre) - camera.lookat)
+        camera.distance += 0.06 * (distance - camera.distance)
         renderer.update_scene(d, camera=camera)
         return renderer.render()
+
+    def _framing(self) -> tuple[tuple[float, float, float], float]:
+        """Look-at point and distance that frame the robot and the balls within 3 m of it."""
+        x, y, _ = self.driver.pose()
+        points = [(x, y)]
+        for color in self.driver.balls:
+            bx, by, _ = self.driver.ball_position(color)
+            if math.hypot(bx - x, by - y) < 3.0:
+                points.append((bx, by))
+        xs, ys = [p[0] for p in points], [p[1] for p in points]
+        cx, cy = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
+        radius = max(math.hypot(px - cx, py - cy) for px, py in points) + 0.45
+        distance = min(6.0, max(1.9, radius / math.tan(math.radians(22.5)) * 1.05))
+        return (cx, cy, 0.2), distance
 
     def viewer_target(self):
         return self.driver.model, self.driver.data

@@ -6,7 +6,7 @@
   <statistic center="0 0 0.3" extent="2.0"/>
   <visual>
     <global offwidth="1280" offheight="960" azimuth="150" elevation="-25"/>
-    <quality shadowsize="1024" offsamples="0"/>
+    <quality shadowsize="2048" offsamples="0"/>
     <map znear="0.01" zfar="50"/>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.45 0.45 0.45" specular="0.05 0.05 0.05"/>
   </visual>
