@@ -93,8 +93,10 @@ def kick_table() -> int:
     print("| swing speed (fraction of max) | roll distance (m) | direction (deg) |")
     print("|---|---|---|")
     for fraction in (0.1, 0.15, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.7, 1.0):
-        drv = NaoDriver(("red",))
+        drv = NaoDriver(("red",), obstacles=False)
+        drv.place_robot(-2.7, 0.0, 0.0)  # 5.5 m of floor ahead, to the wall
         sx, sy = KICK_SPOT["left"]
+        sx -= 2.7
         drv.place_ball("red", sx, sy)
         for _ in range(10):
             drv.step(0.02, 10)

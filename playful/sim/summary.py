@@ -72,6 +72,15 @@ class RunSummary:
                              f"(closest {self.closest[color]:.2f} m)")
             else:
                 lines.append(f"  {color} ball: not reached (closest {self.closest[color]:.2f} m)")
+        if self.first and len(self.last.get("balls", ())) >= 2:
+            def pair(sample):
+                balls = sample["balls"]
+                return min(((math.hypot(a["x"] - b["x"], a["y"] - b["y"]), a["color"], b["color"])
+                            for i, a in enumerate(balls) for b in balls[i + 1:]))
+            d1, a, b = pair(self.last)
+            start = pair(self.first)[0]
+            lines.append(f"  closest balls at the end: {a} and {b}, {d1:.2f} m apart "
+                         f"(closest pair at the start: {start:.2f} m)")
         if self.switches:
             shown = [f"{a}->{b} at {t:.1f} s" for t, _, a, b in self.switches[:6]]
             more = f" (+{len(self.switches) - 6} more)" if len(self.switches) > 6 else ""

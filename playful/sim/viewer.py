@@ -33,12 +33,17 @@ def display_problem(environ=None) -> str | None:
 class Viewer:
     """A passive MuJoCo viewer synchronised after each engine tick."""
 
-    def __init__(self, model, data) -> None:
+    def __init__(self, model, data, track_body: str | None = "torso") -> None:
+        import mujoco
         import mujoco.viewer
 
         self.handle = mujoco.viewer.launch_passive(model, data, show_left_ui=False, show_right_ui=False)
         with self.handle.lock():
-            self.handle.cam.distance, self.handle.cam.azimuth, self.handle.cam.elevation = 3.0, 215.0, -30.0
+            cam = self.handle.cam
+            cam.distance, cam.azimuth, cam.elevation = 2.6, 215.0, -30.0
+            if track_body is not None:  # follow the robot (double-click elsewhere to look around)
+                cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+                cam.trackbodyid = model.body(track_body).id
 
     def sync(self) -> None:
         handle = self.handle

@@ -70,7 +70,7 @@ KICK_SPOT = {"left": (0.175, 0.056), "right": (0.175, -0.056)}
 #: Kick calibration: swing speed (fraction of max joint speed) -> roll distance (m), measured
 #: in this scene at the shipped timestep (``bench/sim_bench.py --kick-table`` re-measures it).
 KICK_TABLE = ((0.10, 0.10), (0.15, 0.16), (0.25, 0.29), (0.30, 0.40), (0.35, 0.49), (0.40, 0.64), (0.45, 0.78),
-              (0.50, 0.97), (0.55, 1.25), (0.60, 1.47), (0.70, 2.27), (1.00, 3.30))
+              (0.50, 0.97), (0.55, 1.25), (0.60, 1.47), (0.70, 2.27), (1.00, 4.88))
 
 
 @dataclass
