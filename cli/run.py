@@ -88,6 +88,7 @@ def _run(request: RunRequest, loaded, bindings, robot, session=None, summary=Non
     try:
         if request.trace_path:
             try:
+                Path(request.trace_path).parent.mkdir(parents=True, exist_ok=True)
                 trace_file = open(request.trace_path, "w", encoding="utf-8")
             except OSError as exc:
                 if session is not None:
@@ -198,6 +199,7 @@ def _run_sim(request: RunRequest, loaded, bindings, name: str) -> int:
 
             settings = backend.settings
             try:
+                Path(request.record).parent.mkdir(parents=True, exist_ok=True)
                 recorder = Recorder(request.record, settings.get("record_size", (640, 480)),
                                     settings.get("record_fps", 25.0))
             except OSError as exc:
