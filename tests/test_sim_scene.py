@@ -179,3 +179,22 @@ def test_battery_drains_with_activity_and_charges_sitting():
     for _ in range(50):
         sim.step(0.02)
     assert sim.robot.sitting and sim.robot.battery == pytest.approx(low + 0.05, abs=0.002)
+
+
+def test_the_kalman_filter_smooths_noisy_positions():
+    from playful.stdlib.nao.kalman import ConstantVelocityKalman
+
+    rng = np.random.default_rng(0)
+    kf = ConstantVelocityKalman(process_noise=0.05, measurement_noise=0.05)
+    raw, filtered = [], []
+    for k in range(300):
+        t = k / 30
+        truth = (0.5 + 0.2 * t, -0.1 * t)
+        measured = (truth[0] + rng.normal(0, 0.05), truth[1] + rng.normal(0, 0.05))
+        kf.predict(t)
+        kf.update(measured)
+        if k > 60:
+            raw.append(math.dist(measured, truth))
+            filtered.append(math.dist(kf.position, truth))
+    assert np.mean(filtered) < 0.5 * np.mean(raw)
+    assert kf.state[2] == pytest.approx(0.2, abs=0.05) and kf.state[3] == pytest.approx(-0.1, abs=0.05)

@@ -17,6 +17,7 @@ by both modes (:class:`Perception`): the top camera's blind zone is closer than 
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass
 
 import mujoco
@@ -255,10 +256,14 @@ class RenderPerception(Perception):
         for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION,
                      mujoco.mjtRndFlag.mjRND_SKYBOX, mujoco.mjtRndFlag.mjRND_HAZE):
             flags[flag] = 0
+        self._thread = threading.get_ident()
         self.option = mujoco.MjvOption()
         self.option.flags[mujoco.mjtVisFlag.mjVIS_TEXTURE] = 0  # plain floor: cheaper, segments alike
 
     def image(self, camera: CameraModel) -> np.ndarray:
+        if threading.get_ident() != self._thread:
+            raise RuntimeError("perception=render draws on the thread that runs the simulation: a threaded "
+                               "leaf cannot look through the cameras (an OpenGL context belongs to one thread)")
         self.renderer.update_scene(self.driver.data, camera=camera.cam, scene_option=self.option)
         self.frames += 1
         return self.renderer.render()
