@@ -19,6 +19,17 @@ def run(*args, **kwargs):
     return CliRunner().invoke(playful.main, [str(a) for a in args], **kwargs)
 
 
+@pytest.fixture(scope="module")
+def headless_gl():
+    """Skip where no headless OpenGL (EGL/OSMesa) is installed: recording needs one."""
+    from playful.sim import SimError, create
+
+    try:
+        create("nao", options={"perception": "render", "balls": "0"}).close()
+    except SimError as exc:
+        pytest.skip(str(exc))
+
+
 def events(path: Path) -> list[dict]:
     return [json.loads(line) for line in path.read_text("utf-8").splitlines()]
 
@@ -78,7 +89,7 @@ def test_sim_none_and_sim_only_options(tmp_path):
     assert result.exit_code != 0 and "gazebo" in result.output
 
 
-def test_record_writes_an_mp4(tmp_path):
+def test_record_writes_an_mp4(tmp_path, headless_gl):
     video = tmp_path / "run.mp4"
     result = run("run", ALG2, "--sim", "nao", "--fast", "--duration", "2", "--record", video,
                  "--sim-option", "record_size=320x240", "--sim-option", "record_fps=10")
@@ -88,7 +99,7 @@ def test_record_writes_an_mp4(tmp_path):
     assert f"{video} (" in result.output
 
 
-def test_record_falls_back_to_gif_without_an_encoder(tmp_path, monkeypatch):
+def test_record_falls_back_to_gif_without_an_encoder(tmp_path, monkeypatch, headless_gl):
     import playful.sim.recording as recording
 
     monkeypatch.setattr(recording, "mp4_encoder", lambda: None)
