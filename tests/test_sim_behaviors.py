@@ -44,19 +44,54 @@ def test_algorithm2_reaches_the_ball_within_30s(seed):
     assert 0.8 <= start <= 2.0
 
 
+CAMERAS = {"top": ((0.05871, 0.0, 0.06364), math.radians(1.2)),
+           "bottom": ((0.05071, 0.0, 0.01774), math.radians(39.7))}
+
+
+def image_angle(sample: dict, color: str, camera: str) -> float:
+    """Horizontal image angle (rad) of a ball in a head camera, from a sample's ground truth
+    (standing posture: torso 0.3199 m up, neck 0.1265 m above it, NAOqi camera poses)."""
+    r = sample["robot"]
+    ball = next(b for b in sample["balls"] if b["color"] == color)
+    (cx, cy, cz), tilt = CAMERAS[camera]
+    yaw, hy, hp = r["yaw"], r["head_yaw"], r["head_pitch"]
+    # Camera position: head pitch (about y), head yaw and body yaw (about z), neck and torso heights.
+    px, pz = cx * math.cos(hp) + cz * math.sin(hp), -cx * math.sin(hp) + cz * math.cos(hp)
+    heading = yaw + hy
+    pos = (r["x"] + px * math.cos(heading), r["y"] + px * math.sin(heading), 0.3199 + 0.1265 + pz)
+    d = (ball["x"] - pos[0], ball["y"] - pos[1], 0.04 - pos[2])
+    down = hp + tilt  # optical axis: along the heading, pitched down
+    forward = (math.cos(down) * math.cos(heading), math.cos(down) * math.sin(heading), -math.sin(down))
+    right = (math.sin(heading), -math.cos(heading), 0.0)
+    return math.atan2(sum(a * b for a, b in zip(d, right)), sum(a * b for a, b in zip(d, forward)))
+
+
+def test_image_angle_matches_the_simulated_cameras():
+    from playful.sim import create
+
+    sim = create("nao", seed=3, options={"red": "0.9,0.4"})
+    sim.robot.set_head(0.3, 0.2, 1.0)
+    sim.check_period(50)
+    for _ in range(50):
+        sim.step(0.02)
+    sample = sim.sample()
+    for camera in ("top", "bottom"):
+        expected = sim.robot.camera_angles(sim.driver.ball_position("red"), camera)[0]
+        assert image_angle(sample, "red", camera) == pytest.approx(expected, abs=2e-3)
+
+
 @pytest.mark.parametrize("seed", SEEDS)
 def test_look_at_keeps_the_ball_centred(seed):
-    """While look_at runs (after 1 s of settling), the ball's bearing from the head camera's
-    axis stays under 5 degrees (ground truth: ball, base pose and HeadYaw from the samples)."""
+    """While look_at runs (after 1 s of settling), the ball stays within 5 degrees of the
+    optical axis of the head camera look_at centres it in (ground truth from the samples),
+    except where HeadYaw is at its limit and the ball cannot be centred."""
     run = alg2(seed)
     spans = run.intervals(LOOK_AT)
     assert spans and sum(b - a for a, b in spans) > 5.0
     errors = []
     for s in run.samples:
-        if any(a + 1.0 <= s["t"] < b for a, b in spans):
-            r, ball = s["robot"], s["balls"][0]
-            bearing = math.atan2(ball["y"] - r["y"], ball["x"] - r["x"]) - r["yaw"] - r["head_yaw"]
-            errors.append(abs(math.degrees(wrap(bearing))))
+        if any(a + 1.0 <= s["t"] < b for a, b in spans) and abs(s["robot"]["head_yaw"]) < 2.0:
+            errors.append(min(abs(math.degrees(image_angle(s, "red", c))) for c in CAMERAS))
     assert len(errors) > 40
     assert max(errors) < 5.0, max(errors)
 
