@@ -1,26 +1,18 @@
 #!/usr/bin/env bash
-# Set up (see setup.sh) and run the main demo: check and compile the paper's Algorithm 2.
+# Set up (see setup.sh) and run the main demo: the paper's Algorithm 2 on the simulated Nao,
+# headless. Writes out/algorithm2.{json,jsonl,mp4,svg} and prints what happened.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bash scripts/setup.sh
+export MUJOCO_GL=${MUJOCO_GL:-egl}
 mkdir -p out
-echo "\$ playc check -I nao examples/algorithm2.play"
-.venv/bin/playc check -I nao examples/algorithm2.play
-echo "\$ playc compile -I nao examples/algorithm2.play -o out/algorithm2.json"
-.venv/bin/playc compile -I nao examples/algorithm2.play -o out/algorithm2.json
-.venv/bin/python - <<'PY'
-import json
-ir = json.load(open("out/algorithm2.json"))
-defs = {d["name"]: d for d in ir["definitions"]}
-
-def show(statements, depth=0, seen=()):
-    for s in statements:
-        target = f"targeting {s['targeting']}: " if s["targeting"] else ""
-        print("  " * depth + "- " + target + s["node"])
-        if s["node"] in defs and s["node"] not in seen:
-            show(defs[s["node"]]["statements"], depth + 1, seen + (s["node"],))
-
-print(f"out/algorithm2.json: Playful IR version {ir['playful_ir']}, "
-      f"{len(ir['definitions'])} definitions; the tree:")
-show(ir["root"]["statements"])
-PY
+run() { echo "\$ $*"; "$@"; }
+run .venv/bin/playc check -I nao examples/algorithm2.play
+run .venv/bin/playc compile -I nao examples/algorithm2.play -o out/algorithm2.json
+run .venv/bin/playful run examples/algorithm2.play --sim nao --fast --duration 60 --seed 1 \
+    --sim-option balls=2 --sim-option battery_drain=0.02 --sim-option battery_charge=0.1 \
+    --sim-option record_shadows=false \
+    --trace out/algorithm2.jsonl --record out/algorithm2.mp4
+run .venv/bin/playful graph examples/algorithm2.play -I nao -o out/algorithm2.svg
+run .venv/bin/playful graph examples/algorithm2.play -I nao --trace out/algorithm2.jsonl --at 14 \
+    -o out/algorithm2_at_14s.svg

@@ -37,8 +37,8 @@ def test_watchdog_names_a_tick_that_blocks(tmp_path):
 
 
 def test_a_long_starved_leaf_gets_a_note(tmp_path):
-    engine = engine_for(tmp_path, "legs, priority of 2\nlegs | label=\"starved\"\n", 1.0,
-                        starvation_note=0.5)
+    engine = engine_for(tmp_path, "legs, priority of 2\nlegs | label=\"starved\"\n", 0.8,
+                        starvation_note=0.5, fast=False)
     engine.run()
     out = engine.stderr.getvalue()
     assert out.count("note: legs#2 has waited") == 1 and "held by legs" in out
@@ -48,3 +48,10 @@ def test_lock_step_runs_report_no_overruns(tmp_path):
     engine = engine_for(tmp_path, "dawdler | seconds=0.03\n", 0.2, overrun_report_every=0.0)
     engine.run()
     assert "overran" not in engine.stderr.getvalue()
+
+
+def test_lock_step_runs_give_no_starvation_notes(tmp_path):
+    # In a lock-step (test, batch) run a branch starved by design is not news.
+    engine = engine_for(tmp_path, "legs, priority of 2\nlegs\n", 1.0, starvation_note=0.5)
+    engine.run()
+    assert "has waited" not in engine.stderr.getvalue()

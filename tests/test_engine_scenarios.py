@@ -235,3 +235,14 @@ def test_final_stops_carry_the_duration(tmp_path):
     r = run(tmp_path, "probe\n", duration=0.33)
     assert r.of("stop")[-1]["t"] == 0.33
     assert r.recorder.calls("tick")[-1][0] == pytest.approx(0.32)
+
+
+def test_numpy_scalars_are_accepted_as_booleans_and_numbers():
+    import numpy
+
+    from playful.engine.compile import is_boolean, is_number
+
+    assert is_boolean(numpy.bool_(True)) and is_boolean(numpy.False_)
+    assert is_number(numpy.float64(1.5)) and is_number(numpy.int32(2))
+    assert not is_number(numpy.bool_(True)) and not is_boolean(numpy.float64(1.0))
+    assert not is_number(True) and not is_boolean(1)

@@ -26,7 +26,11 @@ class EvaluationTypeError(TypeError):
 
 
 def is_boolean(value: Any) -> bool:
-    return value is True or value is False or type(value).__name__ == "bool_"
+    """bool, or a numpy Boolean scalar (``numpy.bool_``; its class is named ``bool`` in numpy 2)."""
+    if value is True or value is False:
+        return True
+    kind = type(value)
+    return kind.__module__ == "numpy" and kind.__name__ in ("bool_", "bool")
 
 
 def is_number(value: Any) -> bool:

@@ -48,7 +48,7 @@ class RunOptions:
     keep_trace: bool = False           # keep events in memory (tests, snapshots)
     fault_backoff: float = 1.0         # seconds of engine time before a faulted statement retries
     stop_grace: float = 0.5            # wall seconds to wait for a threaded tick at stop()
-    starvation_note: float = 10.0      # engine seconds blocked before a note
+    starvation_note: float = 10.0      # engine seconds blocked before a note (wall-clock runs only)
     watchdog: float = 2.0              # wall seconds a hook may block before a warning
     overrun_report_every: float = 5.0  # wall seconds between tick-overrun warnings
     stderr: IO[str] | None = None
@@ -129,7 +129,7 @@ class Engine:
                 self.trace.event("blocked", path=leaf.path, resource=resource, by=holder.path)
                 if previous is None:
                     leaf.blocked_since = now
-            elif now - leaf.blocked_since >= note_after:
+            elif not self.options.fast and now - leaf.blocked_since >= note_after:
                 self.health.starving(leaf, resource, holder, now)
         for leaf in self.blocked:
             if leaf not in current:
