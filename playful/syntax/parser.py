@@ -118,10 +118,24 @@ class Parser:
         self._lock = threading.Lock()
         self._scanner, self._ignored = self._compile_scanner()
         conf = self._lark.parse_interactive().parser_state.parse_conf
-        self._states = conf.states
         self._start_state, self._end_state = conf.start_state, conf.end_state
-        self._reductions = {rule: (len(rule.expansion), rule.origin.name, callback)
-                            for rule, callback in conf.callbacks.items()}
+        self._table = self._flatten(conf)
+
+    @staticmethod
+    def _flatten(conf) -> dict:
+        """lark's parse table as state -> terminal -> action tuple, ready for the loop below.
+
+        A shift is ``(next_state,)``; a reduction ``(size, nonterminal, callback)``,
+        where callback is None for ``?rule`` reductions of one child, which keep
+        that child as their value (most of an expression's reductions).
+        """
+        reductions = {}
+        for rule, callback in conf.callbacks.items():
+            passes_child = bool(rule.options.expand1) and len(rule.expansion) == 1 and not rule.alias
+            reductions[rule] = (len(rule.expansion), rule.origin.name, None if passes_child else callback)
+        return {state: {term: (arg,) if action is Shift else reductions[arg]
+                        for term, (action, arg) in actions.items()}
+                for state, actions in conf.states.items()}
 
     def _compile_scanner(self) -> tuple[re.Pattern, frozenset[str]]:
         """One regular expression of lark's terminals, in the order lark's lexer tries them.
@@ -170,34 +184,39 @@ class Parser:
         """Parse one logical line with lark's LALR tables; raises :class:`LineSyntaxError`.
 
         The same shift/reduce loop as lark's ``ParserState.feed_token``, without
-        building a parser state per line (files have thousands of lines).
+        building a parser state per line (files have thousands of lines) and
+        without a call for reductions that pass their one child through.
         """
-        states, reductions = self._states, self._reductions
+        table = self._table
+        end_state = self._end_state
         state_stack = [self._start_state]
         value_stack: list = []
         last = tokens[-1]
         end = Token("$END", "", last.end_pos, last.end_pos, last.line)
         for token in (*tokens, end):
+            kind = token.type
             while True:
-                actions = states[state_stack[-1]]
-                try:
-                    action, arg = actions[token.type]
-                except KeyError:
-                    raise LineSyntaxError(token, {t for t in actions if t.isupper()}) from None
-                if action is Shift:
-                    state_stack.append(arg)
+                actions = table[state_stack[-1]]
+                action = actions.get(kind)
+                if action is None:
+                    raise LineSyntaxError(token, {t for t in actions if t.isupper()})
+                if len(action) == 1:
+                    state_stack.append(action[0])
                     value_stack.append(token)
                     break
-                size, origin, callback = reductions[arg]
-                if size:
-                    children = value_stack[-size:]
-                    del state_stack[-size:]
-                    del value_stack[-size:]
+                size, origin, callback = action
+                if callback is None:
+                    state_stack.pop()
                 else:
-                    children = []
-                value_stack.append(callback(children))
-                state_stack.append(states[state_stack[-1]][origin][1])
-                if token is end and state_stack[-1] == self._end_state:
+                    if size:
+                        children = value_stack[-size:]
+                        del state_stack[-size:]
+                        del value_stack[-size:]
+                    else:
+                        children = []
+                    value_stack.append(callback(children))
+                state_stack.append(table[state_stack[-1]][origin][0])
+                if token is end and state_stack[-1] == end_state:
                     return value_stack[-1]
         raise LineSyntaxError(end, set())  # pragma: no cover - the loop returns at $END
 
