@@ -19,10 +19,15 @@ def used_scopes(ctx: Context) -> list[Scope]:
     return [scope for scope in ctx.scopes if scope.name in used]
 
 
-def produced_types(ctx: Context) -> set[str]:
-    """Scheme types pushed by the leaves the program uses (their SchemeType parameters)."""
-    produced: set[str] = set()
-    for scope in used_scopes(ctx):
+def scheme_producers(ctx: Context, scopes: list[Scope] | None = None) -> dict[str, list]:
+    """Scheme type -> [(statement, leaf, config value or None)] of every leaf pushing it.
+
+    A leaf produces through its SchemeType parameters: the configured name, else
+    the parameter's default; a definition parameter passed on counts with every
+    value it can take. ``scopes`` defaults to the ones the program uses.
+    """
+    out: dict[str, list] = {}
+    for scope in used_scopes(ctx) if scopes is None else scopes:
         for statement in scope.statements:
             leaf = ctx.leaf(statement)
             if leaf is None:
@@ -31,13 +36,19 @@ def produced_types(ctx: Context) -> set[str]:
             for param in leaf.schemes:
                 value = config.get(param.name)
                 if value is None:
-                    if isinstance(param.default, str):
-                        produced.add(param.default)
+                    types = {param.default} if isinstance(param.default, str) else set()
                 elif id(value) in ctx.param_of:
-                    produced |= _param_values(ctx, scope, ctx.param_of[id(value)].name)
+                    types = _param_values(ctx, scope, ctx.param_of[id(value)].name)
                 else:
-                    produced.add(str(literal_of(value)))
-    return produced
+                    types = {str(literal_of(value))}
+                for scheme_type in sorted(types):
+                    out.setdefault(scheme_type, []).append((statement, leaf, value))
+    return out
+
+
+def produced_types(ctx: Context) -> set[str]:
+    """Scheme types pushed by the leaves the program uses (their SchemeType parameters)."""
+    return set(scheme_producers(ctx))
 
 
 def _param_values(ctx: Context, scope: Scope, name: str, seen: set | None = None) -> set[str]:

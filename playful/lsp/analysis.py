@@ -21,10 +21,11 @@ from pathlib import Path
 from typing import Any
 
 from ..check import CheckResult, check_file
-from ..check.context import DEFINITION_SCOPE, INCLUDED_SCOPE, ROOT, DefParam, Scope, literal_of
+from ..check.context import DEFINITION_SCOPE, INCLUDED_SCOPE, ROOT, DefParam, Scope
 from ..check.load import IncludedRoot, LoadedFile, _find, include_search_path
 from ..check.names import BUILTIN, DEFINITION, EVALUATION, INCLUDED, LEAF, Symbol
 from ..check.resolve import receivers
+from ..check.targeting import scheme_producers
 from ..diagnostics.codes import REGISTRY
 from ..diagnostics.model import Diagnostic
 from ..syntax import ast
@@ -355,24 +356,7 @@ def _index_statement(a: Analysis, scope: Scope, statement: ast.Statement) -> Non
 def _producers(a: Analysis) -> dict[str, list]:
     """Scheme type -> (statement, leaf, config value or None) of every leaf that pushes it."""
     ctx = a.result.context
-    out: dict[str, list] = {}
-    for scope in ctx.scopes:
-        for statement in scope.statements:
-            leaf = ctx.leaf(statement)
-            if leaf is None:
-                continue
-            config = {item.key.text: item.value for item in statement.config}
-            for param in leaf.schemes:
-                value = config.get(param.name)
-                if value is None:
-                    if isinstance(param.default, str):
-                        out.setdefault(param.default, []).append((statement, leaf, None))
-                elif id(value) in ctx.param_of:
-                    default = ctx.param_of[id(value)].default
-                    out.setdefault(str(default), []).append((statement, leaf, value))
-                else:
-                    out.setdefault(str(literal_of(value)), []).append((statement, leaf, value))
-    return out
+    return scheme_producers(ctx, ctx.scopes)
 
 
 def _included_file(a: Analysis, directive: ast.Include) -> LoadedFile | None:
