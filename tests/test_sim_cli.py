@@ -139,3 +139,11 @@ def test_interrupt_and_end_of_run_leave_the_robot_sitting():
         assert not backend.robot.sitting
         session.finish()
         assert backend.robot.sitting and backend.robot.walk_velocity() == (0.0, 0.0, 0.0)
+
+
+def test_record_into_an_unwritable_place_is_a_clear_usage_error(tmp_path):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    result = run("run", ALG2, "--sim", "nao", "--fast", "--duration", "1", "--record", blocker / "run.mp4")
+    assert result.exit_code == 2, result.output
+    assert "cannot write" in result.output and "internal error" not in result.output

@@ -45,6 +45,8 @@ class Recorder:
 
             self.path = self.requested
             self.format = "mp4"
+            with open(self.path, "wb"):  # an unwritable place is an OSError now, not a dead encoder later
+                pass
             self._writer = imageio_ffmpeg.write_frames(
                 str(self.path), (self.width, self.height), fps=self.fps, codec="libx264", quality=7,
                 pix_fmt_in="rgb24", pix_fmt_out="yuv420p", macro_block_size=16, ffmpeg_log_level="error",
@@ -66,7 +68,12 @@ class Recorder:
             frame = self._captioned(frame, backend, engine, t, final)
         self.frames += 1
         if self._writer is not None:
-            self._writer.send(np.ascontiguousarray(frame).tobytes())
+            try:
+                self._writer.send(np.ascontiguousarray(frame).tobytes())
+            except (StopIteration, OSError) as exc:  # the encoder died (disk full, killed): keep running
+                self._writer = None
+                print(f"playful: recording to {self.path} stopped: the video encoder failed "
+                      f"({type(exc).__name__} {exc})".rstrip(), file=self.stderr)
         elif (self.frames - 1) % self.gif_every == 0:
             from PIL import Image
 
