@@ -6,7 +6,6 @@ used by ``playful run``, ``playful graph`` and :mod:`playful.testing`.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -68,7 +67,3 @@ def validate(ir: dict[str, Any], where: str) -> None:
     if error is not None:
         location = "/".join(str(p) for p in error.absolute_path) or "(top level)"
         raise LoadError(f"{where}: not a valid Playful IR at {location}: {error.message}")
-
-
-def dump_json(data: Any) -> str:
-    return json.dumps(data, indent=2)

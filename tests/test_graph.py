@@ -81,7 +81,7 @@ def test_snapshot_marks_running_blocked_and_instances():
     engine = Scenario(GRAPHS / "nested.play").engine(1.0)
     engine.run()
     snap = snapshot_at(engine.trace.events, 0.5)
-    assert snap.keys == {"ball": ["ball:green", "ball:red"], "cup": ["cup:c1", "cup:c1"]}
+    assert snap.keys == {"ball": ["ball:green", "ball:red"], "cup": ["cup:c1"]}
     assert "follow[ball:green]/legs" in snap.running
     assert snap.blocked["follow[ball:red]/legs"] == ("legs", "follow[ball:green]/legs")
     graph = build_graph(ir_of(GRAPHS / "nested.play", "n.play"), snap)
@@ -147,3 +147,17 @@ def test_graph_bad_inputs(tmp_path, monkeypatch):
     result = runner.invoke(playful.main, ["graph", hello, "-o", str(tmp_path / "x.svg")])
     assert result.exit_code == 2 and "apt-get install graphviz" in result.output
     assert runner.invoke(playful.main, ["graph", hello, "-o", str(tmp_path / "x.dot")]).exit_code == 0
+
+
+def test_snapshot_drops_a_deleted_key_and_keeps_a_recreated_one(tmp_path):
+    events = [
+        {"t": 0.0, "ev": "spawn", "path": "a[ball:x]", "key": "ball:x"},
+        {"t": 0.0, "ev": "spawn", "path": "b[ball:x]", "key": "ball:x"},
+        {"t": 0.0, "ev": "spawn", "path": "a[ball:y]", "key": "ball:y"},
+        {"t": 0.5, "ev": "despawn", "path": "a[ball:x]", "key": "ball:x"},
+        {"t": 0.5, "ev": "despawn", "path": "b[ball:x]", "key": "ball:x"},
+        {"t": 0.8, "ev": "spawn", "path": "a[ball:x]", "key": "ball:x"},
+    ]
+    assert snapshot_at(events, 0.2).keys == {"ball": ["ball:x", "ball:y"]}
+    assert snapshot_at(events, 0.6).keys == {"ball": ["ball:y"]}
+    assert snapshot_at(events, 0.9).keys == {"ball": ["ball:y", "ball:x"]}

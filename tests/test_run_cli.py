@@ -173,3 +173,5 @@ def test_monitor_tree_shows_running_blocked_and_folded_inactive(tmp_path):
 def test_monitor_option_runs(tmp_path):
     result = run("run", HELLO, "--fast", "--duration", "1.5", "--monitor")
     assert result.exit_code == 0, result.output
+    # the final frame of the live tree: the end time, and the leaves by name
+    assert "t = 1.50 s" in result.output and "chatting" in result.output and "count" in result.output

@@ -188,15 +188,3 @@ class TreeBuilder:
                 if slot.statement.targeting is not None:
                     self.targeting.get(slot.statement.targeting, {}).pop(id(slot), None)
                 stack.extend(slot.instances)
-
-
-def walk_instances(comp: Composite):
-    """Every statement instance below a composite, depth first, declaration order."""
-    stack = [comp]
-    while stack:
-        current = stack.pop()
-        for slot in reversed(current.slots):
-            for inst in reversed(slot.instances):
-                yield inst
-                if inst.child is not None:
-                    stack.append(inst.child)

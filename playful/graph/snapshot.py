@@ -40,6 +40,7 @@ def snapshot_at(events: Iterable[dict[str, Any]], t: float) -> Snapshot:
     """
     snap = Snapshot(t)
     fault_until: dict[str, float] = {}
+    instances: dict[str, str] = {}  # live targeted instance path -> its key, in spawn order
     for e in events:
         if e["t"] > t + 1e-9:
             break
@@ -57,11 +58,9 @@ def snapshot_at(events: Iterable[dict[str, Any]], t: float) -> Snapshot:
         elif ev == "unblocked":
             snap.blocked.pop(path, None)
         elif ev == "spawn":
-            snap.keys.setdefault(e["key"].split(":", 1)[0], []).append(e["key"])
+            instances[path] = e["key"]
         elif ev == "despawn":
-            keys = snap.keys.get(e["key"].split(":", 1)[0], [])
-            if e["key"] in keys and not _still_spawned(events, e, keys):
-                keys.remove(e["key"])
+            instances.pop(path, None)
         elif ev == "initial":
             snap.states[path] = e["state"]
         elif ev == "switch":
@@ -69,16 +68,12 @@ def snapshot_at(events: Iterable[dict[str, Any]], t: float) -> Snapshot:
         elif ev == "fault":
             fault_until[path] = e["t"] + 1.0
     snap.faulted = {p for p, until in fault_until.items() if until > t}
+    for key in dict.fromkeys(instances.values()):  # a key lives while any instance of it does
+        snap.keys.setdefault(key.split(":", 1)[0], []).append(key)
     for path in list(snap.blocked):
         if path in snap.running:
             del snap.blocked[path]
     return snap
-
-
-def _still_spawned(events, despawn, keys) -> bool:
-    # Keys are per type; several targeting statements spawn one instance each per key, and
-    # one deletion despawns them all at once, so one despawn event is enough to remove it.
-    return False
 
 
 def snapshot_times(events: list[dict[str, Any]], every: float) -> list[float]:
