@@ -20,6 +20,7 @@ class GraphRequest:
     frames: Path | None
     every: float
     frame_format: str
+    rankdir: str
     diagnostics_format: str
     color: bool
 
@@ -41,6 +42,7 @@ def _targets(request: GraphRequest) -> list[tuple[float | None, Path]]:
 
 def draw(request: GraphRequest) -> int:
     from playful.graph import RenderError, TraceError, build_graph, read_trace, snapshot_at, to_dot, write
+    from playful.graph.dot import choose_rankdir
     from playful.graph.snapshot import snapshot_times
     from playful.runner import LoadError, load
 
@@ -62,9 +64,12 @@ def draw(request: GraphRequest) -> int:
         if request.frames is not None:
             jobs = [(t, request.frames / f"frame_{i:04d}.{request.frame_format}")
                     for i, t in enumerate(snapshot_times(events, request.every))]
+        static = build_graph(loaded.ir)
+        # Snapshots keep the static tree's direction, so a sequence does not flip as instances come and go.
+        rankdir = choose_rankdir(static) if request.rankdir == "auto" else request.rankdir
         for t, path in jobs:
-            snapshot = snapshot_at(events, t) if t is not None else None
-            write(to_dot(build_graph(loaded.ir, snapshot)), path)
+            graph = static if t is None else build_graph(loaded.ir, snapshot_at(events, t))
+            write(to_dot(graph, rankdir=rankdir), path)
     except TraceError as exc:
         return _fail(str(exc), EXIT_FAILED)
     except RenderError as exc:

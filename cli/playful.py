@@ -123,14 +123,18 @@ Examples:
               metavar="SECONDS", help="Spacing of --frames.")
 @click.option("--format", "frame_format", type=click.Choice(("svg", "png", "pdf", "dot")), default="svg",
               show_default=True, help="Format of --frames.")
+@click.option("--rankdir", type=click.Choice(("auto", "TB", "LR")), default="auto", show_default=True,
+              help="Direction of the tree: TB top-down as the paper draws it, LR left to right; auto "
+                   "picks LR when a level of the tree is wider than 24 nodes.")
 @guarded
-def graph_command(file, output, imports, sim, trace_path, times, frames, every, frame_format) -> None:
+def graph_command(file, output, imports, sim, trace_path, times, frames, every, frame_format,
+                  rankdir) -> None:
     from playful.cli.graph import GraphRequest, draw
 
     request = GraphRequest(Path(file), file, tuple(imports) + ((sim,) if sim else ()),
                            Path(output) if output else None, Path(trace_path) if trace_path else None,
                            tuple(times), Path(frames) if frames else None, every, frame_format,
-                           default_format(), use_color(sys.stderr))
+                           rankdir, default_format(), use_color(sys.stderr))
     sys.exit(draw(request))
 
 

@@ -14,6 +14,7 @@ from click.testing import CliRunner
 
 from playful.cli import playful
 from playful.graph import build_graph, snapshot_at, to_dot
+from playful.graph.dot import WIDEST_TOP_DOWN, choose_rankdir
 from playful.runner import load
 from playful.testing import Scenario
 
@@ -161,3 +162,39 @@ def test_snapshot_drops_a_deleted_key_and_keeps_a_recreated_one(tmp_path):
     assert snapshot_at(events, 0.2).keys == {"ball": ["ball:x", "ball:y"]}
     assert snapshot_at(events, 0.6).keys == {"ball": ["ball:y"]}
     assert snapshot_at(events, 0.9).keys == {"ball": ["ball:y", "ball:x"]}
+
+
+def _wide_tree(folder: Path, leaves: int) -> Path:
+    (folder / "acts.py").write_text("from playful import Leaf\n\n\nclass Act(Leaf):\n    pass\n")
+    script = folder / "wide.play"
+    script.write_text('import "acts.py"\n\nprogram:\n' + "  act\n" * leaves)
+    return script
+
+
+@pytest.mark.parametrize("leaves, expected", [(WIDEST_TOP_DOWN, "TB"), (WIDEST_TOP_DOWN + 1, "LR")])
+def test_auto_direction_turns_wide_trees_left_to_right(tmp_path, leaves, expected):
+    script = _wide_tree(tmp_path, leaves)
+    assert choose_rankdir(build_graph(ir_of(script, "wide.play"))) == expected
+    out = tmp_path / "wide.dot"
+    assert CliRunner().invoke(playful.main, ["graph", str(script), "-o", str(out)]).exit_code == 0
+    assert f"rankdir={expected}" in out.read_text()
+    forced = "LR" if expected == "TB" else "TB"
+    assert CliRunner().invoke(playful.main, ["graph", str(script), "--rankdir", forced,
+                                             "-o", str(out)]).exit_code == 0
+    assert f"rankdir={forced}" in out.read_text()
+
+
+def test_snapshots_keep_the_static_direction(tmp_path):
+    # 30 targeted instances make a snapshot wider than the static tree's single template.
+    script = tmp_path / "many.play"
+    script.write_text(f'import "{DATA / "vocab" / "probe.py"}"\nproducer | out=ball, ids="b0"\n'
+                      "targeting ball: tracker\n")
+    ir = ir_of(script, "many.play")
+    events = [{"t": 0.0, "ev": "spawn", "path": f"act[ball:b{i}]", "key": f"ball:b{i}"} for i in range(30)]
+    wide = build_graph(ir, snapshot_at(events, 0.0))
+    assert choose_rankdir(wide) == "LR" and choose_rankdir(build_graph(ir)) == "TB"
+
+
+def test_help_states_the_auto_width():
+    help_text = CliRunner().invoke(playful.main, ["graph", "--help"]).output
+    assert f"wider than {WIDEST_TOP_DOWN} nodes" in help_text

@@ -9,7 +9,10 @@ running leaves filled blue, resource-blocked leaves orange, inactive nodes faded
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any
+
+from .model import ROOT
 
 BLUE, DARK_BLUE, FADED, ORANGE, GREEN, RED = "#2b6cb0", "#1a4e8a", "#b8b8b8", "#dd8a1e", "#2f855a", "#c53030"
 
@@ -76,17 +79,57 @@ def _edge_style(graph, source: str, target: str, data: dict[str, Any]) -> dict[s
     return style
 
 
-def to_dot(graph, title: str | None = None) -> str:
-    """DOT source of a graph built by :func:`.model.build_graph`; identical input, identical text."""
+RANKDIRS = ("auto", "TB", "LR")
+WIDEST_TOP_DOWN = 24
+"""Nodes in a tree's widest level up to which ``auto`` draws it top-down, as the paper does."""
+
+
+def choose_rankdir(graph) -> str:
+    """``TB`` for a tree of ordinary width; ``LR`` for a wider one.
+
+    Drawn top-down, a level of a hundred leaves is a strip hundreds of inches
+    wide; drawn left to right its labels stack and the picture scrolls like a
+    document (Graphviz also lays it out about twice as fast).
+    """
+    import networkx as nx
+
+    widest = max(len(level) for level in nx.bfs_layers(graph, ROOT))
+    return "LR" if widest > WIDEST_TOP_DOWN else "TB"
+
+
+@lru_cache(maxsize=4096)
+def _attribute(key: str, value: str) -> str:
+    # Big trees repeat the same few values (shapes, colours, labels), and the graphviz
+    # package's quote() costs microseconds per call; memoized, DOT text is 4x faster.
+    from graphviz.quoting import quote
+
+    return f"{quote(key)}={quote(value)}"
+
+
+def _statement(head: str, attrs: dict[str, str]) -> str:
+    """One DOT node or edge statement, attributes in graphviz's own order (label, then sorted)."""
+    parts = [_attribute("label", attrs["label"])] if "label" in attrs else []
+    parts += [_attribute(key, attrs[key]) for key in sorted(attrs) if key != "label"]
+    return f"\t{head} [{' '.join(parts)}]\n" if parts else f"\t{head}\n"
+
+
+def to_dot(graph, title: str | None = None, rankdir: str = "auto") -> str:
+    """DOT source of a graph built by :func:`.model.build_graph`; identical input, identical text.
+
+    ``rankdir`` is ``TB`` (top-down), ``LR`` (left to right) or ``auto``
+    (:func:`choose_rankdir`).
+    """
     import graphviz
 
     snapshot = graph.graph.get("snapshot")
     caption = title or graph.graph.get("title", "")
     if snapshot is not None:
         caption += f"  (t = {snapshot.t:g} s)"
+    if rankdir == "auto":
+        rankdir = choose_rankdir(graph)
     dot = graphviz.Digraph("playful", graph_attr={
-        "rankdir": "TB", "fontname": "Helvetica", "label": _escape(caption), "labelloc": "t",
-        "nodesep": "0.25", "ranksep": "0.45"},
+        "rankdir": rankdir, "fontname": "Helvetica", "label": _escape(caption), "labelloc": "t",
+        "nodesep": "0.25", "ranksep": "0.45", "newrank": "true"},
         node_attr={"fontname": "Helvetica", "fontsize": "11"},
         edge_attr={"fontname": "Helvetica", "fontsize": "9", "color": "#555555"})
     # DOT ids are n0, n1, ... in insertion order (paths hold ':' and '[', which DOT would read
@@ -97,13 +140,16 @@ def to_dot(graph, title: str | None = None) -> str:
         if data.get("cluster"):
             clusters.setdefault(data["cluster"], []).append(node)
             continue
-        dot.node(ids[node], tooltip=_escape(node or "program"), **_node_style(graph, node, data))
+        dot.body.append(_statement(ids[node], {"tooltip": _escape(node or "program"),
+                                               **_node_style(graph, node, data)}))
     for index, (name, nodes) in enumerate(clusters.items()):
         with dot.subgraph(name=f"cluster_{index}") as sub:
             sub.attr(label=_escape(f"include \"{name}\""), style="rounded,dashed", color="#8a8a8a",
                      fontcolor="#555555")
             for node in nodes:
-                sub.node(ids[node], tooltip=_escape(node), **_node_style(graph, node, graph.nodes[node]))
+                sub.body.append(_statement(ids[node], {"tooltip": _escape(node),
+                                                       **_node_style(graph, node, graph.nodes[node])}))
     for source, target, data in graph.edges(data=True):
-        dot.edge(ids[source], ids[target], **_edge_style(graph, source, target, data))
+        dot.body.append(_statement(f"{ids[source]} -> {ids[target]}",
+                                   _edge_style(graph, source, target, data)))
     return dot.source
