@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import atexit
 import functools
+import gc
 import os
 import sys
 import traceback
@@ -42,6 +44,20 @@ def guarded(fn):
             fail_internal(exc)
 
     return wrapper
+
+
+def run_console(group: click.Group) -> None:
+    """Run a command group as a console script, and exit without the teardown garbage collection.
+
+    At exit the interpreter garbage-collects every object of every imported module;
+    with networkx loaded (300 modules) that took 80 ms, longer than checking a
+    1,000-statement script. Frozen objects are skipped by those passes. Files are
+    closed by then; only cycles left for the collector are not finalized, which the
+    process's end makes moot. Registered first, the freeze runs after every other
+    exit handler.
+    """
+    atexit.register(gc.freeze)
+    group()
 
 
 def default_format() -> str:

@@ -12,7 +12,7 @@ import click
 
 from playful import __version__
 
-from .common import EXIT_FAILED, EXIT_OK, EXIT_USAGE, default_format, guarded, plural, use_color
+from .common import EXIT_FAILED, EXIT_OK, EXIT_USAGE, default_format, guarded, plural, run_console, use_color
 
 FORMATS = ("text", "json", "github", "sarif")
 
@@ -254,5 +254,10 @@ def lsp_command(imports, stdio) -> None:
     serve(imports=tuple(imports))
 
 
+def console() -> None:
+    """The ``playc`` console script."""
+    run_console(main)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    main()
+    console()

@@ -9,7 +9,7 @@ import click
 
 from playful import __version__
 
-from .common import EXIT_FAILED, EXIT_FAULT_STOP, EXIT_OK, EXIT_USAGE, default_format, guarded, use_color
+from .common import EXIT_FAILED, EXIT_FAULT_STOP, EXIT_OK, EXIT_USAGE, default_format, guarded, run_console, use_color
 
 RUN_HELP = """Run a behavior: a .play script (checked and compiled in-process) or a .json IR.
 
@@ -140,5 +140,10 @@ def graph_command(file, output, imports, sim, trace_path, times, frames, every, 
 
 __all__ = ["main", "EXIT_OK", "EXIT_FAILED", "EXIT_USAGE", "EXIT_FAULT_STOP"]
 
+def console() -> None:
+    """The ``playful`` console script."""
+    run_console(main)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    main()
+    console()
