@@ -3,12 +3,15 @@
 What it measures (whole processes, wall clock, median of ``--runs``):
 
 * ``playful graph tree.play -o tree.svg`` — the full path a user runs: start-up,
-  check and compile the script, build the graph, lay it out with Graphviz.
+  the compiled script (reused from the compile cache, :mod:`playful.compiled`, as
+  on every call after the first), build the graph, lay it out with Graphviz. The
+  same with ``PLAYFUL_NO_CACHE=1`` shows the cost of compiling afresh.
 * The same tree built with py_trees (a Parallel root of Sequences of leaves,
   the same shape) and drawn with ``py_trees.display.render_dot_tree`` — which
   writes its .dot, .png and .svg — in a fresh process.
 * ``playful graph ... -o tree.dot`` (no layout) and ``dot -Tsvg`` on our DOT alone,
-  to show where the time goes.
+  to show where the time goes; and ``--rankdir TB``, the top-down drawing that
+  ``auto`` replaces for a tree this wide.
 
 Target: playful's SVG time ≤ 0.5× py_trees' in the same run.
 
@@ -18,6 +21,8 @@ Target: playful's SVG time ≤ 0.5× py_trees' in the same run.
 from __future__ import annotations
 
 import argparse
+import os
+import re
 import shutil
 import statistics
 import subprocess
@@ -63,12 +68,19 @@ def write_script(folder: Path, width: int, leaves: int) -> Path:
     return script
 
 
-def timed(argv: list[str], runs: int) -> list[float]:
-    samples = []
+NO_CACHE = {**os.environ, "PLAYFUL_NO_CACHE": "1"}
+
+
+def timed(cases: dict[str, list[str] | tuple[list[str], dict]], runs: int) -> dict[str, list[float]]:
+    """Wall-clock ms of each command (argv, or argv and environment), ``runs`` times,
+    round-robin so drift in the machine's speed affects every case alike."""
+    samples: dict[str, list[float]] = {name: [] for name in cases}
     for _ in range(runs):
-        start = time.perf_counter()
-        subprocess.run(argv, check=True, capture_output=True)
-        samples.append((time.perf_counter() - start) * 1000)
+        for name, case in cases.items():
+            argv, env = case if isinstance(case, tuple) else (case, None)
+            start = time.perf_counter()
+            subprocess.run(argv, check=True, capture_output=True, env=env)
+            samples[name].append((time.perf_counter() - start) * 1000)
     return samples
 
 
@@ -89,26 +101,30 @@ def main(argv: list[str] | None = None) -> int:
                        capture_output=True)
         (folder / "pt").mkdir()
         (folder / "bench_py_trees.py").write_text(PY_TREES)
-        rows = {
-            "playful graph -o tree.svg": timed([playful, "graph", str(script), "-o", str(folder / "t.svg")],
-                                               args.runs),
-            "py_trees render_dot_tree (dot+png+svg)": timed(
-                [sys.executable, str(folder / "bench_py_trees.py"), str(width), str(leaves),
-                 str(folder / "pt")], args.runs),
-            "playful graph -o tree.dot (no layout)": timed(
-                [playful, "graph", str(script), "-o", str(folder / "t.dot")], args.runs),
-            "dot -Tsvg on playful's DOT": timed(["dot", "-Tsvg", str(folder / "t.dot"), "-o",
-                                                  str(folder / "d.svg")], args.runs),
-        }
+        subprocess.run([playful, "graph", str(script), "-o", str(folder / "t.dot")], check=True,
+                       capture_output=True)
+        rows = timed({
+            "playful graph -o tree.svg": [playful, "graph", str(script), "-o", str(folder / "t.svg")],
+            "py_trees render_dot_tree (dot+png+svg)": [
+                sys.executable, str(folder / "bench_py_trees.py"), str(width), str(leaves), str(folder / "pt")],
+            "playful graph -o tree.dot (no layout)": [playful, "graph", str(script), "-o",
+                                                      str(folder / "t2.dot")],
+            "dot -Tsvg on playful's DOT": ["dot", "-Tsvg", str(folder / "t.dot"), "-o", str(folder / "d.svg")],
+            "playful graph --rankdir TB -o tree.svg": [playful, "graph", str(script), "--rankdir", "TB",
+                                                       "-o", str(folder / "tb.svg")],
+            "playful graph -o tree.svg, compiling afresh": (
+                [playful, "graph", str(script), "-o", str(folder / "nc.svg")], NO_CACHE),
+        }, args.runs)
+        direction = re.search(r"rankdir=(\w+)", (folder / "t.dot").read_text()).group(1)
         svg = (folder / "t.svg").read_text()
         assert svg.count("<g id=\"node") == width * (leaves + 1) + 1, "unexpected node count"
     ours = statistics.median(rows["playful graph -o tree.svg"])
     theirs = statistics.median(rows["py_trees render_dot_tree (dot+png+svg)"])
-    print(f"tree: {width} composites x {leaves} leaves = {width * (leaves + 1) + 1} nodes; "
-          f"{args.runs} runs each\n")
-    print(f"{'case':<42} {'median ms':>10} {'min ms':>8} {'max ms':>8}")
+    print(f"tree: {width} composites x {leaves} leaves = {width * (leaves + 1) + 1} nodes, drawn "
+          f"{direction} by default; {args.runs} runs each, round-robin\n")
+    print(f"{'case':<46} {'median ms':>10} {'min ms':>8} {'max ms':>8}")
     for name, samples in rows.items():
-        print(f"{name:<42} {statistics.median(samples):>10.0f} {min(samples):>8.0f} {max(samples):>8.0f}")
+        print(f"{name:<46} {statistics.median(samples):>10.0f} {min(samples):>8.0f} {max(samples):>8.0f}")
     ratio = ours / theirs
     print(f"\nplayful / py_trees = {ratio:.2f}x (target <= 0.5x): {'ok' if ratio <= 0.5 else 'over'}")
     return 0

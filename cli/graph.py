@@ -55,7 +55,7 @@ def draw(request: GraphRequest) -> int:
     if loaded.ir is None:
         from playful.diagnostics.render import render
 
-        sys.stderr.write(render(loaded.diagnostics, loaded.result.sources, request.diagnostics_format,
+        sys.stderr.write(render(loaded.diagnostics, loaded.sources, request.diagnostics_format,
                                 color=request.color))
         return _fail(f"{request.display} has errors; no graph was drawn", EXIT_FAILED)
     try:

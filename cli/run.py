@@ -40,7 +40,7 @@ def _show_diagnostics(loaded, request: RunRequest) -> None:
     from playful.diagnostics.render import render
 
     if loaded.diagnostics:
-        sys.stderr.write(render(loaded.diagnostics, loaded.result.sources, request.diagnostics_format,
+        sys.stderr.write(render(loaded.diagnostics, loaded.sources, request.diagnostics_format,
                                 color=request.color))
 
 

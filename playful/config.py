@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import tomllib
 from dataclasses import dataclass, field
-from functools import lru_cache
 from pathlib import Path
+
+from . import fs
 
 
 @dataclass(frozen=True)
@@ -27,23 +28,22 @@ def find_pyproject(start: Path) -> Path | None:
     """The nearest ``pyproject.toml`` at or above ``start`` (a directory)."""
     for folder in (start, *start.parents):
         candidate = folder / "pyproject.toml"
-        if candidate.is_file():
+        if fs.is_file(candidate):
             return candidate
     return None
 
 
-@lru_cache(maxsize=64)
 def load_config(script_dir: Path) -> ProjectConfig:
     """The configuration that applies to scripts in ``script_dir``.
 
     A missing file or table gives the empty configuration; an unreadable one
     gives it too, with the reason in ``problems``.
     """
-    pyproject = find_pyproject(script_dir.resolve())
+    pyproject = find_pyproject(fs.resolve(script_dir))
     if pyproject is None:
         return ProjectConfig()
     try:
-        data = tomllib.loads(pyproject.read_text("utf-8"))
+        data = tomllib.loads(fs.read_text(pyproject))
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
         return ProjectConfig(pyproject, problems=(f"{pyproject}: {exc}",))
     tool = data.get("tool", {})

@@ -24,21 +24,37 @@ class Loaded:
     """An IR ready to run, or the check result that refused it."""
 
     ir: dict[str, Any] | None
-    result: Any = None  # the CheckResult for a .play
+    result: Any = None  # the CheckResult for a .play compiled now
     diagnostics: list = field(default_factory=list)
+    sources: Any = None  # the SourceMap the diagnostics point into
+    cached: bool = False  # reused from :mod:`playful.compiled`
 
 
 def load(path: Path, display: str | None = None, imports: tuple[str, ...] = (), text: str | None = None) -> Loaded:
-    """A ``.play`` is checked and compiled; a ``.json`` is read and validated as an IR."""
+    """A ``.play`` is checked and compiled (or its unchanged compile reused, see
+    :mod:`.compiled`); a ``.json`` is read and validated as an IR. ``text`` replaces
+    the file's content and is never cached."""
     if path.suffix == ".json":
         return Loaded(load_ir_file(path))
+    from . import compiled, fs
+
+    display = display or str(path)
+    reuse = text is None and compiled.enabled()
+    if reuse:
+        hit = compiled.lookup(path, display, imports)
+        if hit is not None:
+            return hit
     from .check import SourceReadError, compile_file
 
-    try:
-        result = compile_file(path, display=display or str(path), imports=imports, text=text)
-    except SourceReadError as exc:
-        raise LoadError(str(exc), usage=True) from exc
-    return Loaded(result.ir, result, result.diagnostics)
+    with fs.recording() as observations:
+        try:
+            result = compile_file(path, display=display, imports=imports, text=text)
+        except SourceReadError as exc:
+            raise LoadError(str(exc), usage=True) from exc
+    loaded = Loaded(result.ir, result, result.diagnostics, result.sources)
+    if reuse and result.ir is not None:
+        compiled.store(path, display, imports, observations, loaded)
+    return loaded
 
 
 def load_ir_file(path: Path) -> dict[str, Any]:

@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import NamedTuple
 
+from . import fs
+
 
 class Span(NamedTuple):
     """A half-open range ``[start, end)`` of code points in the file named ``file``.
@@ -98,7 +100,7 @@ def display_path(path: Path, cwd: Path | None = None) -> str:
     Relative to the current directory when below it, else absolute.
     """
     cwd = (cwd or Path.cwd()).resolve()
-    resolved = path.resolve()
+    resolved = fs.resolve(path)
     try:
         return str(resolved.relative_to(cwd))
     except ValueError:

@@ -73,7 +73,7 @@ class Scenario:
         if loaded.ir is None:
             from .diagnostics.render import render
 
-            raise ScenarioError(render(loaded.diagnostics, loaded.result.sources, "text"))
+            raise ScenarioError(render(loaded.diagnostics, loaded.sources, "text"))
         options = RunOptions(frequency=self.frequency, duration=duration, fast=True,
                              keep_trace=True, trace=trace, watchdog=0)
         engine = Engine(loaded.ir, options, robot=self.robot)

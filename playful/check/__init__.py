@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .. import fs
 from ..diagnostics.model import Diagnostic
 from ..source import SourceFile, SourceMap
 from . import noqa
@@ -95,7 +96,7 @@ def check_file(path: Path | str, *, display: str | None = None, imports: tuple[s
 def _check(path: Path, display: str | None, imports: tuple[str, ...], cwd: Path | None,
            text: str | None) -> CheckResult:
     display = display or str(path)
-    source = SourceFile(display, text, path.resolve()) if text is not None else None
+    source = SourceFile(display, text, fs.resolve(path)) if text is not None else None
     program, diagnostics = load_program(path, display, cwd=cwd, source=source)
     vocabularies, vocab_diagnostics = load_vocabularies(program, tuple(imports), cwd)
     symbols = symbols_of(vocabularies)

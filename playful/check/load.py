@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
+from .. import fs
 from ..config import ProjectConfig, load_config
 from ..diagnostics import codes
 from ..diagnostics.model import Diagnostic, Label, make
@@ -92,10 +93,10 @@ def include_search_path(config: ProjectConfig) -> list[Path]:
 def read_root(path: Path, display: str) -> tuple[SourceFile, list[Diagnostic]]:
     """Read a file named on the command line; OS errors are :class:`SourceReadError`."""
     try:
-        data = path.read_bytes()
+        data = fs.read_bytes(path)
     except OSError as exc:
         raise SourceReadError(f"{display}: cannot read: {exc.strerror or exc}") from exc
-    return decode(display, data, path.resolve())
+    return decode(display, data, fs.resolve(path))
 
 
 class _Loader:
@@ -143,7 +144,7 @@ class _Loader:
         if loaded is None:
             display = display_path(target, self.cwd)
             try:
-                data = target.read_bytes()
+                data = fs.read_bytes(target)
             except OSError as exc:
                 self.diagnostics.append(make(
                     codes.PF003, directive.path_span, path=directive.path,
@@ -154,7 +155,7 @@ class _Loader:
         self.register_root(loaded, directive)
 
     def describe_folder(self, folder: Path) -> str:
-        if folder.resolve() == stdlib_dir().resolve():
+        if fs.resolve(folder) == stdlib_dir().resolve():
             return "the stdlib"
         return display_path(folder, self.cwd)
 
@@ -172,18 +173,18 @@ class _Loader:
 def _find(relative: str, folders: list[Path]) -> Path | None:
     candidate = Path(relative)
     if candidate.is_absolute():
-        return candidate.resolve() if candidate.is_file() else None
+        return fs.resolve(candidate) if fs.is_file(candidate) else None
     for folder in folders:
         path = folder / candidate
-        if path.is_file():
-            return path.resolve()
+        if fs.is_file(path):
+            return fs.resolve(path)
     return None
 
 
 def _unique(paths: list[Path]) -> list[Path]:
     seen, out = set(), []
     for p in paths:
-        key = p.resolve()
+        key = fs.resolve(p)
         if key not in seen:
             seen.add(key)
             out.append(p)
@@ -198,7 +199,7 @@ def load_program(path: Path, display: str | None = None, *, cwd: Path | None = N
     the file is read, and an OS error raises :class:`SourceReadError`.
     """
     display = display or str(path)
-    real = path.resolve()
+    real = fs.resolve(path)
     config = load_config(real.parent)
     loader = _Loader(config, cwd)
     if source is None:

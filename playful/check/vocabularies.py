@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from .. import fs
 from ..diagnostics import codes
 from ..diagnostics.model import Diagnostic, Label, make
 from ..source import SourceFile, Span, display_path
@@ -25,8 +26,8 @@ def _requests(program: Program, extra: tuple[str, ...]):
     first_char = _first_char(program)
     for name in extra:  # -I: a file is relative to the current directory, else the script's
         is_file = name.endswith(".py")
-        if is_file and Path(name).is_file():
-            name = str(Path(name).resolve())
+        if is_file and fs.is_file(Path(name)):
+            name = str(fs.resolve(Path(name)))
         yield name, is_file, root.real_path.parent, first_char
     if program.config.file is not None:
         for name in program.config.vocabularies:
@@ -76,7 +77,7 @@ def python_source(program: Program, path: str, text: str | None, cwd: Path | Non
         return known
     if text is None:
         try:
-            text = Path(path).read_text("utf-8")
+            text = fs.read_text(Path(path))
         except (OSError, UnicodeDecodeError):
             return None
     return program.sources.add(SourceFile(display, text, Path(path)))

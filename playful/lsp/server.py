@@ -337,9 +337,6 @@ def create_server(imports: tuple[str, ...] = (), debounce: float = 0.0) -> Playf
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_SAVE, lsp.SaveOptions(include_text=False))
     def did_save(ls: PlayfulServer, params: lsp.DidSaveTextDocumentParams) -> None:
-        path = uri_to_path(params.text_document.uri)
-        if path is not None and path.suffix != ".play":
-            _forget_caches()
         ls.recheck_all()  # an included file or a vocabulary may have changed on disk
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_CLOSE)
@@ -349,7 +346,6 @@ def create_server(imports: tuple[str, ...] = (), debounce: float = 0.0) -> Playf
 
     @server.feature(lsp.WORKSPACE_DID_CHANGE_WATCHED_FILES)
     def watched(ls: PlayfulServer, params: lsp.DidChangeWatchedFilesParams) -> None:
-        _forget_caches()
         ls.recheck_all()
 
     @server.feature(lsp.TEXT_DOCUMENT_HOVER)
@@ -399,13 +395,6 @@ def create_server(imports: tuple[str, ...] = (), debounce: float = 0.0) -> Playf
         ls.pool.shutdown(wait=False, cancel_futures=True)
 
     return server
-
-
-def _forget_caches() -> None:
-    """Configuration is cached per directory; a saved pyproject.toml must be read again."""
-    from ..config import load_config
-
-    load_config.cache_clear()
 
 
 def _summary(text: str, statement: ast.Statement) -> str:

@@ -17,6 +17,7 @@ from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
+from .. import fs
 from .cache import summary_for
 from .model import (EvaluationInfo, LeafInfo, Location, Param, Problem, TARGET_NONE, Vocabulary)
 from .static import FileSummary, snake_case
@@ -50,14 +51,14 @@ class SearchPath:
 
     def module_roots(self) -> list[Path]:
         roots = [self.script_dir, *self.paths]
-        roots += [Path(p) for p in sys.path if p and Path(p).is_dir()]
+        roots += [Path(p) for p in sys.path if p and fs.is_dir(Path(p))]
         return roots
 
 
 def _module_file(root: Path, dotted: str) -> Path | None:
     base = root.joinpath(*dotted.split("."))
     for candidate in (base / "__init__.py", base.with_suffix(".py")):  # a package wins, as in Python
-        if candidate.is_file():
+        if fs.is_file(candidate):
             return candidate
     return None
 
@@ -67,8 +68,8 @@ def locate(spec: str, is_file: bool, from_dir: Path, search: SearchPath) -> tupl
     if is_file:
         for folder in (from_dir, stdlib_root(), *search.include_path):
             candidate = (folder / spec) if not Path(spec).is_absolute() else Path(spec)
-            if candidate.is_file():
-                path = candidate.resolve()
+            if fs.is_file(candidate):
+                path = fs.resolve(candidate)
                 return "file", f"playful_vocab_{snake_case(path.stem)}", path, None
         raise VocabularyError(f"no file {spec!r} next to the script or on the search path")
     if not all(part.isidentifier() for part in spec.split(".")):
@@ -78,11 +79,11 @@ def locate(spec: str, is_file: bool, from_dir: Path, search: SearchPath) -> tupl
         found = _module_file(stdlib_root(), spec)
         if found is None:
             raise VocabularyError(f"the stdlib has no module {spec!r}")
-        return "stdlib", f"playful.stdlib.{spec}", found.resolve(), None
+        return "stdlib", f"playful.stdlib.{spec}", fs.resolve(found), None
     for root in search.module_roots():
         found = _module_file(root, spec)
         if found is not None:
-            return "module", spec, found.resolve(), root.resolve()
+            return "module", spec, fs.resolve(found), fs.resolve(root)
     raise VocabularyError(f"no module {spec!r} on the script's directory, configured paths or sys.path")
 
 
@@ -111,7 +112,7 @@ class _Reader:
         if known is not None:
             return known
         try:
-            data = path.read_bytes()
+            data = fs.read_bytes(path)
             sha, summary = summary_for(data)
             text = importlib.util.decode_source(data)
         except OSError as exc:
@@ -138,7 +139,7 @@ class _Reader:
             base = from_file.parent
             for _ in range(level - 1):
                 base = base.parent
-            return _module_file(base, module) if module else (base / "__init__.py" if (base / "__init__.py").is_file() else None)
+            return _module_file(base, module) if module else (base / "__init__.py" if fs.is_file(base / "__init__.py") else None)
         roots = [from_file.parent] + ([self.package_root] if self.package_root else [])
         roots += [self.search.script_dir, *self.search.paths]
         if anywhere:
@@ -149,7 +150,7 @@ class _Reader:
         for root in roots:
             found = _module_file(root, module)
             if found is not None:
-                return found.resolve()
+                return fs.resolve(found)
         return None
 
     def safe_read(self, path: Path | None) -> _File | None:

@@ -1,0 +1,142 @@
+"""Compiled programs, reused while nothing they were compiled from has changed.
+
+``playful run`` and ``playful graph`` compile a ``.play`` script on every call.
+The IR is kept in the user's cache folder (``~/.cache/playful/compiled``)
+together with every filesystem answer the compile relied on (:mod:`playful.fs`):
+the bytes of each script, include, vocabulary and configuration file read, and
+each "is there a file here?" asked while resolving includes and imports. A later
+call with the same arguments reuses the IR only when every answer still holds,
+so an edited include, a changed ``pyproject.toml`` or a new module that would
+shadow a vocabulary all compile afresh. Warnings are kept and shown again.
+
+``playc`` always checks afresh. ``PLAYFUL_NO_CACHE=1`` turns the cache off; a
+cache that cannot be read or written only costs the time it would have saved.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+from importlib.util import find_spec
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from . import fs
+
+if TYPE_CHECKING:
+    from .runner import Loaded
+
+FORMAT = 1
+MAX_ENTRIES = 200
+
+
+def enabled() -> bool:
+    return not os.environ.get("PLAYFUL_NO_CACHE")
+
+
+def cache_dir() -> Path:
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "playful" / "compiled"
+
+
+def _code_folders() -> list[Path]:
+    folders = [Path(__file__).parent]
+    spec = find_spec("playful.stdlib")  # a folder of its own in an editable install
+    folders += [Path(p) for p in (spec.submodule_search_locations or ()) if spec is not None]
+    return folders
+
+
+def code_fingerprint() -> str:
+    """Names, sizes and times of the toolchain's own files: a changed checker compiles afresh."""
+    digest = hashlib.sha256()
+    pending = _code_folders()
+    while pending:
+        folder = pending.pop()
+        try:
+            entries = sorted(os.scandir(folder), key=lambda e: e.name)
+        except OSError:
+            continue
+        for entry in entries:
+            if entry.is_dir(follow_symlinks=False):
+                if entry.name != "__pycache__":
+                    pending.append(Path(entry.path))
+            elif entry.name.endswith((".py", ".lark", ".json")):
+                stat = entry.stat()
+                digest.update(f"{entry.path}\0{stat.st_size}\0{stat.st_mtime_ns}\n".encode())
+    return digest.hexdigest()
+
+
+def _entry_path(path: Path, display: str, imports: tuple[str, ...]) -> Path:
+    key = json.dumps([FORMAT, code_fingerprint(), sys.version, sys.path, os.getcwd(), str(path),
+                      display, list(imports)])
+    return cache_dir() / f"{hashlib.sha256(key.encode()).hexdigest()[:32]}.json"
+
+
+def lookup(path: Path, display: str, imports: tuple[str, ...]) -> Loaded | None:
+    """The cached compile of these arguments, if every answer it relied on still holds."""
+    try:
+        entry = json.loads(_entry_path(path, display, imports).read_text("utf-8"))
+        if entry.get("format") != FORMAT:
+            return None
+        observations = {(q, p): answer for q, p, answer in entry["observations"]}
+        if not fs.unchanged(observations):
+            return None
+        return _loaded(entry)
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def store(path: Path, display: str, imports: tuple[str, ...], observations: fs.Observations,
+          loaded: Loaded) -> None:
+    """Keep a successful compile; a failure to write is ignored."""
+    referenced = {span.file for d in loaded.diagnostics for span in _spans(d)}
+    entry = {
+        "format": FORMAT,
+        "observations": [[q, p, answer] for (q, p), answer in observations.items()],
+        "ir": loaded.ir,
+        "diagnostics": [_diagnostic_json(d) for d in loaded.diagnostics],
+        "sources": [[s.path, str(s.real_path) if s.real_path else None, s.text]
+                    for s in loaded.sources if s.path in referenced],
+    }
+    target = _entry_path(path, display, imports)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        temporary = target.with_suffix(f".{os.getpid()}.tmp")
+        temporary.write_text(json.dumps(entry), "utf-8")
+        os.replace(temporary, target)
+        _prune(target.parent)
+    except OSError:
+        pass
+
+
+def _prune(folder: Path) -> None:
+    entries = sorted(folder.glob("*.json"), key=lambda p: p.stat().st_mtime_ns)
+    for old in entries[:-MAX_ENTRIES]:
+        old.unlink(missing_ok=True)
+
+
+def _spans(diagnostic) -> list:
+    return [diagnostic.span, *(label.span for label in diagnostic.labels)]
+
+
+def _diagnostic_json(d) -> list[Any]:
+    return [d.code, d.message, list(d.span), d.hint, [[l.message, list(l.span)] for l in d.labels]]
+
+
+def _loaded(entry: dict[str, Any]) -> Loaded:
+    from .runner import Loaded
+    from .source import SourceFile, SourceMap, Span
+
+    sources = SourceMap()
+    for display, real, text in entry["sources"]:
+        sources.add(SourceFile(display, text, Path(real) if real else None))
+    diagnostics = []
+    if entry["diagnostics"]:
+        from .diagnostics.model import Diagnostic, Label
+
+        diagnostics = [Diagnostic(code, message, Span(*span), hint,
+                                  tuple(Label(text, Span(*where)) for text, where in labels))
+                       for code, message, span, hint, labels in entry["diagnostics"]]
+    return Loaded(entry["ir"], None, diagnostics, sources, cached=True)

@@ -1,0 +1,139 @@
+"""The compile cache: an unchanged program is reused, anything it was compiled from changing is not."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+from playful import compiled
+from playful.diagnostics.render import render
+from playful.runner import load
+
+LEAF = "from playful import Leaf\n\n\nclass Act(Leaf):\n    {body}\n"
+
+
+@pytest.fixture(autouse=True)
+def own_cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    monkeypatch.delenv("PLAYFUL_NO_CACHE", raising=False)
+    monkeypatch.chdir(tmp_path)
+
+
+def project(folder: Path, script: str = "act\n", body: str = "pass") -> Path:
+    (folder / "acts.py").write_text(LEAF.format(body=body))
+    path = folder / "main.play"
+    path.write_text('import "acts.py"\n' + script)
+    return path
+
+
+def load_twice(path: Path, imports=()):
+    first = load(path, path.name, imports)
+    assert first.ir is not None, first.diagnostics
+    return first, load(path, path.name, imports)
+
+
+def test_an_unchanged_program_is_reused_with_the_same_ir(tmp_path):
+    first, second = load_twice(project(tmp_path))
+    assert not first.cached and second.cached
+    assert json.dumps(second.ir, sort_keys=True) == json.dumps(first.ir, sort_keys=True)
+
+
+@pytest.mark.parametrize("change", ["script", "vocabulary", "include", "config"])
+def test_a_changed_input_compiles_afresh(tmp_path, change):
+    (tmp_path / "part.play").write_text("act\n")
+    path = project(tmp_path, 'include "part.play"\npart\n')
+    load_twice(path)
+    if change == "script":
+        path.write_text('import "acts.py"\ninclude "part.play"\npart\nact\n')
+    elif change == "vocabulary":
+        (tmp_path / "acts.py").write_text(LEAF.format(body='resources = ("legs",)'))
+    elif change == "include":
+        (tmp_path / "part.play").write_text("act\nact\n")
+    else:
+        (tmp_path / "pyproject.toml").write_text('[tool.playful]\nvocabularies = ["acts.py"]\n')
+    again = load(path, path.name)
+    assert not again.cached
+    assert load(path, path.name).cached  # and that compile is kept in turn
+    if change == "vocabulary":
+        assert again.ir["leaves"]["act"]["resources"] == ["legs"]
+
+
+def test_a_module_that_would_shadow_the_vocabulary_compiles_afresh(tmp_path):
+    (tmp_path / "lib").mkdir()
+    (tmp_path / "lib" / "moves.py").write_text(LEAF.format(body="pass"))
+    (tmp_path / "pyproject.toml").write_text('[tool.playful]\npaths = ["lib"]\n')
+    path = tmp_path / "main.play"
+    path.write_text("import moves\nact\n")
+    first, second = load_twice(path)
+    assert second.cached and second.ir["leaves"]["act"]["resources"] == []
+    (tmp_path / "moves.py").write_text(LEAF.format(body='resources = ("arms",)'))  # script dir wins
+    shadowed = load(path, path.name)
+    assert not shadowed.cached and shadowed.ir["leaves"]["act"]["resources"] == ["arms"]
+
+
+def test_a_retargeted_symlink_compiles_afresh(tmp_path):
+    for name, resource in (("v1", "legs"), ("v2", "arms")):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "acts.py").write_text(LEAF.format(body=f'resources = ("{resource}",)'))
+    (tmp_path / "acts.py").symlink_to(tmp_path / "v1" / "acts.py")
+    path = tmp_path / "main.play"
+    path.write_text('import "acts.py"\nact\n')
+    load_twice(path)
+    (tmp_path / "acts.py").unlink()
+    (tmp_path / "acts.py").symlink_to(tmp_path / "v2" / "acts.py")
+    again = load(path, path.name)
+    assert not again.cached and again.ir["leaves"]["act"]["resources"] == ["arms"]
+
+
+def test_warnings_are_shown_again_as_they_were(tmp_path):
+    path = project(tmp_path, "act\nspare:\n  act\n")
+    first, second = load_twice(path)
+    assert second.cached and [d.code for d in second.diagnostics] == ["PF107"]
+    assert (render(second.diagnostics, second.sources, "text", color=False)
+            == render(first.diagnostics, first.sources, "text", color=False))
+
+
+def test_errors_editor_buffers_and_opting_out_are_never_cached(tmp_path, monkeypatch):
+    broken = project(tmp_path, "act |\n")
+    assert load(broken, "main.play").ir is None
+    assert not load(broken, "main.play").cached
+    path = project(tmp_path)
+    load(path, "main.play", text='import "acts.py"\nact\n')
+    assert not load(path, "main.play", text='import "acts.py"\nact\n').cached
+    monkeypatch.setenv("PLAYFUL_NO_CACHE", "1")
+    assert not load(path, "main.play").cached and not load(path, "main.play").cached
+
+
+def test_other_arguments_or_a_changed_toolchain_compile_afresh(tmp_path, monkeypatch):
+    path = project(tmp_path)
+    load_twice(path)
+    assert not load(path, "other name.play").cached
+    monkeypatch.setattr(compiled, "code_fingerprint", lambda: "a newer checker")
+    assert not load(path, "main.play").cached
+
+
+def test_a_broken_or_unwritable_cache_only_costs_time(tmp_path, monkeypatch):
+    path = project(tmp_path)
+    load_twice(path)
+    for entry in compiled.cache_dir().glob("*.json"):
+        entry.write_text("{not json")
+    assert not load(path, "main.play").cached
+    assert load(path, "main.play").cached
+    blocker = tmp_path / "blocker"
+    blocker.write_text("a file where the cache folder would go")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(blocker))
+    assert load(path, "main.play").ir is not None
+    assert not load(path, "main.play").cached
+
+
+def test_the_cache_keeps_a_bounded_number_of_programs(tmp_path, monkeypatch):
+    monkeypatch.setattr(compiled, "MAX_ENTRIES", 3)
+    path = project(tmp_path)
+    for i in range(6):
+        load(path, f"name{i}.play")
+    assert len(list(compiled.cache_dir().glob("*.json"))) == 3
+    assert not any(p.suffix == ".tmp" for p in compiled.cache_dir().iterdir())
+    assert os.listdir(compiled.cache_dir())
