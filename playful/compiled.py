@@ -44,27 +44,41 @@ def cache_dir() -> Path:
 def _code_folders() -> list[Path]:
     folders = [Path(__file__).parent]
     spec = find_spec("playful.stdlib")  # a folder of its own in an editable install
-    folders += [Path(p) for p in (spec.submodule_search_locations or ()) if spec is not None]
+    if spec is not None and spec.submodule_search_locations:
+        folders += [Path(p) for p in spec.submodule_search_locations]
     return folders
 
 
+def _stamp(path: str, stat: os.stat_result) -> bytes:
+    # ctime and inode too: an installer can keep a file's size and mtime, not those.
+    return (f"{path}\0{stat.st_size}\0{stat.st_mtime_ns}\0{stat.st_ctime_ns}\0{stat.st_ino}\n"
+            .encode())
+
+
 def code_fingerprint() -> str:
-    """Names, sizes and times of the toolchain's own files: a changed checker compiles afresh."""
+    """Stamps of the toolchain's own files and of the parser library's: a changed
+    checker, stdlib or lark compiles afresh."""
     digest = hashlib.sha256()
-    pending = _code_folders()
+    pending, seen = _code_folders(), set()
     while pending:
         folder = pending.pop()
         try:
+            real = folder.resolve()
+            if real in seen:
+                continue
+            seen.add(real)
             entries = sorted(os.scandir(folder), key=lambda e: e.name)
+            for entry in entries:
+                if entry.is_dir():  # symlinked folders too: a stdlib package may be a link
+                    if entry.name != "__pycache__":
+                        pending.append(Path(entry.path))
+                elif entry.name.endswith((".py", ".lark", ".json")):
+                    digest.update(_stamp(entry.path, entry.stat()))
         except OSError:
             continue
-        for entry in entries:
-            if entry.is_dir(follow_symlinks=False):
-                if entry.name != "__pycache__":
-                    pending.append(Path(entry.path))
-            elif entry.name.endswith((".py", ".lark", ".json")):
-                stat = entry.stat()
-                digest.update(f"{entry.path}\0{stat.st_size}\0{stat.st_mtime_ns}\n".encode())
+    lark = find_spec("lark")
+    if lark is not None and lark.origin:
+        digest.update(_stamp(lark.origin, os.stat(lark.origin)))
     return digest.hexdigest()
 
 
@@ -78,13 +92,13 @@ def lookup(path: Path, display: str, imports: tuple[str, ...]) -> Loaded | None:
     """The cached compile of these arguments, if every answer it relied on still holds."""
     try:
         entry = json.loads(_entry_path(path, display, imports).read_text("utf-8"))
-        if entry.get("format") != FORMAT:
+        if not isinstance(entry, dict) or entry.get("format") != FORMAT or not isinstance(entry["ir"], dict):
             return None
         observations = {(q, p): answer for q, p, answer in entry["observations"]}
         if not fs.unchanged(observations):
             return None
         return _loaded(entry)
-    except (OSError, ValueError, KeyError, TypeError):
+    except Exception:  # noqa: BLE001 - whatever is in the file, the answer is "compile afresh"
         return None
 
 
@@ -100,14 +114,14 @@ def store(path: Path, display: str, imports: tuple[str, ...], observations: fs.O
         "sources": [[s.path, str(s.real_path) if s.real_path else None, s.text]
                     for s in loaded.sources if s.path in referenced],
     }
-    target = _entry_path(path, display, imports)
     try:
+        target = _entry_path(path, display, imports)  # os.getcwd() fails in a deleted folder
         target.parent.mkdir(parents=True, exist_ok=True)
         temporary = target.with_suffix(f".{os.getpid()}.tmp")
         temporary.write_text(json.dumps(entry), "utf-8")
         os.replace(temporary, target)
         _prune(target.parent)
-    except OSError:
+    except (OSError, ValueError, TypeError):
         pass
 
 
@@ -131,12 +145,17 @@ def _loaded(entry: dict[str, Any]) -> Loaded:
 
     sources = SourceMap()
     for display, real, text in entry["sources"]:
+        if not isinstance(display, str) or not isinstance(text, str):
+            raise TypeError("a source of the wrong shape")
         sources.add(SourceFile(display, text, Path(real) if real else None))
     diagnostics = []
     if entry["diagnostics"]:
+        from .diagnostics.codes import REGISTRY
         from .diagnostics.model import Diagnostic, Label
 
-        diagnostics = [Diagnostic(code, message, Span(*span), hint,
-                                  tuple(Label(text, Span(*where)) for text, where in labels))
-                       for code, message, span, hint, labels in entry["diagnostics"]]
+        diagnostics = [Diagnostic(REGISTRY[code].code, str(message), Span(str(f), int(s), int(e)),
+                                  None if hint is None else str(hint),
+                                  tuple(Label(str(text), Span(str(lf), int(ls), int(le)))
+                                        for text, (lf, ls, le) in labels))
+                       for code, message, (f, s, e), hint, labels in entry["diagnostics"]]
     return Loaded(entry["ir"], None, diagnostics, sources, cached=True)

@@ -18,13 +18,27 @@ from typing import Iterator
 # (question, path) -> answer; a question is "file", "dir", "real" or "bytes" (a sha256 or None).
 Observations = dict[tuple[str, str], "str | bool | None"]
 
-_observed: ContextVar[Observations | None] = ContextVar("playful_fs_observed", default=None)
+
+class Recording:
+    """The answers given so far; ``consistent`` turns false when a question asked
+    twice was answered differently (a file saved during the compile)."""
+
+    def __init__(self) -> None:
+        self.answers: Observations = {}
+        self.consistent = True
+
+    def note(self, question: str, path: Path, answer: str | bool | None) -> None:
+        if self.answers.setdefault((question, str(path)), answer) != answer:
+            self.consistent = False
+
+
+_observed: ContextVar[Recording | None] = ContextVar("playful_fs_observed", default=None)
 
 
 def _note(question: str, path: Path, answer: str | bool | None) -> None:
-    observed = _observed.get()
-    if observed is not None:
-        observed[(question, str(path))] = answer
+    recording = _observed.get()
+    if recording is not None:
+        recording.note(question, path, answer)
 
 
 def is_file(path: Path) -> bool:
@@ -68,12 +82,12 @@ def read_text(path: Path, encoding: str = "utf-8") -> str:
 
 
 @contextmanager
-def recording() -> Iterator[Observations]:
+def recording() -> Iterator[Recording]:
     """Keep every answer given inside the block (per thread and task)."""
-    observed: Observations = {}
-    token = _observed.set(observed)
+    recording = Recording()
+    token = _observed.set(recording)
     try:
-        yield observed
+        yield recording
     finally:
         _observed.reset(token)
 

@@ -46,14 +46,14 @@ def load(path: Path, display: str | None = None, imports: tuple[str, ...] = (), 
             return hit
     from .check import SourceReadError, compile_file
 
-    with fs.recording() as observations:
+    with fs.recording() as recording:
         try:
             result = compile_file(path, display=display, imports=imports, text=text)
         except SourceReadError as exc:
             raise LoadError(str(exc), usage=True) from exc
     loaded = Loaded(result.ir, result, result.diagnostics, result.sources)
-    if reuse and result.ir is not None:
-        compiled.store(path, display, imports, observations, loaded)
+    if reuse and result.ir is not None and recording.consistent:
+        compiled.store(path, display, imports, recording.answers, loaded)
     return loaded
 
 

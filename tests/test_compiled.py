@@ -137,3 +137,68 @@ def test_the_cache_keeps_a_bounded_number_of_programs(tmp_path, monkeypatch):
     assert len(list(compiled.cache_dir().glob("*.json"))) == 3
     assert not any(p.suffix == ".tmp" for p in compiled.cache_dir().iterdir())
     assert os.listdir(compiled.cache_dir())
+
+
+def test_a_file_saved_during_the_compile_is_not_kept(tmp_path, monkeypatch):
+    from playful import fs
+
+    path = project(tmp_path)
+    real_read = fs.read_bytes
+    reads = []
+
+    def saved_between_reads(file):
+        data = real_read(file)
+        if file.name == "acts.py":
+            reads.append(file)
+            if len(reads) == 1:  # the editor saves right after the first read
+                (tmp_path / "acts.py").write_text(LEAF.format(body='resources = ("legs",)'))
+                fs.read_bytes(file)  # a second reader sees the new text
+        return data
+
+    monkeypatch.setattr(fs, "read_bytes", saved_between_reads)
+    assert load(path, "main.play").ir is not None
+    monkeypatch.setattr(fs, "read_bytes", real_read)
+    again = load(path, "main.play")
+    assert not again.cached and again.ir["leaves"]["act"]["resources"] == ["legs"]
+
+
+@pytest.mark.parametrize("content", [
+    "[]", "null", "[" * 100000 + "]" * 100000, '{"format": 1, "ir": null, "observations": []}',
+    '{"format": 1, "ir": {}, "observations": [], "diagnostics": [], "sources": [["a", null, 3]]}',
+    '{"format": 1, "ir": {}, "observations": [], "diagnostics": [["PF999", "m", ["a", 0, 1], null, []]],'
+    ' "sources": []}',
+])
+def test_a_corrupt_entry_means_compiling_afresh(tmp_path, content):
+    path = project(tmp_path)
+    load_twice(path)
+    for entry in compiled.cache_dir().glob("*.json"):
+        entry.write_text(content)
+    again = load(path, "main.play")
+    assert not again.cached and again.ir is not None and again.ir["leaves"]
+
+
+def test_a_deleted_working_directory_does_not_fail_the_compile(tmp_path, monkeypatch):
+    path = project(tmp_path)
+    gone = tmp_path / "gone"
+    gone.mkdir()
+    monkeypatch.chdir(gone)
+    gone.rmdir()
+    assert load(path, "main.play").ir is not None
+
+
+def test_the_fingerprint_sees_mtime_keeping_edits_and_linked_folders(tmp_path, monkeypatch):
+    code = tmp_path / "code"
+    code.mkdir()
+    (code / "a.py").write_text("X = 1\n")
+    monkeypatch.setattr(compiled, "_code_folders", lambda: [code])
+    before = compiled.code_fingerprint()
+    stat = (code / "a.py").stat()
+    (code / "a.py").write_text("X = 2\n")  # same size, and the old mtime put back, as `cp -p` would
+    os.utime(code / "a.py", ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    assert compiled.code_fingerprint() != before
+    linked = tmp_path / "linked"
+    linked.mkdir()
+    (code / "moves").symlink_to(linked, target_is_directory=True)
+    before = compiled.code_fingerprint()
+    (linked / "__init__.py").write_text("")
+    assert compiled.code_fingerprint() != before
