@@ -82,16 +82,23 @@ def code_fingerprint() -> str:
     return digest.hexdigest()
 
 
-def _entry_path(path: Path, display: str, imports: tuple[str, ...]) -> Path:
-    key = json.dumps([FORMAT, code_fingerprint(), sys.version, sys.path, os.getcwd(), str(path),
-                      display, list(imports)])
+def entry_path(path: Path, display: str, imports: tuple[str, ...]) -> Path | None:
+    """Where the compile of these arguments is kept (None when the working directory is gone)."""
+    try:
+        cwd = os.getcwd()
+    except OSError:
+        return None
+    key = json.dumps([FORMAT, code_fingerprint(), sys.version, sys.path, cwd, str(path), display,
+                      list(imports)])
     return cache_dir() / f"{hashlib.sha256(key.encode()).hexdigest()[:32]}.json"
 
 
-def lookup(path: Path, display: str, imports: tuple[str, ...]) -> Loaded | None:
-    """The cached compile of these arguments, if every answer it relied on still holds."""
+def lookup(target: Path | None) -> Loaded | None:
+    """The compile kept at ``target`` (see :func:`entry_path`), if every answer it relied on still holds."""
+    if target is None:
+        return None
     try:
-        entry = json.loads(_entry_path(path, display, imports).read_text("utf-8"))
+        entry = json.loads(target.read_text("utf-8"))
         if not isinstance(entry, dict) or entry.get("format") != FORMAT or not isinstance(entry["ir"], dict):
             return None
         observations = {(q, p): answer for q, p, answer in entry["observations"]}
@@ -102,9 +109,10 @@ def lookup(path: Path, display: str, imports: tuple[str, ...]) -> Loaded | None:
         return None
 
 
-def store(path: Path, display: str, imports: tuple[str, ...], observations: fs.Observations,
-          loaded: Loaded) -> None:
-    """Keep a successful compile; a failure to write is ignored."""
+def store(target: Path | None, observations: fs.Observations, loaded: Loaded) -> None:
+    """Keep a successful compile at ``target``; a failure to write is ignored."""
+    if target is None:
+        return
     referenced = {span.file for d in loaded.diagnostics for span in _spans(d)}
     entry = {
         "format": FORMAT,
@@ -115,10 +123,9 @@ def store(path: Path, display: str, imports: tuple[str, ...], observations: fs.O
                     for s in loaded.sources if s.path in referenced],
     }
     try:
-        target = _entry_path(path, display, imports)  # os.getcwd() fails in a deleted folder
         target.parent.mkdir(parents=True, exist_ok=True)
         temporary = target.with_suffix(f".{os.getpid()}.tmp")
-        temporary.write_text(json.dumps(entry), "utf-8")
+        temporary.write_text(json.dumps(entry, separators=(",", ":")), "utf-8")
         os.replace(temporary, target)
         _prune(target.parent)
     except (OSError, ValueError, TypeError):
@@ -126,9 +133,12 @@ def store(path: Path, display: str, imports: tuple[str, ...], observations: fs.O
 
 
 def _prune(folder: Path) -> None:
-    entries = sorted(folder.glob("*.json"), key=lambda p: p.stat().st_mtime_ns)
+    entries = [e for e in os.scandir(folder) if e.name.endswith(".json")]
+    if len(entries) <= MAX_ENTRIES:
+        return
+    entries.sort(key=lambda e: e.stat().st_mtime_ns)
     for old in entries[:-MAX_ENTRIES]:
-        old.unlink(missing_ok=True)
+        Path(old.path).unlink(missing_ok=True)
 
 
 def _spans(diagnostic) -> list:

@@ -39,9 +39,9 @@ def load(path: Path, display: str | None = None, imports: tuple[str, ...] = (), 
     from . import compiled, fs
 
     display = display or str(path)
-    reuse = text is None and compiled.enabled()
-    if reuse:
-        hit = compiled.lookup(path, display, imports)
+    entry = compiled.entry_path(path, display, imports) if text is None and compiled.enabled() else None
+    if entry is not None:
+        hit = compiled.lookup(entry)
         if hit is not None:
             return hit
     from .check import SourceReadError, compile_file
@@ -52,8 +52,8 @@ def load(path: Path, display: str | None = None, imports: tuple[str, ...] = (), 
         except SourceReadError as exc:
             raise LoadError(str(exc), usage=True) from exc
     loaded = Loaded(result.ir, result, result.diagnostics, result.sources)
-    if reuse and result.ir is not None and recording.consistent:
-        compiled.store(path, display, imports, recording.answers, loaded)
+    if entry is not None and result.ir is not None and recording.consistent:
+        compiled.store(entry, recording.answers, loaded)
     return loaded
 
 
