@@ -17,6 +17,19 @@ from .model import ROOT
 BLUE, DARK_BLUE, FADED, ORANGE, GREEN, RED = "#2b6cb0", "#1a4e8a", "#b8b8b8", "#dd8a1e", "#2f855a", "#c53030"
 
 
+# Each kind's whole look. The DOT's node defaults are the leaf look (a big tree is mostly
+# leaves), so a node statement carries only what differs from it.
+LEAF_LOOK = {"shape": "box", "style": "rounded,filled", "color": BLUE, "fillcolor": "#dbeafe",
+             "fontcolor": DARK_BLUE}
+COMPOSITE_LOOK = {"shape": "box", "style": "rounded", "color": "black", "fontcolor": "black"}
+ROOT_LOOK = {"shape": "plaintext", "style": "", "color": "black", "fontcolor": "black",
+             "fontname": "Helvetica-Bold"}
+
+
+def _unlike_leaves(style: dict[str, str]) -> dict[str, str]:
+    return {key: value for key, value in style.items() if LEAF_LOOK.get(key) != value}
+
+
 def _escape(text: str) -> str:
     return text.replace("\\", "\\\\").replace("\n", "\\n")
 
@@ -30,12 +43,8 @@ def _node_style(graph, node: str, data: dict[str, Any]) -> dict[str, str]:
         label += "\n{" + ", ".join(data["resources"]) + "}"
     style: dict[str, str] = {"label": _escape(label)}
     if data["kind"] == "root":
-        return {"label": "program", "shape": "plaintext", "fontname": "Helvetica-Bold"}
-    if data["kind"] == "leaf":
-        style.update(shape="box", style="rounded,filled", color=BLUE, fillcolor="#dbeafe",
-                     fontcolor=DARK_BLUE)
-    else:
-        style.update(shape="box", style="rounded")
+        return {"label": "program", **ROOT_LOOK}
+    style.update(LEAF_LOOK if data["kind"] == "leaf" else COMPOSITE_LOOK)
     if data.get("state"):
         style["peripheries"] = "2"
     if snapshot is not None:
@@ -130,7 +139,7 @@ def to_dot(graph, title: str | None = None, rankdir: str = "auto") -> str:
     dot = graphviz.Digraph("playful", graph_attr={
         "rankdir": rankdir, "fontname": "Helvetica", "label": _escape(caption), "labelloc": "t",
         "nodesep": "0.25", "ranksep": "0.45", "newrank": "true"},
-        node_attr={"fontname": "Helvetica", "fontsize": "11"},
+        node_attr={"fontname": "Helvetica", "fontsize": "11", **LEAF_LOOK},
         edge_attr={"fontname": "Helvetica", "fontsize": "9", "color": "#555555"})
     # DOT ids are n0, n1, ... in insertion order (paths hold ':' and '[', which DOT would read
     # as ports); the instance path is each node's tooltip.
@@ -141,14 +150,14 @@ def to_dot(graph, title: str | None = None, rankdir: str = "auto") -> str:
             clusters.setdefault(data["cluster"], []).append(node)
             continue
         dot.body.append(_statement(ids[node], {"tooltip": _escape(node or "program"),
-                                               **_node_style(graph, node, data)}))
+                                               **_unlike_leaves(_node_style(graph, node, data))}))
     for index, (name, nodes) in enumerate(clusters.items()):
         with dot.subgraph(name=f"cluster_{index}") as sub:
             sub.attr(label=_escape(f"include \"{name}\""), style="rounded,dashed", color="#8a8a8a",
                      fontcolor="#555555")
             for node in nodes:
-                sub.body.append(_statement(ids[node], {"tooltip": _escape(node),
-                                                       **_node_style(graph, node, graph.nodes[node])}))
+                style = _node_style(graph, node, graph.nodes[node])
+                sub.body.append(_statement(ids[node], {"tooltip": _escape(node), **_unlike_leaves(style)}))
     for source, target, data in graph.edges(data=True):
         dot.body.append(_statement(f"{ids[source]} -> {ids[target]}",
                                    _edge_style(graph, source, target, data)))
