@@ -122,14 +122,17 @@ def store(target: Path | None, observations: fs.Observations, loaded: Loaded) ->
         "sources": [[s.path, str(s.real_path) if s.real_path else None, s.text]
                     for s in loaded.sources if s.path in referenced],
     }
+    temporary = target.with_suffix(f".{os.getpid()}.tmp")
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
-        temporary = target.with_suffix(f".{os.getpid()}.tmp")
         temporary.write_text(json.dumps(entry, separators=(",", ":")), "utf-8")
         os.replace(temporary, target)
         _prune(target.parent)
     except (OSError, ValueError, TypeError):
-        pass
+        try:
+            temporary.unlink(missing_ok=True)  # e.g. the disk filled up halfway
+        except OSError:
+            pass
 
 
 def _prune(folder: Path) -> None:
