@@ -53,8 +53,8 @@ def run_console(group: click.Group) -> None:
     with networkx loaded (300 modules) that took 80 ms, longer than checking a
     1,000-statement script. Frozen objects are skipped by those passes. Files are
     closed by then; only cycles left for the collector are not finalized, which the
-    process's end makes moot. Registered first, the freeze runs after every other
-    exit handler.
+    process's end makes moot. Registered before the command runs, the freeze comes
+    after the exit handlers the command registers (temporary folders, threads).
     """
     atexit.register(gc.freeze)
     group()

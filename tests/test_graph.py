@@ -195,6 +195,11 @@ def test_snapshots_keep_the_static_direction(tmp_path):
     assert choose_rankdir(wide) == "LR" and choose_rankdir(build_graph(ir)) == "TB"
 
 
+def test_an_unknown_direction_is_refused():
+    with pytest.raises(ValueError, match="rankdir must be one of auto, TB, LR"):
+        to_dot(build_graph(ir_of(GRAPHS / "machine.play", "m.play")), rankdir="BT")
+
+
 def test_help_states_the_auto_width():
     help_text = CliRunner().invoke(playful.main, ["graph", "--help"]).output
     assert f"wider than {WIDEST_TOP_DOWN} nodes" in help_text

@@ -134,6 +134,8 @@ def to_dot(graph, title: str | None = None, rankdir: str = "auto") -> str:
     caption = title or graph.graph.get("title", "")
     if snapshot is not None:
         caption += f"  (t = {snapshot.t:g} s)"
+    if rankdir not in RANKDIRS:
+        raise ValueError(f"rankdir must be one of {', '.join(RANKDIRS)}, not {rankdir!r}")
     if rankdir == "auto":
         rankdir = choose_rankdir(graph)
     dot = graphviz.Digraph("playful", graph_attr={
