@@ -414,6 +414,16 @@ def evaluation_signature(info: EvaluationInfo) -> str:
     return f"{info.name}({params}) -> {_returns(info)}"
 
 
+def _hover_text(lines: list[str], facts: list[str], info: LeafInfo | EvaluationInfo) -> str:
+    """The heading lines, the facts, the aliases and the docstring, as one markdown text."""
+    if info.aliases:
+        facts.append("- aliases: " + ", ".join(f"`{a}`" for a in info.aliases))
+    lines += facts
+    if info.doc:
+        lines += ["", info.doc.strip()]
+    return "\n".join(lines)
+
+
 def describe_leaf(info: LeafInfo) -> str:
     lines = [f"```playful\n{leaf_signature(info)}\n```",
              f"**leaf** `{info.name}` — `{info.module}.{info.qualname}` ({_where(info.location)})", ""]
@@ -432,12 +442,7 @@ def describe_leaf(info: LeafInfo) -> str:
         facts.append(f"- ticks at {info.frequency:g} Hz")
     if info.threaded:
         facts.append("- threaded: `tick()` runs in a worker thread")
-    if info.aliases:
-        facts.append("- aliases: " + ", ".join(f"`{a}`" for a in info.aliases))
-    lines += facts
-    if info.doc:
-        lines += ["", info.doc.strip()]
-    return "\n".join(lines)
+    return _hover_text(lines, facts, info)
 
 
 def describe_evaluation(info: EvaluationInfo) -> str:
@@ -454,12 +459,7 @@ def describe_evaluation(info: EvaluationInfo) -> str:
         facts.append(f"- {target}")
     if info.injected:
         facts.append("- passed by the engine: " + ", ".join(f"`{n}`" for n in info.injected))
-    if info.aliases:
-        facts.append("- aliases: " + ", ".join(f"`{a}`" for a in info.aliases))
-    lines += facts
-    if info.doc:
-        lines += ["", info.doc.strip()]
-    return "\n".join(lines)
+    return _hover_text(lines, facts, info)
 
 
 def definition_header(definition: ast.Definition) -> str:
