@@ -44,7 +44,7 @@ def draw(request: GraphRequest) -> int:
     from playful.graph import RenderError, TraceError, build_graph, read_trace, snapshot_at, to_dot, write
     from playful.graph.dot import choose_rankdir
     from playful.graph.snapshot import snapshot_times
-    from playful.runner import LoadError, load
+    from playful.pipeline import LoadError, load
 
     if (request.times or request.frames) and request.trace is None:
         return _fail("--at and --frames need --trace T.jsonl (from `playful run --trace`)", EXIT_USAGE)

@@ -105,7 +105,8 @@ def _report(results, fmt: str, stream) -> None:
 
 def _check_each(files, imports):
     """Check each file; unreadable files are reported and make the exit code 2."""
-    from playful.check import SourceReadError, check_file
+    from playful.check import SourceReadError
+    from playful.pipeline import check_file
 
     results, unreadable = [], False
     for name in files:
@@ -140,8 +141,9 @@ def check_command(files, imports, fmt, warnings_as_errors) -> None:
 @_warnings_option
 @guarded
 def compile_command(file, output, imports, fmt, warnings_as_errors) -> None:
-    from playful.check import SourceReadError, compile_file
+    from playful.check import SourceReadError
     from playful.ir.serialize import dump
+    from playful.pipeline import compile_file
 
     try:
         result = compile_file(Path(file), display=file, imports=tuple(imports))

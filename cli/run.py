@@ -47,7 +47,7 @@ def _show_diagnostics(loaded, request: RunRequest) -> None:
 def execute(request: RunRequest) -> int:
     from playful.engine import BindError
     from playful.engine.bind import bind
-    from playful.runner import LoadError, load
+    from playful.pipeline import LoadError, load
 
     imports = request.imports
     if request.sim in ("none", "null"):  # --sim none: no robot, and no vocabulary of that name

@@ -26,9 +26,9 @@ from typing import TYPE_CHECKING, Any
 from . import fs
 
 if TYPE_CHECKING:
-    from .runner import Loaded
+    from .pipeline import Compiled
 
-FORMAT = 1
+FORMAT = 2
 MAX_ENTRIES = 200
 
 
@@ -93,8 +93,9 @@ def entry_path(path: Path, display: str, imports: tuple[str, ...]) -> Path | Non
     return cache_dir() / f"{hashlib.sha256(key.encode()).hexdigest()[:32]}.json"
 
 
-def lookup(target: Path | None) -> Loaded | None:
-    """The compile kept at ``target`` (see :func:`entry_path`), if every answer it relied on still holds."""
+def lookup(target: Path | None) -> Compiled | None:
+    """The compile kept at ``target`` (see :func:`entry_path`), if every answer it relied on still
+    holds. The kept IR is validated exactly as a ``.json`` IR is: a cache entry is untrusted too."""
     if target is None:
         return None
     try:
@@ -109,7 +110,7 @@ def lookup(target: Path | None) -> Loaded | None:
         return None
 
 
-def store(target: Path | None, observations: fs.Observations, loaded: Loaded) -> None:
+def store(target: Path | None, observations: fs.Observations, loaded: Compiled) -> None:
     """Keep a successful compile at ``target``; a failure to write is ignored."""
     if target is None:
         return
@@ -117,7 +118,7 @@ def store(target: Path | None, observations: fs.Observations, loaded: Loaded) ->
     entry = {
         "format": FORMAT,
         "observations": [[q, p, answer] for (q, p), answer in observations.items()],
-        "ir": loaded.ir,
+        "ir": loaded.ir.to_json(),
         "diagnostics": [_diagnostic_json(d) for d in loaded.diagnostics],
         "sources": [[s.path, str(s.real_path) if s.real_path else None, s.text]
                     for s in loaded.sources if s.path in referenced],
@@ -152,10 +153,12 @@ def _diagnostic_json(d) -> list[Any]:
     return [d.code, d.message, list(d.span), d.hint, [[l.message, list(l.span)] for l in d.labels]]
 
 
-def _loaded(entry: dict[str, Any]) -> Loaded:
-    from .runner import Loaded
+def _loaded(entry: dict[str, Any]) -> Compiled:
+    from .ir.serialize import read
+    from .pipeline import Compiled
     from .source import SourceFile, SourceMap, Span
 
+    program = read(entry["ir"])  # raises IRError for anything that is not a consistent IR
     sources = SourceMap()
     for display, real, text in entry["sources"]:
         if not isinstance(display, str) or not isinstance(text, str):
@@ -171,4 +174,4 @@ def _loaded(entry: dict[str, Any]) -> Loaded:
                                   tuple(Label(str(text), Span(str(lf), int(ls), int(le)))
                                         for text, (lf, ls, le) in labels))
                        for code, message, (f, s, e), hint, labels in entry["diagnostics"]]
-    return Loaded(entry["ir"], None, diagnostics, sources, cached=True)
+    return Compiled(program, diagnostics, sources, cached=True)

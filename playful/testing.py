@@ -23,7 +23,7 @@ from typing import Any, Iterable
 
 from .api import Key
 from .engine import Engine, RunOptions
-from .runner import load
+from .pipeline import load
 
 
 class ScenarioError(AssertionError):
@@ -144,7 +144,7 @@ class RunResult:
         """The running leaf that held ``resource`` at ``t``."""
         if self.engine is None:
             raise ValueError("holder() needs the engine (resources of leaves)")
-        resources = {name: leaf.resources for name, leaf in self.engine.bindings.leaves.items()}
+        resources = {name: leaf.resources for name, leaf in self.engine.program.leaves.items()}
         for path in sorted(self.running_at(t)):
             node = path.rsplit("/", 1)[-1].split("[")[0].split("#")[0]
             if resource in resources.get(node, ()):

@@ -9,7 +9,8 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from playful.check import check_file, compile_file
+from playful.check import check_file
+from playful.pipeline import compile_file
 from playful.cli import playc
 
 from helpers import PAPER
@@ -134,13 +135,13 @@ def test_warnings_as_errors_changes_the_exit_code_only():
 
 def test_compile_refuses_errors_and_carries_resolved_symbols(tmp_path):
     ir = compile_file(PAPER / "multiple_balls.play", imports=("nao",)).ir
-    assert ir["vocabularies"][0]["name"] == "nao"
-    assert ir["vocabularies"][0]["module"] == "playful.stdlib.nao"
-    walk = ir["leaves"]["walk_to"]
-    assert walk["qualname"] == "WalkTo" and walk["resources"] == ["legs"]
-    assert walk["target"] == "required"
-    assert ir["evaluations"]["distance"]["returns"] == "number"
-    assert ir["evaluations"]["battery_low"]["params"][0]["name"] == "threshold"
+    assert ir.vocabularies[0].name == "nao"
+    assert ir.vocabularies[0].module == "playful.stdlib.nao"
+    walk = ir.leaves["walk_to"]
+    assert walk.qualname == "WalkTo" and walk.resources == ("legs",)
+    assert walk.target == "required"
+    assert ir.evaluations["distance"].returns == "number"
+    assert ir.evaluations["battery_low"].params[0].name == "threshold"
     bad = tmp_path / "bad.play"
     bad.write_text("import nao\nlook_att\n")
     assert compile_file(bad).ir is None

@@ -75,7 +75,7 @@ def test_compile_writes_ir(tmp_path):
     out = tmp_path / "sub" / "a.json"
     result = run("compile", "-I", "nao", ALG2, "-o", str(out))
     assert result.exit_code == 0, result.output
-    assert json.loads(out.read_text())["playful_ir"] == 1
+    assert json.loads(out.read_text())["playful_ir"] == 2
 
 
 def test_compile_to_stdout_is_pure_json():

@@ -10,7 +10,7 @@ import pytest
 
 from playful import compiled
 from playful.diagnostics.render import render
-from playful.runner import load
+from playful.pipeline import load
 
 LEAF = "from playful import Leaf\n\n\nclass Act(Leaf):\n    {body}\n"
 
@@ -38,7 +38,7 @@ def load_twice(path: Path, imports=()):
 def test_an_unchanged_program_is_reused_with_the_same_ir(tmp_path):
     first, second = load_twice(project(tmp_path))
     assert not first.cached and second.cached
-    assert json.dumps(second.ir, sort_keys=True) == json.dumps(first.ir, sort_keys=True)
+    assert second.ir == first.ir and json.dumps(second.ir.to_json()) == json.dumps(first.ir.to_json())
 
 
 @pytest.mark.parametrize("change", ["script", "vocabulary", "include", "config"])
@@ -58,7 +58,7 @@ def test_a_changed_input_compiles_afresh(tmp_path, change):
     assert not again.cached
     assert load(path, path.name).cached  # and that compile is kept in turn
     if change == "vocabulary":
-        assert again.ir["leaves"]["act"]["resources"] == ["legs"]
+        assert again.ir.leaves["act"].resources == ("legs",)
 
 
 def test_a_module_that_would_shadow_the_vocabulary_compiles_afresh(tmp_path):
@@ -68,10 +68,10 @@ def test_a_module_that_would_shadow_the_vocabulary_compiles_afresh(tmp_path):
     path = tmp_path / "main.play"
     path.write_text("import moves\nact\n")
     first, second = load_twice(path)
-    assert second.cached and second.ir["leaves"]["act"]["resources"] == []
+    assert second.cached and second.ir.leaves["act"].resources == ()
     (tmp_path / "moves.py").write_text(LEAF.format(body='resources = ("arms",)'))  # script dir wins
     shadowed = load(path, path.name)
-    assert not shadowed.cached and shadowed.ir["leaves"]["act"]["resources"] == ["arms"]
+    assert not shadowed.cached and shadowed.ir.leaves["act"].resources == ("arms",)
 
 
 def test_a_retargeted_symlink_compiles_afresh(tmp_path):
@@ -85,7 +85,7 @@ def test_a_retargeted_symlink_compiles_afresh(tmp_path):
     (tmp_path / "acts.py").unlink()
     (tmp_path / "acts.py").symlink_to(tmp_path / "v2" / "acts.py")
     again = load(path, path.name)
-    assert not again.cached and again.ir["leaves"]["act"]["resources"] == ["arms"]
+    assert not again.cached and again.ir.leaves["act"].resources == ("arms",)
 
 
 def test_warnings_are_shown_again_as_they_were(tmp_path):
@@ -159,7 +159,7 @@ def test_a_file_saved_during_the_compile_is_not_kept(tmp_path, monkeypatch):
     assert load(path, "main.play").ir is not None
     monkeypatch.setattr(fs, "read_bytes", real_read)
     again = load(path, "main.play")
-    assert not again.cached and again.ir["leaves"]["act"]["resources"] == ["legs"]
+    assert not again.cached and again.ir.leaves["act"].resources == ("legs",)
 
 
 @pytest.mark.parametrize("content", [
@@ -174,7 +174,7 @@ def test_a_corrupt_entry_means_compiling_afresh(tmp_path, content):
     for entry in compiled.cache_dir().glob("*.json"):
         entry.write_text(content)
     again = load(path, "main.play")
-    assert not again.cached and again.ir is not None and again.ir["leaves"]
+    assert not again.cached and again.ir is not None and again.ir.leaves
 
 
 def test_a_deleted_working_directory_does_not_fail_the_compile(tmp_path, monkeypatch):

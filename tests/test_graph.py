@@ -15,7 +15,7 @@ from click.testing import CliRunner
 from playful.cli import playful
 from playful.graph import build_graph, snapshot_at, to_dot
 from playful.graph.dot import WIDEST_TOP_DOWN, choose_rankdir
-from playful.runner import load
+from playful.pipeline import load
 from playful.testing import Scenario
 
 from helpers import golden as check_golden, DATA, PAPER

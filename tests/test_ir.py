@@ -9,7 +9,7 @@ from pathlib import Path
 import jsonschema
 import pytest
 
-from playful.check import compile_file
+from playful.pipeline import compile_file
 from playful.ir.serialize import IRError, dump, load, schema
 
 from helpers import PAPER
@@ -29,8 +29,9 @@ def imports_for(name: str) -> tuple[str, ...]:
 def compiled(path: Path, **options) -> dict:
     result = compile_file(path, **options)
     assert result.ir is not None, [d.message for d in result.errors()]
-    jsonschema.validate(result.ir, schema())
-    return result.ir
+    data = result.ir.to_json()
+    jsonschema.validate(data, schema())
+    return data
 
 
 @pytest.mark.parametrize("name", PAPER_SCRIPTS)
@@ -38,6 +39,7 @@ def test_paper_scripts_compile_to_schema_valid_ir(name):
     ir = compiled(PAPER / name, display=name, imports=imports_for(name))
     text = dump(ir)
     assert dump(load(text)) == text
+    assert load(text).to_json() == ir
     assert json.loads(text) == ir
 
 
@@ -49,7 +51,7 @@ def test_compile_is_deterministic():
 
 def test_algorithm_2_ir_shape():
     ir = compiled(PAPER / "algorithm2.play", display="algorithm2.play", imports=("nao",))
-    assert ir["playful_ir"] == 1
+    assert ir["playful_ir"] == 2
     root = ir["root"]["statements"]
     assert [s["node"] for s in root] == ["ball_chase", "sit"]
     assert root[0]["switch"][0]["to"] == "sit"

@@ -94,7 +94,7 @@ def test_bad_inputs_get_clear_messages(tmp_path):
     missing = run("run", tmp_path / "nope.play", "--fast", "--duration", "1")
     assert missing.exit_code == 2 and "cannot read" in missing.output
     broken_ir = tmp_path / "x.json"
-    broken_ir.write_text('{"playful_ir": 1, "root": 3}')
+    broken_ir.write_text('{"playful_ir": 2, "root": 3}')
     result = run("run", broken_ir, "--fast", "--duration", "1")
     assert result.exit_code == 1 and "not a valid Playful IR" in result.output
     assert "Traceback" not in result.output

@@ -1,17 +1,17 @@
 """The checker: load a program, run the passes, collect diagnostics (SPEC §3, §7).
 
-``check_file`` is the entry point of ``playc check``; ``compile_file`` adds the
-lowering to the JSON IR. The library never prints: it returns a
-:class:`CheckResult` that the CLI renders.
+``check_file`` is the entry point of ``playc check`` and the language server;
+:mod:`playful.pipeline` adds the lowering to the IR. The checker never imports
+:mod:`playful.ir`. The library never prints: it returns a :class:`CheckResult`
+that the CLI renders.
 """
 
 from __future__ import annotations
 
 import gc
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from .. import fs
 from ..diagnostics.model import Diagnostic
@@ -22,7 +22,7 @@ from .load import Program, SourceReadError, load_program
 from .vocabularies import load_vocabularies, symbol_span, symbols_of, vocabulary_collisions
 from .names import Symbol, collect_names
 
-__all__ = ["CheckResult", "SourceReadError", "check_file", "compile_file"]
+__all__ = ["CheckResult", "SourceReadError", "check_file"]
 
 
 @dataclass
@@ -32,9 +32,7 @@ class CheckResult:
     program: Program
     names: dict[str, Symbol]
     diagnostics: list[Diagnostic]
-    ir: dict[str, Any] | None = None
     suppressed: int = 0
-    symbols: dict[str, Any] = field(default_factory=dict)
     context: Context | None = None
 
     @property
@@ -110,8 +108,7 @@ def _check(path: Path, display: str | None, imports: tuple[str, ...], cwd: Path 
 
     diagnostics += with_use_labels(ctx, ctx.diagnostics)
     kept, suppressed = finish(program, diagnostics)
-    return CheckResult(program, names, kept, suppressed=suppressed, symbols=ir_symbols(ctx),
-                       context=ctx)
+    return CheckResult(program, names, kept, suppressed=suppressed, context=ctx)
 
 
 def run_passes(ctx: Context) -> None:
@@ -125,37 +122,7 @@ def run_passes(ctx: Context) -> None:
     build_scopes(ctx)
     resolve(ctx)
     check_types(ctx)
-    machines = find_machines(ctx)
+    ctx.machines = find_machines(ctx)
     check_producers(ctx)
     check_target_needs(ctx)
-    check_resources(ctx, machines)
-
-
-def ir_symbols(ctx: Context) -> dict[str, Any]:
-    """The vocabulary part of the IR: vocabularies and the symbols the program uses."""
-    from ..vocab.model import to_json
-
-    used_modules = {i.module for i in (*ctx.used_leaves.values(), *ctx.used_evaluations.values())}
-    vocabularies = [v.describe() for v in ctx.vocabularies if v.module in used_modules]
-    index = {v["module"]: i for i, v in enumerate(vocabularies)}
-
-    def entry(info) -> dict[str, Any]:
-        data = to_json(info)
-        data["vocabulary"] = index[info.module]
-        return data
-
-    return {
-        "vocabularies": vocabularies,
-        "leaves": {name: entry(info) for name, info in sorted(ctx.used_leaves.items())},
-        "evaluations": {name: entry(info) for name, info in sorted(ctx.used_evaluations.items())},
-    }
-
-
-def compile_file(path: Path | str, **options) -> CheckResult:
-    """Check, then lower to the IR when there are no errors (``result.ir``)."""
-    result = check_file(path, **options)
-    if not result.errors():
-        from ..ir.lower import lower
-
-        result.ir = lower(result.program, result.names, result.symbols)
-    return result
+    check_resources(ctx, ctx.machines)

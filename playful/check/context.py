@@ -74,6 +74,7 @@ class Context:
     scope_of_statement: dict[int, Scope] = field(default_factory=dict)
     used_leaves: dict[str, LeafInfo] = field(default_factory=dict)
     used_evaluations: dict[str, EvaluationInfo] = field(default_factory=dict)
+    machines: dict[int, Any] = field(default_factory=dict)  # state statement -> its machines.Machine
 
     def report(self, code: Code, span: Span, *, hint: str | None = None,
                labels: tuple[Label, ...] = (), **fields: object) -> None:

@@ -13,7 +13,7 @@ import operator
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
-from ..ir.paths import segments
+from ..ir import model as ir
 from .bind import BoundEvaluation, BoundLeaf, Bindings
 
 Fn = Callable[[Any], Any]
@@ -68,7 +68,7 @@ class EvalSlot:
     index: int
     evaluation: BoundEvaluation
     expected: str
-    config: dict[str, Any]  # key -> IR value (literal or {"param": name})
+    config: dict[str, ir.Value]  # key -> IR value (a literal, or a parameter of the definition)
 
 
 @dataclass
@@ -94,21 +94,10 @@ class CStatement:
     priorities: list[tuple[Fn | None, Fn]]
     constant_priority: float | None  # when the priority needs no evaluation
     transitions: list[tuple[int, Fn]] = field(default_factory=list)  # (target slot, condition)
-    config: list[dict[str, Any]] = field(default_factory=list)
+    config: tuple[ir.ConfigItem, ...] = ()
     slots: list[EvalSlot] = field(default_factory=list)
     location: Location | None = None
     index: int = 0
-
-
-@dataclass
-class Machine:
-    """The state machine of a composite body: member slot indices, initial first."""
-
-    states: list[int]
-
-    @property
-    def initial(self) -> int:
-        return self.states[0]
 
 
 @dataclass
@@ -118,7 +107,7 @@ class CDefinition:
     name: str
     params: dict[str, Any]
     statements: list[CStatement]
-    machine: Machine | None = None
+    machine: ir.Machine | None = None
     targeted: list[int] = field(default_factory=list)  # slot indices of targeting statements
 
 
@@ -128,32 +117,29 @@ class _ExpressionCompiler:
         self.bindings = bindings
         self.slot_of: dict[str, int] = {}
 
-    def compile(self, expr: dict[str, Any], expected: str) -> Fn:
-        if "number" in expr:
-            value = expr["number"]
+    def compile(self, expr: ir.Expr, expected: str) -> Fn:
+        kind = type(expr)
+        if kind is ir.Number or kind is ir.Bool:
+            value = expr.value
             return lambda inst: value
-        if "bool" in expr:
-            value = expr["bool"]
-            return lambda inst: value
-        if "param" in expr:
-            name = expr["param"]
+        if kind is ir.ParamRef:
+            name = expr.name
             return lambda inst: inst.env[name]
-        if "evaluation" in expr:
-            return self.evaluation(expr["evaluation"], expected)
-        return self.operation(expr["op"], expr["args"])
+        if kind is ir.EvaluationRef:
+            return self.evaluation(expr.name, expected)
+        return self.operation(expr.op, expr.args)
 
     def evaluation(self, name: str, expected: str) -> Fn:
         index = self.slot_of.get(name)
         if index is None:
             index = self.slot_of[name] = len(self.statement.slots)
-            config = {c["key"]: c["value"] for c in self.statement.config}
             evaluation = self.bindings.evaluations[name]
             self.statement.slots.append(EvalSlot(
                 index, evaluation, expected,
-                {k: v for k, v in config.items() if k in evaluation.params}))
+                {c.key: c.value for c in self.statement.config if c.key in evaluation.params}))
         return lambda inst: inst.calls[index]()
 
-    def operation(self, op: str, args: list[dict[str, Any]]) -> Fn:
+    def operation(self, op: str, args: tuple[ir.Expr, ...]) -> Fn:
         if op == "not":
             inner = self.compile(args[0], BOOLEAN)
             return lambda inst: not inner(inst)
@@ -178,86 +164,51 @@ def _conjunction(conditions: list[Fn]) -> Fn | None:
     return lambda inst: all(c(inst) for c in conditions)
 
 
-def _constant_priority(priorities: list[dict[str, Any]]) -> float | None:
+def _constant_priority(priorities: tuple[ir.Priority, ...]) -> float | None:
     if not priorities:
         return 1.0
-    if len(priorities) == 1 and priorities[0]["if"] is None and "number" in priorities[0]["value"]:
-        return float(priorities[0]["value"]["number"])
+    if len(priorities) == 1 and priorities[0].condition is None and type(priorities[0].value) is ir.Number:
+        return float(priorities[0].value.value)
     return None
 
 
-def compile_statement(ir: dict[str, Any], segment: str, bindings: Bindings,
-                      definitions: dict[str, "CDefinition"], sources: list[dict]) -> CStatement:
-    kind = ir["kind"]
+def compile_statement(s: ir.Statement, index: int, segment: str, bindings: Bindings,
+                      definitions: dict[str, "CDefinition"], sources: tuple[ir.Source, ...]) -> CStatement:
     statement = CStatement(
-        node=ir["node"], segment=segment, targeting=ir["targeting"],
-        leaf=bindings.leaves.get(ir["node"]) if kind == "leaf" else None,
-        definition=definitions.get(ir["node"]) if kind == "definition" else None,
-        whenever=None, priorities=[], constant_priority=_constant_priority(ir["priority"]),
-        config=ir["config"],
+        node=s.node, segment=segment, targeting=s.targeting,
+        leaf=bindings.leaves[s.node] if s.is_leaf else None,
+        definition=None if s.is_leaf else definitions[s.node],
+        whenever=None, priorities=[], constant_priority=_constant_priority(s.priority),
+        config=s.config, index=index,
     )
-    span = ir["statement_span"]
-    statement.location = Location(sources[span[0]]["path"], span[1], span[2])
+    span = s.statement_span
+    statement.location = Location(sources[span.source].path, span.line, span.column)
     compiler = _ExpressionCompiler(statement, bindings)
-    statement.whenever = _conjunction([compiler.compile(e, BOOLEAN) for e in ir["whenever"]])
+    statement.whenever = _conjunction([compiler.compile(e, BOOLEAN) for e in s.whenever])
     statement.priorities = [
-        (compiler.compile(p["if"], BOOLEAN) if p["if"] is not None else None,
-         compiler.compile(p["value"], NUMBER))
-        for p in ir["priority"]]
-    statement.transitions = [(-1, compiler.compile(s["if"], BOOLEAN)) for s in ir["switch"]]
+        (compiler.compile(p.condition, BOOLEAN) if p.condition is not None else None,
+         compiler.compile(p.value, NUMBER))
+        for p in s.priority]
+    statement.transitions = [(w.target, compiler.compile(w.condition, BOOLEAN)) for w in s.switch]
     return statement
 
 
-def compile_program(ir: dict[str, Any], bindings: Bindings) -> CDefinition:
-    """All composite bodies of the IR, compiled; returns the root."""
-    definitions: dict[str, CDefinition] = {}
-    for d in ir["definitions"]:
-        definitions[d["name"]] = CDefinition(
-            d["name"], {p["key"]: _literal(p["value"]) for p in d["params"]}, [])
-    bodies = [(definitions[d["name"]], d["statements"]) for d in ir["definitions"]]
-    root = CDefinition("", {}, [])
-    bodies.append((root, ir["root"]["statements"]))
+def compile_program(program: ir.Program, bindings: Bindings) -> CDefinition:
+    """All composite bodies of a validated program, compiled; returns the root."""
+    definitions = {d.name: CDefinition(d.name, {p.key: p.value.value for p in d.params}, [], d.machine)
+                   for d in program.definitions}
+    root = CDefinition("", {}, [], program.root.machine)
+    bodies = [(definitions[d.name], d.statements) for d in program.definitions]
+    bodies.append((root, program.root.statements))
     for body, statements in bodies:
-        names = segments(statements)
-        for index, (s, segment) in enumerate(zip(statements, names)):
-            compiled = compile_statement(s, segment, bindings, definitions, ir["sources"])
-            compiled.index = index
+        for index, (s, segment) in enumerate(zip(statements, ir.segments(statements))):
+            compiled = compile_statement(s, index, segment, bindings, definitions, program.sources)
             body.statements.append(compiled)
             if compiled.targeting is not None:
                 body.targeted.append(index)
-        _machine(body, statements)
     return root
 
 
-def _machine(body: CDefinition, statements: list[dict[str, Any]]) -> None:
-    members: set[int] = set()
-    index_of = {}
-    for i, s in enumerate(statements):
-        index_of.setdefault(s["node"], []).append(i)
-    for i, s in enumerate(statements):
-        if not s["switch"]:
-            continue
-        members.add(i)
-        compiled = body.statements[i]
-        resolved = []
-        for (_, condition), switch in zip(compiled.transitions, s["switch"]):
-            (target,) = index_of[switch["to"]]  # the checker guarantees exactly one sibling
-            members.add(target)
-            resolved.append((target, condition))
-        compiled.transitions = resolved
-    if members:
-        body.machine = Machine(sorted(members))
-
-
-def _literal(value: dict[str, Any]) -> Any:
-    for kind in ("number", "string", "bool", "name"):
-        if kind in value:
-            return value[kind]
-    raise ValueError(f"not a literal config value: {value}")
-
-
-def config_value(value: dict[str, Any], env: dict[str, Any]) -> Any:
-    """A config value at an instance: literals as they are, ``{"param": p}`` from the environment."""
-    if "param" in value:
-        return env[value["param"]]
-    return _literal(value)
+def config_value(value: ir.Value, env: dict[str, Any]) -> Any:
+    """A config value at an instance: literals as they are, a parameter from the environment."""
+    return env[value.value] if value.is_param else value.value

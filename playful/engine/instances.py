@@ -117,14 +117,14 @@ class TreeBuilder:
         inst = StatementInstance(statement, comp, own_key)
         inst.calls = [self.bind_call(slot, inst) for slot in statement.slots]
         if statement.leaf is not None:
-            params = {c["key"]: config_value(c["value"], comp.env) for c in statement.config
-                      if c["key"] in statement.leaf.params}
+            params = {c.key: config_value(c.value, comp.env) for c in statement.config
+                      if c.key in statement.leaf.params}
             inst.leaf = LeafInstance(statement.leaf, inst, params, self.engine.frequency)
         elif statement.definition is not None:
             body = statement.definition
             env = dict(body.params)
-            env.update({c["key"]: config_value(c["value"], comp.env) for c in statement.config
-                        if c["key"] in body.params})
+            env.update({c.key: config_value(c.value, comp.env) for c in statement.config
+                        if c.key in body.params})
             inst.child = self.composite(body, env, inst.path, inst.key, inst)
         return inst
 

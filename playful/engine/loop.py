@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any, Callable
 
+from ..ir.model import Program
+from ..ir.serialize import read as read_ir
 from .activation import Activation
 from .arbiter import arbitrate
 from .bind import Bindings, bind
@@ -58,8 +60,11 @@ class RunOptions:
 class Engine:
     """Runs one compiled program. Hooks ``before_tick``/``after_tick`` let sims and tests join in."""
 
-    def __init__(self, ir: dict[str, Any], options: RunOptions | None = None, *,
+    def __init__(self, program: Program | dict[str, Any], options: RunOptions | None = None, *,
                  bindings: Bindings | None = None, robot: Any = None) -> None:
+        if not isinstance(program, Program):  # IR data: shape and consistency checked first
+            program = read_ir(program)
+        self.program = program
         self.options = options or RunOptions()
         self.frequency = float(self.options.frequency)
         self.stop_grace = self.options.stop_grace
@@ -68,7 +73,7 @@ class Engine:
         self.memory = Memory(lambda: self.clock.now)
         self.trace = Trace(self.options.trace, self.options.keep_trace)
         self.robot = robot
-        self.bindings = bindings or bind(ir)
+        self.bindings = bindings or bind(program)
         self.running: set[LeafInstance] = set()
         self.running_order: list[LeafInstance] = []
         self.blocked: dict[LeafInstance, tuple[str, LeafInstance]] = {}
@@ -82,7 +87,7 @@ class Engine:
         self.trace.event("run", playful_trace=TRACE_VERSION, frequency=self.frequency,
                          duration=self.options.duration, **self.options.metadata)
         self.tree = TreeBuilder(self)
-        self.root = self.tree.root(compile_program(ir, self.bindings))
+        self.root = self.tree.root(compile_program(program, self.bindings))
 
     # ------------------------------------------------------------------ ticks
 

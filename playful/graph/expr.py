@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from ..ir import model as ir
 
 # Binding strength, loosest first (SPEC §3).
 _LEVEL = {"or": 1, "and": 2, "not": 3, "<": 4, "<=": 4, ">": 4, ">=": 4, "==": 4, "!=": 4,
@@ -13,17 +13,16 @@ def _number(value: float | int) -> str:
     return repr(value) if isinstance(value, float) and not value.is_integer() else str(value).removesuffix(".0")
 
 
-def expr_text(expr: dict[str, Any], outer: int = 0, right: bool = False) -> str:
+def expr_text(expr: ir.Expr, outer: int = 0, right: bool = False) -> str:
     """``(time_ago < 2 and far)`` style text of an IR expression."""
-    if "number" in expr:
-        return _number(expr["number"])
-    if "bool" in expr:
-        return "True" if expr["bool"] else "False"
-    if "evaluation" in expr:
-        return expr["evaluation"]
-    if "param" in expr:
-        return expr["param"]
-    op, args = expr["op"], expr["args"]
+    kind = type(expr)
+    if kind is ir.Number:
+        return _number(expr.value)
+    if kind is ir.Bool:
+        return "True" if expr.value else "False"
+    if kind is ir.EvaluationRef or kind is ir.ParamRef:
+        return expr.name
+    op, args = expr.op, expr.args
     level = _LEVEL[op]
     if op == "not":
         text = "not " + expr_text(args[0], level)
@@ -35,8 +34,8 @@ def expr_text(expr: dict[str, Any], outer: int = 0, right: bool = False) -> str:
     return f"({text})" if needs else text
 
 
-def clause_text(priority: dict[str, Any]) -> str:
-    text = f"priority {expr_text(priority['value'])}"
-    if priority["if"] is not None:
-        text += f" if {expr_text(priority['if'])}"
+def clause_text(priority: ir.Priority) -> str:
+    text = f"priority {expr_text(priority.value)}"
+    if priority.condition is not None:
+        text += f" if {expr_text(priority.condition)}"
     return text

@@ -11,9 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
-from ..ir.paths import segments
+from ..ir import model as ir
 from .expr import clause_text, expr_text
 
 ROOT = ""
@@ -32,41 +31,40 @@ class Snapshot:
     faulted: set[str] = field(default_factory=set)
 
 
-def _edge_label(statement: dict[str, Any]) -> str:
-    parts = [f"whenever {expr_text(e)}" for e in statement["whenever"]]
-    parts += [clause_text(p) for p in statement["priority"]]
+def _edge_label(statement: ir.Statement) -> str:
+    parts = [f"whenever {expr_text(e)}" for e in statement.whenever]
+    parts += [clause_text(p) for p in statement.priority]
     return "\n".join(parts)
 
 
 class _Builder:
-    def __init__(self, ir: dict[str, Any], snapshot: Snapshot | None, max_depth: int) -> None:
+    def __init__(self, program: ir.Program, snapshot: Snapshot | None, max_depth: int) -> None:
         import networkx as nx
 
-        self.ir = ir
+        self.program = program
         self.snapshot = snapshot
         self.max_depth = max_depth
-        self.graph = nx.DiGraph(title=ir["sources"][0]["path"], snapshot=snapshot)
-        self.definitions = {d["name"]: d for d in ir["definitions"]}
-        self.files = {d["name"]: Path(ir["sources"][d["source"]]["path"]).name
-                      for d in ir["definitions"] if d["origin"] == "include"}
+        self.graph = nx.DiGraph(title=program.sources[0].path, snapshot=snapshot)
+        self.files = {d.name: Path(program.sources[d.source].path).name
+                      for d in program.definitions if d.origin == ir.ORIGIN_INCLUDE}
 
     def build(self):
         self.graph.add_node(ROOT, kind="root", label="program", cluster=None)
-        self.body(ROOT, self.ir["root"]["statements"], depth=0, cluster=None, trail=())
+        self.body(ROOT, self.program.root, depth=0, cluster=None, trail=())
         return self.graph
 
-    def body(self, parent: str, statements: list[dict[str, Any]], depth: int,
-             cluster: str | None, trail: tuple[str, ...]) -> None:
-        names = segments(statements)
-        states = {s["node"]: seg for s, seg in zip(statements, names) if s["switch"]}
-        for statement, segment in zip(statements, names):
+    def body(self, parent: str, body: ir.Body, depth: int, cluster: str | None,
+             trail: tuple[str, ...]) -> None:
+        names = ir.segments(body.statements)
+        states = frozenset(body.machine.states) if body.machine is not None else frozenset()
+        for index, (statement, segment) in enumerate(zip(body.statements, names)):
             for path, key in self.instances(parent, statement, segment):
-                self.statement(parent, path, statement, key, depth, cluster, trail)
-        self.transitions(parent, statements, names, states)
+                self.statement(parent, path, statement, key, depth, cluster, trail, index in states)
+        self.transitions(parent, body.statements, names)
 
-    def instances(self, parent: str, statement: dict[str, Any], segment: str):
+    def instances(self, parent: str, statement: ir.Statement, segment: str):
         prefix = f"{parent}/" if parent else ""
-        t = statement["targeting"]
+        t = statement.targeting
         if t is None:
             yield prefix + segment, None
         elif self.snapshot is None:
@@ -75,44 +73,41 @@ class _Builder:
             for key in self.snapshot.keys.get(t, ()):
                 yield f"{prefix}{segment}[{key}]", key
 
-    def statement(self, parent: str, path: str, statement: dict[str, Any], key: str | None,
-                  depth: int, cluster: str | None, trail: tuple[str, ...]) -> None:
-        name = statement["node"]
-        is_leaf = statement["kind"] == "leaf"
-        leaf = self.ir["leaves"].get(name, {}) if is_leaf else {}
-        node_cluster = self.files.get(name, cluster) if not is_leaf else cluster
+    def statement(self, parent: str, path: str, statement: ir.Statement, key: str | None,
+                  depth: int, cluster: str | None, trail: tuple[str, ...], is_state: bool) -> None:
+        name = statement.node
+        leaf = self.program.leaves[name] if statement.is_leaf else None
         self.graph.add_node(
-            path, kind="leaf" if is_leaf else "composite", label=name, key=key,
-            resources=tuple(leaf.get("resources", ())), cluster=cluster,
-            state=bool(statement["switch"]) or None)
+            path, kind="leaf" if leaf is not None else "composite", label=name, key=key,
+            resources=leaf.resources if leaf is not None else (), cluster=cluster,
+            state=is_state or None)
         self.graph.add_edge(parent, path, label=_edge_label(statement),
-                            targeting=statement["targeting"], template=key is not None and self.snapshot is None)
-        if is_leaf or name in trail:
+                            targeting=statement.targeting, template=key is not None and self.snapshot is None)
+        if leaf is not None or name in trail:
             return
-        definition = self.definitions.get(name)
+        definition = self.program.definition(name)
         if definition is None or depth + 1 > self.max_depth:
             return
-        if definition["origin"] == "include":
-            node_cluster = self.files[name]
-        self.body(path, definition["statements"], depth + 1, node_cluster, trail + (name,))
+        node_cluster = self.files[name] if definition.origin == ir.ORIGIN_INCLUDE else cluster
+        self.body(path, definition, depth + 1, node_cluster, trail + (name,))
 
-    def transitions(self, parent: str, statements, names, states) -> None:
+    def transitions(self, parent: str, statements: tuple[ir.Statement, ...], names: list[str]) -> None:
         prefix = f"{parent}/" if parent else ""
         for statement, segment in zip(statements, names):
-            for switch in statement["switch"]:
-                target = states.get(switch["to"]) or switch["to"]
-                source, destination = prefix + segment, prefix + target
+            for switch in statement.switch:
+                source, destination = prefix + segment, prefix + names[switch.target]
                 if source in self.graph and destination in self.graph:
-                    self.graph.add_edge(source, destination, label=expr_text(switch["if"]),
+                    self.graph.add_edge(source, destination, label=expr_text(switch.condition),
                                         transition=True)
 
 
-def build_graph(ir: dict[str, Any], snapshot: Snapshot | None = None, max_depth: int = 64):
-    """The tree of an IR as a ``networkx.DiGraph`` (a snapshot's instances, if given).
+def build_graph(program: ir.Program, snapshot: Snapshot | None = None, max_depth: int = 64):
+    """The tree of a program as a ``networkx.DiGraph`` (a snapshot's instances, if given).
 
     Node attributes: ``kind`` (root/composite/leaf), ``label``, ``key``,
-    ``resources``, ``cluster`` (the included file it comes from), ``state``.
+    ``resources``, ``cluster`` (the included file it comes from), ``state``
+    (a state of its parent's machine, as the IR records it).
     Edge attributes: ``label`` (clauses), ``targeting``, ``template``,
     ``transition`` (a state machine's ``switch to`` arrow).
     """
-    return _Builder(ir, snapshot, max_depth).build()
+    return _Builder(program, snapshot, max_depth).build()

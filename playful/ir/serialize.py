@@ -1,7 +1,9 @@
 """Reading and writing IR documents.
 
 ``dump`` is deterministic (key order as built, two-space indent, UTF-8 kept), so
-``dump(load(text)) == text`` for every IR this toolchain writes.
+``dump(load(text)) == text`` for every IR this toolchain writes. ``load`` trusts
+nothing: the JSON, its shape (:func:`.model.from_json`) and its consistency
+(:func:`.validate.validate`) are all checked before a program is returned.
 """
 
 from __future__ import annotations
@@ -10,30 +12,38 @@ import json
 from importlib import resources
 from typing import Any
 
-from .lower import IR_VERSION
+from .model import IR_VERSION, IRError, Program, from_json, to_json
+from .validate import validate
+
+__all__ = ["IR_VERSION", "IRError", "dump", "load", "read", "schema"]
 
 
-class IRError(Exception):
-    """An IR document that cannot be used: not JSON, wrong version, wrong shape."""
+def dump(ir: Program | dict[str, Any]) -> str:
+    """The IR document's text."""
+    data = to_json(ir) if isinstance(ir, Program) else ir
+    return json.dumps(data, indent=2, ensure_ascii=False) + "\n"
 
 
-def dump(ir: dict[str, Any]) -> str:
-    return json.dumps(ir, indent=2, ensure_ascii=False) + "\n"
-
-
-def load(text: str) -> dict[str, Any]:
-    """Parse an IR document and check its version; raises :class:`IRError`."""
+def parse_json(text: str) -> Any:
+    """JSON text to data; raises :class:`IRError` (never RecursionError or ValueError)."""
     try:
-        data = json.loads(text)
+        return json.loads(text)
     except json.JSONDecodeError as exc:
         raise IRError(f"not JSON: {exc.msg} at line {exc.lineno}, column {exc.colno}") from exc
-    if not isinstance(data, dict) or "playful_ir" not in data:
-        raise IRError("not a Playful IR: the 'playful_ir' version field is missing")
-    version = data["playful_ir"]
-    if version != IR_VERSION:
-        raise IRError(f"IR version {version!r} is not supported (this toolchain reads version {IR_VERSION}); "
-                      "recompile the script with this playc")
-    return data
+    except (RecursionError, ValueError) as exc:
+        raise IRError(f"not JSON this toolchain reads: {type(exc).__name__}") from exc
+
+
+def read(data: Any) -> Program:
+    """Parsed JSON to a validated program; raises :class:`IRError`."""
+    program = from_json(data)
+    validate(program)
+    return program
+
+
+def load(text: str) -> Program:
+    """An IR document's text to a validated program; raises :class:`IRError`."""
+    return read(parse_json(text))
 
 
 def schema() -> dict[str, Any]:

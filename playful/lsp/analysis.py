@@ -20,7 +20,8 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from ..check import CheckResult, check_file
+from ..check import CheckResult
+from ..pipeline import check_file
 from ..check.context import DEFINITION_SCOPE, INCLUDED_SCOPE, ROOT, DefParam, Scope
 from ..check.load import IncludedRoot, LoadedFile, _find, include_search_path
 from ..check.names import BUILTIN, DEFINITION, EVALUATION, INCLUDED, LEAF, Symbol
