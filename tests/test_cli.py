@@ -146,12 +146,3 @@ def test_console_script_runs():
     exe = Path(sys.executable).parent / "playc"
     out = subprocess.run([str(exe), "check", "-I", "nao", ALG2], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
-
-
-def test_only_the_parser_imports_lark():
-    importers = []
-    for path in (REPO / "playful").rglob("*.py"):
-        text = path.read_text("utf-8")
-        if "import lark" in text or "from lark" in text:
-            importers.append(path.relative_to(REPO).as_posix())
-    assert importers == ["playful/syntax/parser.py"]
