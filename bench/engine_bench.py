@@ -3,7 +3,7 @@
 What it measures
 ----------------
 Every script and vocabulary is generated into a temporary folder, compiled with
-``playful.runner.load`` (the run stops with exit code 2 and the diagnostics if
+``playful.pipeline.load`` (the run stops with exit code 2 and the diagnostics if
 one does not compile; warnings are fine) and run in lock-step
 (``RunOptions(frequency=50, fast=True, watchdog=0)``) by calling
 ``Engine.step(k)`` for k = 0, 1, 2, ... Times are wall clock
@@ -179,9 +179,9 @@ def spawn_script() -> str:
     return 'import "bench_vocab.py"\n\ntargeting ball: follower\n'
 
 
-def compile_script(folder: Path, name: str, text: str) -> tuple[dict, list[str]]:
+def compile_script(folder: Path, name: str, text: str) -> tuple[Any, list[str]]:
     """Write and compile a script: (its IR, the codes of its warnings). Errors: BenchError."""
-    from playful.runner import load
+    from playful.pipeline import load
 
     path = folder / name
     path.write_text(text, encoding="utf-8")
@@ -190,14 +190,14 @@ def compile_script(folder: Path, name: str, text: str) -> tuple[dict, list[str]]
         from playful.diagnostics.render import render
 
         raise BenchError(f"{name} does not compile:\n"
-                         + render(loaded.diagnostics, loaded.result.sources, "text"))
+                         + render(loaded.diagnostics, loaded.sources, "text"))
     return loaded.ir, sorted({d.code for d in loaded.diagnostics})
 
 
 ENGINE_STDERR = io.StringIO()   # the engine's notes (a blocked leaf starving for 10 s) go here
 
 
-def new_engine(ir: dict, keep_trace: bool = False):
+def new_engine(ir, keep_trace: bool = False):
     from playful.engine import Engine, RunOptions
 
     return Engine(ir, RunOptions(frequency=FREQUENCY, duration=None, fast=True, watchdog=0,
