@@ -202,3 +202,48 @@ def test_the_fingerprint_sees_mtime_keeping_edits_and_linked_folders(tmp_path, m
     before = compiled.code_fingerprint()
     (linked / "__init__.py").write_text("")
     assert compiled.code_fingerprint() != before
+
+
+def _only_entry(tmp_path: Path) -> Path:
+    (entry,) = (tmp_path / "cache" / "playful" / "compiled").glob("*.json")
+    return entry
+
+
+def test_a_poisoned_cache_entry_runs_nothing_it_names(tmp_path):
+    """A cache entry is an IR too (SPEC §14): one naming ``os.system`` is refused, never bound."""
+    from click.testing import CliRunner
+
+    from playful.cli import playful as playful_cli
+
+    project(tmp_path)
+    run = ["run", "main.play", "--fast", "--duration", "0.2"]
+    for _ in range(2):  # the first run's import puts the script's folder on sys.path, part of the key
+        assert CliRunner().invoke(playful_cli.main, run).exit_code == 0
+    entry = compiled.entry_path(Path("main.play"), "main.play", ())
+    assert entry.is_file()
+    data = json.loads(entry.read_text())
+    marker = tmp_path / "owned"
+    ir = data["ir"]
+    ir["vocabularies"].append({"name": "os", "kind": "module", "module": "os", "path": None, "sha256": None,
+                               "sys_path": str(Path(os.__file__).parent)})
+    ir["evaluations"]["system"] = {"vocabulary": 1, "qualname": "system", "injected": [], "returns": "bool",
+                                   "params": [{"name": "command", "type": "str", "default": None}],
+                                   "target": "none"}
+    statement = ir["root"]["statements"][0]
+    statement["whenever"] = [{"evaluation": "system", "span": statement["span"]}]
+    statement["config"] = [{"key": "command", "value": {"string": f"touch {marker}"}, "span": statement["span"]}]
+    entry.write_text(json.dumps(data))
+    result = CliRunner().invoke(playful_cli.main, run)
+    assert result.exit_code == 1 and "is not a vocabulary" in result.output, result.output
+    assert not marker.exists()
+
+
+def test_an_inconsistent_cache_entry_only_means_compiling_afresh(tmp_path):
+    path = project(tmp_path)
+    first, _ = load_twice(path)
+    entry = _only_entry(tmp_path)
+    data = json.loads(entry.read_text())
+    data["ir"]["root"]["statements"][0]["kind"] = "definition"  # well-shaped, but no such definition
+    entry.write_text(json.dumps(data))
+    again = load(path, path.name)
+    assert not again.cached and again.ir == first.ir

@@ -203,3 +203,15 @@ def test_an_unknown_direction_is_refused():
 def test_help_states_the_auto_width():
     help_text = CliRunner().invoke(playful.main, ["graph", "--help"]).output
     assert f"wider than {WIDEST_TOP_DOWN} nodes" in help_text
+
+
+def test_a_state_named_only_as_a_target_is_a_state_everywhere(tmp_path):
+    """``a, switch to b if always`` / ``b``: b is a state for checker, engine and graph alike."""
+    script = tmp_path / "m.play"
+    script.write_text('import console\nsay, switch to count if always\ncount\n')
+    program = ir_of(script, "m.play")
+    assert program.root.machine.states == (0, 1) and program.root.machine.initial == 0
+    graph = build_graph(program)
+    assert graph.nodes["say"]["state"] and graph.nodes["count"]["state"]
+    run = Scenario(script).run(duration=0.1)
+    assert run.state_at("", 0.0) == "say" and run.state_at("", 0.05) == "count"
