@@ -33,6 +33,9 @@ Examples:
 COMPILE_HELP = """Check FILE, then write its JSON IR (SPEC §6).
 
 Writes nothing when there are errors (exit 1). Without -o, the IR goes to stdout.
+OUT is replaced in one rename: a new file gets the mode the umask gives, an
+existing one keeps its mode, a link gets its target written. A device, FIFO,
+socket or directory (or a link to one) is refused: exit 2, nothing written.
 
 \b
 Examples:
@@ -134,8 +137,8 @@ def check_command(files, imports, fmt, warnings_as_errors) -> None:
 
 @main.command("compile", help=COMPILE_HELP)
 @click.argument("file", metavar="FILE")
-@click.option("-o", "--output", type=click.Path(dir_okay=False, writable=True), default=None,
-              metavar="OUT.json", help="Where to write the IR [default: stdout].")
+@click.option("-o", "--output", type=click.Path(), default=None, metavar="OUT.json",
+              help="Where to write the IR [default: stdout]: a regular file, or a link to one.")
 @_import_option
 @_format_option
 @_warnings_option
@@ -143,13 +146,18 @@ def check_command(files, imports, fmt, warnings_as_errors) -> None:
 def compile_command(file, output, imports, fmt, warnings_as_errors) -> None:
     from playful.check import SourceReadError
     from playful.ir.serialize import dump
+    from playful.output import OutputError, output_target, write_output
     from playful.pipeline import compile_file
 
     try:
+        if output is not None:
+            output_target(Path(output))  # a bad OUT is bad usage: said before any work
         result = compile_file(Path(file), display=file, imports=tuple(imports))
     except SourceReadError as exc:
         click.echo(f"playc: {exc}", err=True)
         sys.exit(EXIT_USAGE)
+    except OutputError as exc:
+        _cannot_write(output, exc)
     if result.diagnostics or output is None:
         # With the IR on stdout, diagnostics go to stderr so the document stays valid JSON.
         _report([result], fmt or default_format(), sys.stderr if output is None else sys.stdout)
@@ -160,27 +168,15 @@ def compile_command(file, output, imports, fmt, warnings_as_errors) -> None:
         sys.stdout.write(text)
     else:
         try:
-            _write_atomically(Path(output), text)
-        except OSError as exc:
-            click.echo(f"playc: cannot write {output}: {exc.strerror or exc}", err=True)
-            sys.exit(EXIT_USAGE)
+            write_output(Path(output), text.encode("utf-8"))
+        except OutputError as exc:
+            _cannot_write(output, exc)
     sys.exit(EXIT_OK)
 
 
-def _write_atomically(path: Path, text: str) -> None:
-    """Write via a temporary file so an interrupted compile never leaves half an IR."""
-    import os
-    import tempfile
-
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as out:
-            out.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+def _cannot_write(output: str, exc: Exception) -> None:
+    click.echo(f"playc: cannot write {output}: {exc}", err=True)
+    sys.exit(EXIT_USAGE)
 
 
 VOCAB_HELP = """List a vocabulary's leaves and evaluations: parameters, types, resources,

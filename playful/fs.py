@@ -1,4 +1,4 @@
-"""The filesystem questions the front end asks, answerable again later.
+"""The toolchain's own file access: recorded questions, atomic writes.
 
 A compiled program is a function of the command's arguments and of the answers
 to a few questions about files: is this a file, a folder? what is its real
@@ -6,10 +6,14 @@ path? what are its bytes? The front end asks them through this module. Inside
 :func:`recording`, every answer is kept; :func:`unchanged` asks the same
 questions again, so a compiled IR can be reused exactly while every answer
 still holds (:mod:`playful.compiled`).
+
+:func:`write_atomically` replaces a file in one rename (:mod:`playful.output`).
 """
 
 from __future__ import annotations
 
+import hashlib
+import os
 from contextlib import contextmanager
 from contextvars import ContextVar
 from pathlib import Path
@@ -72,8 +76,6 @@ def read_bytes(path: Path) -> bytes:
 
 
 def _digest(data: bytes) -> str:
-    import hashlib
-
     return hashlib.sha256(data).hexdigest()
 
 
@@ -112,3 +114,54 @@ def unchanged(observations: Observations) -> bool:
                    for (question, path), answer in observations.items())
     except (OSError, ValueError, RuntimeError):  # e.g. a symlink loop now
         return False
+
+
+# -- atomic writes
+
+_NOFOLLOW, _CLOEXEC = getattr(os, "O_NOFOLLOW", 0), getattr(os, "O_CLOEXEC", 0)
+_CREATE = os.O_WRONLY | os.O_CREAT | os.O_EXCL | _NOFOLLOW | _CLOEXEC
+
+
+def write_atomically(path: Path, data: bytes, *, mode: int | None = None,
+                     owner: tuple[int, int] | None = None, create_mode: int = 0o600,
+                     durable: bool = False) -> None:
+    """Replace ``path`` with ``data`` in one rename: readers see the old bytes or the new.
+
+    The temporary file is made in ``path``'s folder (the same filesystem) with
+    ``create_mode`` less the umask, or exactly ``mode`` when given; ``owner``
+    (uid, gid) is given to it where the user may; ``durable`` flushes it to the
+    disk before the rename. The rename replaces a link, FIFO or device at
+    ``path`` without ever writing into it. Raises OSError.
+    """
+    fd, temporary = _create_beside(path, create_mode)
+    try:
+        with os.fdopen(fd, "wb") as out:
+            if owner is not None:
+                try:
+                    os.fchown(out.fileno(), *owner)  # before the mode: a chown clears set-id bits
+                except OSError:
+                    pass
+            if mode is not None:
+                os.fchmod(out.fileno(), mode)
+            out.write(data)
+            if durable:
+                out.flush()
+                os.fsync(out.fileno())
+        os.replace(temporary, path)
+    except BaseException:
+        try:
+            os.unlink(temporary)
+        except OSError:
+            pass
+        raise
+
+
+def _create_beside(path: Path, create_mode: int) -> tuple[int, str]:
+    folder, name = os.path.split(path)
+    for _ in range(100):
+        temporary = os.path.join(folder or ".", f".{name}.{os.urandom(6).hex()}.tmp")
+        try:
+            return os.open(temporary, _CREATE, create_mode), temporary
+        except FileExistsError:
+            continue
+    raise FileExistsError(f"no free temporary name beside {path}")
