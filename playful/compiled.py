@@ -33,12 +33,11 @@ MAX_ENTRIES = 200
 
 
 def enabled() -> bool:
-    return not os.environ.get("PLAYFUL_NO_CACHE")
+    return fs.caches_enabled()
 
 
 def cache_dir() -> Path:
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "playful" / "compiled"
+    return fs.cache_root() / "compiled"
 
 
 def _code_folders() -> list[Path]:
@@ -99,7 +98,7 @@ def lookup(target: Path | None) -> Compiled | None:
     if target is None:
         return None
     try:
-        entry = json.loads(target.read_text("utf-8"))
+        entry = json.loads(fs.read_cache_file(target))  # None (no entry) raises TypeError
         if not isinstance(entry, dict) or entry.get("format") != FORMAT or not isinstance(entry["ir"], dict):
             return None
         observations = {(q, p): answer for q, p, answer in entry["observations"]}
@@ -123,17 +122,11 @@ def store(target: Path | None, observations: fs.Observations, loaded: Compiled) 
         "sources": [[s.path, str(s.real_path) if s.real_path else None, s.text]
                     for s in loaded.sources if s.path in referenced],
     }
-    temporary = target.with_suffix(f".{os.getpid()}.tmp")
     try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        temporary.write_text(json.dumps(entry, separators=(",", ":")), "utf-8")
-        os.replace(temporary, target)
-        _prune(target.parent)
+        if fs.write_cache_file(target, json.dumps(entry, separators=(",", ":")).encode("utf-8")):
+            _prune(target.parent)
     except (OSError, ValueError, TypeError):
-        try:
-            temporary.unlink(missing_ok=True)  # e.g. the disk filled up halfway
-        except OSError:
-            pass
+        pass
 
 
 def _prune(folder: Path) -> None:

@@ -1,4 +1,4 @@
-"""The toolchain's own file access: recorded questions, atomic writes.
+"""The toolchain's own file access: recorded questions, cache files, atomic writes.
 
 A compiled program is a function of the command's arguments and of the answers
 to a few questions about files: is this a file, a folder? what is its real
@@ -7,6 +7,15 @@ path? what are its bytes? The front end asks them through this module. Inside
 questions again, so a compiled IR can be reused exactly while every answer
 still holds (:mod:`playful.compiled`).
 
+The caches (compiled programs, vocabulary summaries, the parser's tables) keep
+their files below :func:`cache_root` (SPEC §14) and go through
+:func:`read_cache_file` and :func:`write_cache_file`: only a regular file of a
+bounded size in a private folder (owned by the user, writable by nobody else)
+is ever read, and an entry is replaced in one rename. Whatever is found there
+instead (a link to a device, a FIFO, a folder, a truncated file) is a miss:
+the cache only ever saves time. :func:`sealed` and :func:`unsealed` add and
+check a digest, so a corrupted entry is a miss too.
+
 :func:`write_atomically` replaces a file in one rename (:mod:`playful.output`).
 """
 
@@ -14,6 +23,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import stat
 from contextlib import contextmanager
 from contextvars import ContextVar
 from pathlib import Path
@@ -120,6 +130,7 @@ def unchanged(observations: Observations) -> bool:
 
 _NOFOLLOW, _CLOEXEC = getattr(os, "O_NOFOLLOW", 0), getattr(os, "O_CLOEXEC", 0)
 _CREATE = os.O_WRONLY | os.O_CREAT | os.O_EXCL | _NOFOLLOW | _CLOEXEC
+_READ_ENTRY = os.O_RDONLY | _NOFOLLOW | getattr(os, "O_NONBLOCK", 0) | _CLOEXEC
 
 
 def write_atomically(path: Path, data: bytes, *, mode: int | None = None,
@@ -165,3 +176,115 @@ def _create_beside(path: Path, create_mode: int) -> tuple[int, str]:
         except FileExistsError:
             continue
     raise FileExistsError(f"no free temporary name beside {path}")
+
+
+# -- caches (SPEC §14)
+
+CACHE_FILE_LIMIT = 64 * 1024 * 1024  # bytes; a larger entry is a miss, and is not written
+
+
+def caches_enabled() -> bool:
+    """False when ``PLAYFUL_NO_CACHE`` is set (to anything but the empty string)."""
+    return not os.environ.get("PLAYFUL_NO_CACHE")
+
+
+def cache_root() -> Path:
+    """``$XDG_CACHE_HOME/playful``, or ``~/.cache/playful`` when it is unset or empty."""
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "playful"
+
+
+def _cache_folders(folder: Path) -> list[Path]:
+    """The folders an entry of ``folder`` depends on: the cache root down to ``folder``."""
+    root = cache_root()
+    try:
+        parts = folder.relative_to(root).parts
+    except ValueError:
+        return [folder]
+    chain = [root]
+    for part in parts:
+        chain.append(chain[-1] / part)
+    return chain
+
+
+def _private(folder: Path) -> bool:
+    """A folder of the current user that nobody else can write to (links followed)."""
+    try:
+        info = os.stat(folder)
+    except OSError:
+        return False
+    owner = os.geteuid() if hasattr(os, "geteuid") else info.st_uid
+    return stat.S_ISDIR(info.st_mode) and info.st_uid == owner and not info.st_mode & 0o022
+
+
+def read_cache_file(path: Path, limit: int = CACHE_FILE_LIMIT) -> bytes | None:
+    """The bytes of a cache entry, or None ("no entry").
+
+    None unless ``path`` is a regular file (not a link to one) of at most
+    ``limit`` bytes in private folders (see :func:`write_cache_file`). Opened
+    without following a link and without blocking, so a FIFO or a device there
+    never hangs and never floods memory.
+    """
+    if not caches_enabled() or not all(_private(f) for f in _cache_folders(path.parent)):
+        return None
+    try:
+        fd = os.open(path, _READ_ENTRY)
+    except OSError:
+        return None
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode) or info.st_size > limit:
+            return None
+        chunks, size = [], 0
+        while size <= limit:
+            chunk = os.read(fd, min(limit + 1 - size, 1 << 20))
+            if not chunk:
+                return b"".join(chunks)
+            chunks.append(chunk)
+            size += len(chunk)
+        return None  # it grew past the limit while being read
+    except OSError:
+        return None
+    finally:
+        os.close(fd)
+
+
+def write_cache_file(path: Path, data: bytes) -> bool:
+    """Keep ``data`` as the cache entry ``path``; False when it was not written.
+
+    Missing folders from :func:`cache_root` down are created with mode 0o700; a
+    folder owned by another user or writable by group or others is not used.
+    The entry replaces whatever was at ``path`` in one rename (mode 0o600); a
+    folder there stays, and the entry is not written. Never raises OSError.
+    """
+    if not caches_enabled() or len(data) > CACHE_FILE_LIMIT:
+        return False
+    try:
+        for folder in _cache_folders(path.parent):
+            if not os.path.lexists(folder):
+                folder.parent.mkdir(mode=0o700, parents=True, exist_ok=True)
+                folder.mkdir(mode=0o700, exist_ok=True)
+            if not _private(folder):
+                return False
+        write_atomically(path, data)
+        return True
+    except OSError:
+        return False
+
+
+_SEAL = b"playful-cache sha256 "
+
+
+def sealed(payload: bytes) -> bytes:
+    """``payload`` behind a first line holding its digest (see :func:`unsealed`)."""
+    return _SEAL + hashlib.sha256(payload).hexdigest().encode() + b"\n" + payload
+
+
+def unsealed(entry: bytes | None) -> bytes | None:
+    """The payload of a :func:`sealed` entry, or None when it is missing, truncated or altered."""
+    if entry is None or not entry.startswith(_SEAL):
+        return None
+    digest, newline, payload = entry[len(_SEAL):].partition(b"\n")
+    if not newline or digest != hashlib.sha256(payload).hexdigest().encode():
+        return None
+    return payload

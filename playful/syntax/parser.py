@@ -6,14 +6,19 @@ the LALR parser, building AST nodes directly (:class:`.build.AstBuilder`).
 Parsing line by line is what makes error recovery exact: every broken line
 gets its PF001, every good line still parses.
 
-The LALR tables are cached in the user's cache directory (lark ``cache=``), so
-a cold ``playc`` does not rebuild them.
+The LALR tables are cached in the user's cache directory, so a cold ``playc``
+does not rebuild them. The entry is read and written through :mod:`playful.fs`
+(a regular file in a private folder, sealed with a digest, keyed by the grammar
+text, lark's version and Python's), never by lark's own ``cache=``, which
+follows links and reads whatever the path names.
 """
 
 from __future__ import annotations
 
+import hashlib
+import io
 import math
-import os
+import pickle
 import re
 import sys
 import threading
@@ -24,6 +29,7 @@ from typing import NamedTuple
 import lark
 from lark.parsers.lalr_analysis import Shift
 
+from .. import fs
 from ..diagnostics import codes
 from ..diagnostics.model import Diagnostic, make
 from ..source import SourceFile, Span
@@ -84,17 +90,39 @@ class _KeepLayoutTokens:
         return stream
 
 
-def _cache_path() -> str | bool:
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    folder = Path(base) / "playful"
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError:
-        return False
-    if not os.access(folder, os.W_OK):
-        return False
+_LARK_OPTIONS = {"parser": "lalr", "lexer": "basic", "maybe_placeholders": True}
+_UNSAVED_OPTIONS = ("postlex", "transformer")  # objects of this process, given again on loading
+
+
+def grammar_cache_file() -> Path:
     py = f"{sys.version_info[0]}{sys.version_info[1]}"
-    return str(folder / f"grammar-lark{lark.__version__}-py{py}.cache")
+    return fs.cache_root() / f"grammar-lark{lark.__version__}-py{py}.cache"
+
+
+def _build_lark(grammar: str, builder: AstBuilder) -> lark.Lark:
+    """lark's LALR parser for ``grammar``: its tables from the cache when kept for this
+    grammar, lark and Python, else built (and kept)."""
+    postlex = _KeepLayoutTokens()
+    key = hashlib.sha256(repr((grammar, _LARK_OPTIONS, lark.__version__, sys.version_info[:2]))
+                         .encode("utf-8")).hexdigest().encode() + b"\n"
+    path = grammar_cache_file()
+    payload = fs.unsealed(fs.read_cache_file(path))
+    if payload is not None and payload.startswith(key):
+        try:
+            saved = pickle.loads(payload[len(key):])  # sealed by this user in a private folder
+            # the loader lark's standalone parsers use
+            return lark.Lark._load_from_dict(saved["data"], saved["memo"], postlex=postlex,
+                                             transformer=builder)
+        except Exception:  # noqa: BLE001 - an entry lark cannot load is built afresh
+            pass
+    parser = lark.Lark(grammar, postlex=postlex, transformer=builder, **_LARK_OPTIONS)
+    buffer = io.BytesIO()
+    try:
+        parser.save(buffer, _UNSAVED_OPTIONS)
+    except Exception:  # noqa: BLE001 - not keeping the tables only costs the next start
+        return parser
+    fs.write_cache_file(path, fs.sealed(key + buffer.getvalue()))
+    return parser
 
 
 class Parser:
@@ -106,15 +134,7 @@ class Parser:
     def __init__(self) -> None:
         grammar = resources.files(__package__).joinpath("grammar.lark").read_text("utf-8")
         self._builder = AstBuilder()
-        self._lark = lark.Lark(
-            grammar,
-            parser="lalr",
-            lexer="basic",
-            postlex=_KeepLayoutTokens(),
-            transformer=self._builder,
-            maybe_placeholders=True,
-            cache=_cache_path(),
-        )
+        self._lark = _build_lark(grammar, self._builder)
         self._lock = threading.Lock()
         self._scanner, self._ignored = self._compile_scanner()
         conf = self._lark.parse_interactive().parser_state.parse_conf

@@ -1,16 +1,18 @@
 """Content-hash cache of file summaries, in the user's cache directory.
 
-Never beside the vocabulary. A failed read or write is ignored: the cache only
-ever saves time.
+Never beside the vocabulary: entries live in ``vocab/`` below
+:func:`playful.fs.cache_root`, sealed with a digest (:func:`playful.fs.sealed`),
+so a truncated, corrupted or foreign entry is summarized afresh and replaced.
+A failed read or write is ignored: the cache only ever saves time.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
-import os
 from pathlib import Path
 
+from .. import fs
 from .static import FileSummary, summarize
 
 # Bump when the summary's shape or meaning changes.
@@ -19,8 +21,7 @@ _memory: dict[str, FileSummary] = {}
 
 
 def cache_dir() -> Path:
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "playful" / "vocab"
+    return fs.cache_root() / "vocab"
 
 
 def digest(data: bytes) -> str:
@@ -35,20 +36,20 @@ def summary_for(data: bytes) -> tuple[str, FileSummary]:
     if cached is not None:
         return sha, cached
     path = cache_dir() / f"{key}.json"
-    try:
-        summary = FileSummary.from_json(json.loads(path.read_text("utf-8")))
-    except (OSError, ValueError, TypeError, KeyError):
+    summary = _load(path)
+    if summary is None:
         summary = summarize(data)
-        _store(path, summary)
+        fs.write_cache_file(path, fs.sealed(json.dumps(summary.to_json()).encode("utf-8")))
     _memory[key] = summary
     return sha, summary
 
 
-def _store(path: Path, summary: FileSummary) -> None:
+def _load(path: Path) -> FileSummary | None:
+    payload = fs.unsealed(fs.read_cache_file(path))
+    if payload is None:
+        return None
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text(json.dumps(summary.to_json()), "utf-8")
-        os.replace(tmp, path)
-    except OSError:
-        pass
+        data = json.loads(payload)
+        return FileSummary.from_json(data) if isinstance(data, dict) else None
+    except Exception:  # noqa: BLE001 - whatever is in the file, the answer is "summarize afresh"
+        return None
