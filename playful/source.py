@@ -16,6 +16,15 @@ from typing import NamedTuple
 from . import fs
 
 
+SCRIPT_SUFFIX = ".play"
+
+
+def is_script_name(path: str | Path) -> bool:
+    """Whether ``path`` names a Playful script (``.play``, SPEC §14): the only files
+    ``include`` reads and the only files whose lines diagnostics show."""
+    return Path(path).suffix == SCRIPT_SUFFIX
+
+
 class Span(NamedTuple):
     """A half-open range ``[start, end)`` of code points in the file named ``file``.
 
@@ -61,6 +70,11 @@ class SourceFile:
             starts.append(i + 1)
             i = find("\n", i + 1)
         self._line_starts = starts
+
+    @property
+    def is_script(self) -> bool:
+        """A ``.play`` file, by the name it is shown under and its real path's (when known)."""
+        return is_script_name(self.path) and (self.real_path is None or is_script_name(self.real_path))
 
     @property
     def line_count(self) -> int:

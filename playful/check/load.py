@@ -16,7 +16,7 @@ from .. import fs
 from ..config import ProjectConfig, load_config
 from ..diagnostics import codes
 from ..diagnostics.model import Diagnostic, Label, make
-from ..source import SourceFile, SourceMap, Span, display_path
+from ..source import SourceFile, SourceMap, Span, display_path, is_script_name
 from ..syntax import ast, decode, parse_source
 
 
@@ -128,12 +128,18 @@ class _Loader:
         return loaded
 
     def include(self, parent: LoadedFile, directive: ast.Include) -> None:
+        if not is_script_name(directive.path):  # never looked for, never read (SPEC §14)
+            self.not_a_script(directive)
+            return
         candidates = [parent.real_path.parent, *include_search_path(self.config)]
         target = _find(directive.path, candidates)
         if target is None:
             where = ", ".join(self.describe_folder(c) for c in _unique(candidates))
             self.diagnostics.append(make(codes.PF003, directive.path_span,
                                          path=directive.path, where=where))
+            return
+        if not is_script_name(target):  # a .play name linked to some other file
+            self.not_a_script(directive)
             return
         if target in self.stack:
             cycle = self.stack[self.stack.index(target):] + [target]
@@ -153,6 +159,10 @@ class _Loader:
             source, problems = decode(display, data, target)
             loaded = self.add(source, target, problems)
         self.register_root(loaded, directive)
+
+    def not_a_script(self, directive: ast.Include) -> None:
+        self.diagnostics.append(make(codes.PF003, directive.path_span, path=directive.path,
+                                     where="nowhere: only .play files can be included"))
 
     def describe_folder(self, folder: Path) -> str:
         if fs.resolve(folder) == stdlib_dir().resolve():

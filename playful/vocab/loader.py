@@ -27,6 +27,9 @@ class VocabularyError(Exception):
     """A vocabulary that cannot be found or read (PF106); the message is the reason."""
 
 
+NOT_PYTHON = "a vocabulary file must be a .py file"
+
+
 @lru_cache(maxsize=1)
 def stdlib_root() -> Path:
     return Path(str(resources.files("playful.stdlib")))
@@ -66,10 +69,14 @@ def _module_file(root: Path, dotted: str) -> Path | None:
 def locate(spec: str, is_file: bool, from_dir: Path, search: SearchPath) -> tuple[str, str, Path, Path | None]:
     """(kind, runtime module name, file, sys.path root) of a vocabulary; raises VocabularyError."""
     if is_file:
+        if Path(spec).suffix != ".py":  # never looked for, never read: its text is no one's business
+            raise VocabularyError(NOT_PYTHON)
         for folder in (from_dir, stdlib_root(), *search.include_path):
             candidate = (folder / spec) if not Path(spec).is_absolute() else Path(spec)
             if fs.is_file(candidate):
                 path = fs.resolve(candidate)
+                if path.suffix != ".py":  # a .py name linked to some other file
+                    raise VocabularyError(NOT_PYTHON)
                 return "file", f"playful_vocab_{snake_case(path.stem)}", path, None
         raise VocabularyError(f"no file {spec!r} next to the script or on the search path")
     if not all(part.isidentifier() for part in spec.split(".")):

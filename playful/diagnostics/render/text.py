@@ -1,5 +1,5 @@
 """``--format text``: for people. ``file:line:col: severity[CODE]: message``, the source
-line, a caret run under the culprit, labels and a hint.
+line (of a ``.play`` script only, SPEC §14), a caret run under the culprit, labels and a hint.
 
 Lines are built as (text, style) segments. Without colour they are joined as
 they are (fast for thousands of diagnostics); with colour (a terminal, or
@@ -31,7 +31,7 @@ def cell_width(text: str) -> int:
 
 def _excerpt(span: Span, sources: SourceMap, caret_style: str) -> list[Line]:
     source = sources.get(span.file)
-    if source is None:
+    if source is None or not source.is_script:  # never echo a vocabulary's or any other file's text
         return []
     pos = source.position(span)
     line_text = source.line_text(pos.line)
