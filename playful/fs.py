@@ -217,6 +217,23 @@ def _private(folder: Path) -> bool:
     return stat.S_ISDIR(info.st_mode) and info.st_uid == owner and not info.st_mode & 0o022
 
 
+def _tighten(folder: Path) -> bool:
+    """Make a cache folder of the current user private again (an older version made its
+    folders under the umask) and drop the entries in it, which others could have planted;
+    True when it is private now. Another user's folder, or a link, is left alone."""
+    try:
+        info = os.lstat(folder)
+        if not stat.S_ISDIR(info.st_mode) or info.st_uid != os.geteuid():
+            return False
+        os.chmod(folder, 0o700)
+        for entry in os.scandir(folder):
+            if not entry.is_dir(follow_symlinks=False):
+                os.unlink(entry.path)
+    except (OSError, AttributeError):
+        return False
+    return _private(folder)
+
+
 def read_cache_file(path: Path, limit: int = CACHE_FILE_LIMIT) -> bytes | None:
     """The bytes of a cache entry, or None ("no entry").
 
@@ -264,7 +281,7 @@ def write_cache_file(path: Path, data: bytes) -> bool:
             if not os.path.lexists(folder):
                 folder.parent.mkdir(mode=0o700, parents=True, exist_ok=True)
                 folder.mkdir(mode=0o700, exist_ok=True)
-            if not _private(folder):
+            if not _private(folder) and not _tighten(folder):
                 return False
         write_atomically(path, data)
         return True

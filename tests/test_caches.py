@@ -127,17 +127,19 @@ def test_without_xdg_cache_home_the_caches_are_in_the_home_folder(tmp_path, monk
 
 
 @pytest.mark.parametrize("mode", [0o770, 0o707, 0o777])
-def test_a_cache_folder_others_can_write_to_is_neither_read_nor_written(tmp_path, mode):
+def test_a_cache_folder_others_can_write_to_is_not_believed_then_made_private(tmp_path, mode):
     entry = fill("compiled", tmp_path)
     assert use("compiled", tmp_path)["cached"]
-    fs.cache_root().chmod(mode)
-    assert not use("compiled", tmp_path)["cached"]  # the entry there is not trusted
-    entry.unlink()
-    assert not use("compiled", tmp_path)["cached"]
-    assert not entry.exists()  # and nothing is kept there
-    fs.cache_root().chmod(0o700)
+    planted = compiled.cache_dir() / "planted.json"
+    planted.write_text("{}")
     compiled.cache_dir().chmod(mode)
-    assert not use("compiled", tmp_path)["cached"] and not entry.exists()
+    assert not use("compiled", tmp_path)["cached"]  # the entry there is not trusted
+    # ...and writing the fresh compile made the folder private again, emptied of what was there
+    assert compiled.cache_dir().stat().st_mode & 0o777 == 0o700 and not planted.exists()
+    assert entry.exists() and use("compiled", tmp_path)["cached"]
+    fs.cache_root().chmod(mode)
+    assert not use("compiled", tmp_path)["cached"]
+    assert fs.cache_root().stat().st_mode & 0o777 == 0o700
 
 
 def test_a_planted_vocabulary_summary_in_an_open_folder_is_not_believed(tmp_path):
@@ -149,7 +151,7 @@ def test_a_planted_vocabulary_summary_in_an_open_folder_is_not_believed(tmp_path
     vocab_cache.cache_dir().chmod(0o777)
     vocab_cache._memory.clear()
     assert vocab_cache.summary_for(data)[1] == summary
-    assert entry.read_bytes() == planted  # not replaced either: the folder is not used
+    assert entry.read_bytes() != planted  # the folder was made private and the entry rewritten
 
 
 @pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() != 0, reason="needs root to chown")
