@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from ..source import Span
 from .codes import REGISTRY, Code, Severity
@@ -43,29 +43,3 @@ def make(code: Code, span: Span, *, hint: str | None = None,
          labels: tuple[Label, ...] = (), **fields: object) -> Diagnostic:
     """Build a diagnostic from a registry entry and its template's fields."""
     return Diagnostic(code.code, code.format(**fields), span, hint, labels)
-
-
-@dataclass(slots=True)
-class DiagnosticBag:
-    """Collects diagnostics from passes; passes only append."""
-
-    items: list[Diagnostic] = field(default_factory=list)
-
-    def add(self, code: Code, span: Span, *, hint: str | None = None,
-            labels: tuple[Label, ...] = (), **fields: object) -> Diagnostic:
-        diagnostic = make(code, span, hint=hint, labels=labels, **fields)
-        self.items.append(diagnostic)
-        return diagnostic
-
-    def extend(self, diagnostics) -> None:
-        self.items.extend(diagnostics)
-
-    @property
-    def has_errors(self) -> bool:
-        return any(d.is_error for d in self.items)
-
-    def __iter__(self):
-        return iter(self.items)
-
-    def __len__(self) -> int:
-        return len(self.items)

@@ -100,10 +100,6 @@ class LineIndex:
             return ""
         return self.text[self.starts[line]:self.line_end(line)]
 
-    def line_of(self, offset: int) -> int:
-        offset = max(0, min(offset, len(self.text)))
-        return bisect.bisect_right(self.starts, offset) - 1
-
     # -- offsets -> LSP
     def position(self, offset: int, encoding: str = UTF16) -> tuple[int, int]:
         """(line, character) of a code-point offset, 0-based, in ``encoding`` units."""

@@ -72,7 +72,6 @@ Expr = Union[Number, Bool, Ref, Unary, Binary]
 
 BOOLEAN_OPS = frozenset({"and", "or"})
 COMPARISON_OPS = frozenset({"<", "<=", ">", ">=", "==", "!="})
-ARITHMETIC_OPS = frozenset({"+", "-", "*", "/"})
 
 
 # ----------------------------------------------------------------- config
@@ -230,9 +229,6 @@ class Module:
     statements: tuple[Statement, ...]
     comments: tuple[Comment, ...]
     span: Span
-
-
-Node = Union[Module, Definition, Statement, Include, Import, Clause, ConfigItem, Expr, Value, Name]
 
 
 def walk_expr(expr: Expr):

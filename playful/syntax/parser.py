@@ -388,7 +388,7 @@ class _FileParse:
         else:
             start, end = tok.start_pos, tok.end_pos
             found = _describe_token(tok)
-        expected = _describe_expected(set(exc.expected), tokens, tok)
+        expected = _describe_expected(set(exc.expected))
         detail = f"expected {expected}, found {found}"
         unclosed = line.open_parens[0] if line.open_parens else None
         if unclosed is not None and tok.line > unclosed.line:
@@ -426,7 +426,7 @@ def _describe_token(tok) -> str:
     return f"'{text}'"
 
 
-def _describe_expected(expected: set[str], tokens: list, found) -> str:
+def _describe_expected(expected: set[str]) -> str:
     words: list[str] = []
     if {"NAME", "NUMBER", "LPAR"} <= expected:
         expected -= _EXPRESSION_STARTS
