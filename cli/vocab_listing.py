@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 from playful.config import load_config
+from playful.diagnostics.codes import PF106
 from playful.vocab.builtins import builtin_vocabulary
 from playful.vocab.loader import SearchPath, VocabularyError, load_vocabulary
 from playful.vocab.model import LeafInfo, Param, Vocabulary, to_json
@@ -83,7 +84,7 @@ def describe_vocabulary(name: str, fmt: str, cwd: Path) -> tuple[str, bool]:
     try:
         vocabulary = _load(name, cwd)
     except VocabularyError as exc:
-        return f"playc: vocabulary {name!r} not found or unreadable: {exc}\n", False
+        return f"playc: {PF106.format(exc.variant, name=name, **exc.fields)}\n", False
     if fmt == "json":
         data = {**vocabulary.describe(),
                 "leaves": [to_json(i) for i in sorted(_unique(vocabulary.leaves), key=lambda i: i.name)],

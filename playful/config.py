@@ -7,10 +7,23 @@ Keys: ``vocabularies`` (list of names, as if imported), ``include-path`` and
 from __future__ import annotations
 
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from . import fs
+
+
+@dataclass(frozen=True)
+class ConfigProblem:
+    """Why ``[tool.playful]`` cannot be used: a PF106 variant of the registry and its fields."""
+
+    variant: str
+    fields: tuple[tuple[str, Any], ...]
+
+    @classmethod
+    def of(cls, variant: str, **fields: Any) -> "ConfigProblem":
+        return cls(variant, tuple(fields.items()))
 
 
 @dataclass(frozen=True)
@@ -21,7 +34,7 @@ class ProjectConfig:
     vocabularies: tuple[str, ...] = ()
     include_path: tuple[Path, ...] = ()
     paths: tuple[Path, ...] = ()
-    problems: tuple[str, ...] = field(default=())
+    problems: tuple[ConfigProblem, ...] = ()
 
 
 def find_pyproject(start: Path) -> Path | None:
@@ -45,19 +58,21 @@ def load_config(script_dir: Path) -> ProjectConfig:
     try:
         data = tomllib.loads(fs.read_text(pyproject))
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        return ProjectConfig(pyproject, problems=(f"{pyproject}: {exc}",))
+        problem = ConfigProblem.of("config-unreadable", file=str(pyproject), error=str(exc))
+        return ProjectConfig(pyproject, problems=(problem,))
     tool = data.get("tool", {})
     table = tool.get("playful", {}) if isinstance(tool, dict) else None
     if not isinstance(table, dict):
-        return ProjectConfig(pyproject, problems=(f"{pyproject}: [tool.playful] is not a table",))
+        problem = ConfigProblem.of("config-not-table", file=str(pyproject))
+        return ProjectConfig(pyproject, problems=(problem,))
     base = pyproject.parent
-    problems: list[str] = []
+    problems: list[ConfigProblem] = []
 
     def strings(key: str) -> tuple[str, ...]:
         value = table.get(key, [])
         if isinstance(value, list) and all(isinstance(v, str) for v in value):
             return tuple(value)
-        problems.append(f"{pyproject}: tool.playful.{key} must be a list of strings")
+        problems.append(ConfigProblem.of("config-not-strings", file=str(pyproject), key=key))
         return ()
 
     return ProjectConfig(

@@ -91,6 +91,47 @@ def test_pyproject_configuration(tmp_path):
     assert result.diagnostics == []
 
 
+@pytest.mark.parametrize("text, message", [
+    ("[tool.playful\n", "[tool.playful] cannot be read: {file}: Expected ']'"),
+    ("[tool]\nplayful = 3\n", "[tool.playful] in {file} is not a table"),
+    ("[tool.playful]\npaths = 3\n", "tool.playful.paths in {file} must be a list of strings"),
+])
+def test_an_unusable_pyproject_says_which_file_and_what_is_wrong(tmp_path, text, message):
+    (tmp_path / "pyproject.toml").write_text(text)
+    script = tmp_path / "s.play"
+    script.write_text("import nao\nturning\n")
+    (d,) = check_file(script).diagnostics
+    assert d.code == "PF106" and d.message.startswith(message.format(file=tmp_path / "pyproject.toml"))
+
+
+def test_an_included_file_that_cannot_be_read_says_so(tmp_path, monkeypatch):
+    from playful import fs
+
+    read = fs.read_bytes
+
+    def refuse(path):
+        if path.name == "locked.play":
+            raise PermissionError(13, "Permission denied")
+        return read(path)
+
+    monkeypatch.setattr(fs, "read_bytes", refuse)
+    (tmp_path / "locked.play").write_text("turning\n")
+    script = tmp_path / "s.play"
+    script.write_text('include "locked.play"\n')
+    (d,) = check_file(script, cwd=tmp_path).diagnostics
+    assert (d.code, d.message) == ("PF003", "included file 'locked.play' cannot be read "
+                                            "(locked.play: Permission denied)")
+
+
+def test_a_vocabulary_error_reads_as_its_reason(tmp_path):
+    """The engine says why it cannot bind a vocabulary with str() of the error."""
+    from playful.vocab.loader import SearchPath, VocabularyError, load_vocabulary
+
+    with pytest.raises(VocabularyError) as info:
+        load_vocabulary("nope.py", True, tmp_path, SearchPath(tmp_path))
+    assert str(info.value) == "no file 'nope.py' next to the script or on the search path"
+
+
 def test_vocabulary_cache_lives_in_the_user_cache_and_failures_are_ignored(tmp_path, monkeypatch):
     from playful.vocab import cache
 
@@ -192,3 +233,4 @@ def test_a_diagnostic_in_a_definition_used_twice_is_reported_once_with_the_uses(
     (d,) = [d for d in result.diagnostics if d.code == "PF201"]
     lines = [result.sources.position(label.span).line for label in d.labels]
     assert lines == [4, 5] and all("'f' is used here" in label.message for label in d.labels)
+

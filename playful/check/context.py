@@ -76,9 +76,10 @@ class Context:
     used_evaluations: dict[str, EvaluationInfo] = field(default_factory=dict)
     machines: dict[int, Any] = field(default_factory=dict)  # state statement -> its machines.Machine
 
-    def report(self, code: Code, span: Span, *, hint: str | None = None,
-               labels: tuple[Label, ...] = (), **fields: object) -> None:
-        self.diagnostics.append(make(code, span, hint=hint, labels=labels, **fields))
+    def report(self, code: Code, span: Span, /, *, variant: str | None = None,
+               hint: str | None = None, labels: tuple[Label, ...] = (), **fields: object) -> None:
+        """Append a diagnostic: see :func:`..diagnostics.model.make`."""
+        self.diagnostics.append(make(code, span, variant=variant, hint=hint, labels=labels, **fields))
 
     # -- lookups
     def leaf(self, statement: ast.Statement) -> LeafInfo | None:

@@ -147,8 +147,8 @@ class _Loader:
                 data = fs.read_bytes(target)
             except OSError as exc:
                 self.diagnostics.append(make(
-                    codes.PF003, directive.path_span, path=directive.path,
-                    where=f"{display}: {exc.strerror or exc}"))
+                    codes.PF003, directive.path_span, variant="unreadable", path=directive.path,
+                    file=display, reason=exc.strerror or exc))
                 return
             source, problems = decode(display, data, target)
             loaded = self.add(source, target, problems)

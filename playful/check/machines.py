@@ -51,9 +51,8 @@ def _machine(ctx: Context, scope: Scope) -> Machine | None:
         if not statement.transitions:
             continue
         if statement.targeting is not None:
-            ctx.report(codes.PF401, statement.targeting.span,
-                       detail=f"a targeting statement cannot be a state ('{statement.node.text}' "
-                              "has 'switch to')")
+            ctx.report(codes.PF401, statement.targeting.span, variant="targeting-state",
+                       name=statement.node.text)
             continue
         members.add(id(statement))
         targets = machine.edges.setdefault(id(statement), [])
@@ -71,19 +70,18 @@ def _machine(ctx: Context, scope: Scope) -> Machine | None:
 def _target(ctx: Context, scope: Scope, transition: ast.SwitchTo) -> ast.Statement | None:
     name = transition.target.text
     candidates = state_target(scope, name)
-    where = f"'{scope.name}'" if scope.name else "the program's root"
     if not candidates:
         ctx.report(codes.PF401, transition.target.span,
-                   detail=f"'switch to {name}' names no sibling statement in {where}")
+                   variant="no-sibling" if scope.name else "no-sibling-at-root",
+                   name=name, parent=scope.name)
         return None
     if len(candidates) > 1:
         ctx.report(codes.PF401, transition.target.span,
-                   detail=f"'switch to {name}' is ambiguous: {len(candidates)} sibling statements "
-                          f"in {where} use '{name}'")
+                   variant="ambiguous" if scope.name else "ambiguous-at-root",
+                   name=name, parent=scope.name, count=len(candidates))
         return None
     if candidates[0].targeting is not None:
-        ctx.report(codes.PF401, transition.target.span,
-                   detail=f"'switch to {name}' names a targeting statement, which cannot be a state")
+        ctx.report(codes.PF401, transition.target.span, variant="targeting-target", name=name)
         return None
     return candidates[0]
 

@@ -25,16 +25,17 @@ BUILTIN = "built-in"
 
 @dataclass(frozen=True, slots=True)
 class Symbol:
-    """What a name of the program means. ``span`` is None for vocabulary and built-in names."""
+    """What a name of the program means. ``span`` is None for vocabulary and built-in names,
+    whose ``vocabulary`` is the name of the vocabulary that holds them."""
 
     name: str
     kind: str
     span: Span | None
     target: object = None
-    where: str = ""
+    vocabulary: str = ""
 
     def describe(self) -> str:
-        return f"{self.kind} '{self.name}'" + (f" ({self.where})" if self.where else "")
+        return f"{self.kind} '{self.name}'" + (f" (vocabulary {self.vocabulary})" if self.vocabulary else "")
 
 
 def collect_names(program: Program, external: Iterable[Symbol] = (),
@@ -68,8 +69,9 @@ def _declare(table: dict[str, Symbol], diagnostics: list[Diagnostic], symbol: Sy
         return
     where = first.span or (locate(first) if locate else None)
     labels = (Label(f"first defined here as {first.describe()}", where),) if where else ()
-    hint = None if first.span else f"'{symbol.name}' is already the {first.describe()}"
-    diagnostics.append(make(codes.PF103, symbol.span, name=symbol.name, labels=labels, hint=hint))
+    diagnostics.append(make(codes.PF103, symbol.span, name=symbol.name, labels=labels,
+                            hint=None if first.span else "vocabulary-name", kind=first.kind,
+                            vocabulary=first.vocabulary))
 
 
 def _program_beside_statements(module: ast.Module) -> list[Diagnostic]:
@@ -77,9 +79,8 @@ def _program_beside_statements(module: ast.Module) -> list[Diagnostic]:
     out = []
     if programs and module.statements:
         first = module.statements[0]
-        out.append(make(codes.PF103, programs[0].name.span, name="program",
-                        labels=(Label("top-level statements already form the program", first.span),),
-                        hint="write either top-level statements or one 'program:' definition"))
+        out.append(make(codes.PF103, programs[0].name.span, name="program", hint="program",
+                        labels=(Label("top-level statements already form the program", first.span),)))
     for extra in programs[1:]:
         out.append(make(codes.PF103, extra.name.span, name="program",
                         labels=(Label("first 'program:' here", programs[0].name.span),)))

@@ -20,13 +20,10 @@ NODE_KINDS = (DEFINITION, INCLUDED, LEAF)
 EVALUATION_KINDS = (EVALUATION, BUILTIN)
 
 
-def _a(kind: str) -> str:
-    return ("an " if kind[0] in "aeiou" else "a ") + kind
-
-
-def _did_you_mean(name: str, candidates) -> str | None:
+def _closest(name: str, candidates) -> str | None:
+    """The candidate a misspelt ``name`` most likely means, if one is close enough."""
     close = difflib.get_close_matches(name, sorted(candidates), n=1, cutoff=0.7)
-    return f"did you mean '{close[0]}'?" if close else None
+    return close[0] if close else None
 
 
 def resolve(ctx: Context) -> None:
@@ -51,12 +48,11 @@ def _resolve_node(ctx: Context, statement: ast.Statement, node_names: list[str])
             ctx.used_leaves[name] = symbol.target
         return
     if symbol is not None:  # an evaluation used as a node
-        ctx.report(codes.PF101, statement.node.span, name=name,
-                   hint=f"'{name}' is {_a(symbol.kind)}, not a node")
+        ctx.report(codes.PF101, statement.node.span, name=name, hint="not-a-node", kind=symbol.kind)
         return
-    hint = _did_you_mean(name, node_names) or ("no vocabulary is imported: add `import nao`, or -I"
-                                               if len(ctx.vocabularies) <= 1 else None)
-    ctx.report(codes.PF101, statement.node.span, name=name, hint=hint)
+    suggestion = _closest(name, node_names)
+    hint = "did-you-mean" if suggestion else ("no-vocabulary" if len(ctx.vocabularies) <= 1 else None)
+    ctx.report(codes.PF101, statement.node.span, name=name, hint=hint, suggestion=suggestion)
 
 
 def _resolve_expressions(ctx: Context, scope: Scope, statement: ast.Statement,
@@ -75,10 +71,12 @@ def _resolve_expressions(ctx: Context, scope: Scope, statement: ast.Statement,
                 ctx.used_evaluations[name] = symbol.target
                 continue
             if symbol is not None:
-                hint = f"'{name}' is {_a(symbol.kind)}, not an evaluation"
-            else:
-                hint = _did_you_mean(name, [*evaluation_names, *scope.params])
-            ctx.report(codes.PF102, node.name.span, name=name, hint=hint)
+                ctx.report(codes.PF102, node.name.span, name=name, hint="not-an-evaluation",
+                           kind=symbol.kind)
+                continue
+            suggestion = _closest(name, [*evaluation_names, *scope.params])
+            ctx.report(codes.PF102, node.name.span, name=name,
+                       hint="did-you-mean" if suggestion else None, suggestion=suggestion)
 
 
 def _resolve_config_values(ctx: Context, scope: Scope, statement: ast.Statement) -> None:
@@ -115,17 +113,17 @@ def _check_config_keys(ctx: Context, statement: ast.Statement) -> None:
     for item in statement.config:
         key = item.key.text
         if key in seen:
-            ctx.report(codes.PF105, item.key.span, key=key,
-                       problem=f"is given twice to '{statement.node.text}'",
+            ctx.report(codes.PF105, item.key.span, variant="given-twice", key=key,
+                       node=statement.node.text,
                        labels=(Label("first given here", seen[key].key.span),))
             continue
         seen[key] = item
         if receivers(ctx, statement, key):
             continue
-        hint = "`target` is set by targeting, never by config" if key == "target" else \
-            _did_you_mean(key, _known_keys(ctx, statement))
-        ctx.report(codes.PF105, item.key.span, key=key, hint=hint,
-                   problem=f"is no parameter of '{statement.node.text}' or of its evaluations")
+        suggestion = None if key == "target" else _closest(key, _known_keys(ctx, statement))
+        hint = "target" if key == "target" else ("did-you-mean" if suggestion else None)
+        ctx.report(codes.PF105, item.key.span, key=key, node=statement.node.text, hint=hint,
+                   suggestion=suggestion)
 
 
 def _known_keys(ctx: Context, statement: ast.Statement) -> list[str]:

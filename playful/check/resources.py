@@ -144,9 +144,8 @@ class _Analysis:
         names = ", ".join(f"'{r}'" for r in resources)
         self.ctx.report(
             codes.PF301, later.node.span, leaf=later.node.text, other=first.node.text,
-            resource=names,
-            labels=(Label(f"'{first.node.text}' also claims {names}", first.node.span),),
-            hint="give the competing branches distinct priorities, or make them states of a machine")
+            resource=names, hint="distinct",
+            labels=(Label(f"'{first.node.text}' also claims {names}", first.node.span),))
 
     # -- PF302
     def ties(self, statement: ast.Statement) -> None:
@@ -158,9 +157,8 @@ class _Analysis:
         resource, leaf = found
         span = Span(statement.span.file, statement.span.start, statement.targeting.span.end)
         self.ctx.report(
-            codes.PF302, span, statement=statement.node.text, resource=resource,
-            labels=(Label(f"'{leaf.node.text}' claims '{resource}'", leaf.node.span),),
-            hint="make a priority depend on the target, e.g. `priority of 2 + 1/distance`")
+            codes.PF302, span, statement=statement.node.text, resource=resource, hint="depend",
+            labels=(Label(f"'{leaf.node.text}' claims '{resource}'", leaf.node.span),))
 
     def untied_claim(self, statement: ast.Statement, seen: set[str]) -> tuple[str, ast.Statement] | None:
         """The first resource-claiming leaf below with no target-dependent priority on the way."""

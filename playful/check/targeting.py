@@ -80,9 +80,9 @@ def check_producers(ctx: Context) -> None:
         for statement in scope.statements:
             t = statement.targeting
             if t is not None and t.text not in produced:
-                known = ", ".join(sorted(produced)) or "none"
                 ctx.report(codes.PF501, t.span, type=t.text,
-                           hint=f"scheme types produced: {known}")
+                           hint="produced" if produced else "none-produced",
+                           produced=", ".join(sorted(produced)))
 
 
 def untargeted_uses(ctx: Context) -> dict[str, list[ast.Statement]]:
@@ -118,10 +118,10 @@ def check_target_needs(ctx: Context) -> None:
 
 def _needs(ctx: Context, statement: ast.Statement, labels: tuple[Label, ...]) -> None:
     leaf = ctx.leaf(statement)
-    hint = "put it under `targeting T:`, which hands it the key"
     if leaf is not None and leaf.target == TARGET_REQUIRED:
         ctx.report(codes.PF502, statement.node.span, name=statement.node.text, labels=labels,
-                   hint=hint)
+                   hint="targeting")
     for ref, evaluation in ctx.evaluations_in(statement):
         if evaluation.target == TARGET_REQUIRED:
-            ctx.report(codes.PF502, ref.name.span, name=ref.name.text, labels=labels, hint=hint)
+            ctx.report(codes.PF502, ref.name.span, name=ref.name.text, labels=labels,
+                       hint="targeting")

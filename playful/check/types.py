@@ -24,43 +24,48 @@ def check_types(ctx: Context) -> None:
             _config_values(ctx, statement)
 
 
+# A subject is what a type error is about where the expression is no name or literal:
+# the registry's variant of PF201/PF202 and its fields.
+Subject = tuple[str, dict[str, str]]
+
+
 def _statement_types(ctx: Context, statement: ast.Statement) -> None:
+    if_condition: Subject = ("condition", {"keyword": "if"})
     for clause in statement.clauses:
         if isinstance(clause, ast.Whenever):
-            _expect(ctx, clause.condition, BOOLEAN, f"the '{clause.keyword}' condition")
+            _expect(ctx, clause.condition, BOOLEAN, ("condition", {"keyword": clause.keyword}))
         elif isinstance(clause, ast.Priority):
             if clause.condition is not None:
-                _expect(ctx, clause.condition, BOOLEAN, "the 'if' condition")
-            _expect(ctx, clause.value, NUMBER, "the priority")
+                _expect(ctx, clause.condition, BOOLEAN, if_condition)
+            _expect(ctx, clause.value, NUMBER, ("priority", {}))
         else:
-            _expect(ctx, clause.condition, BOOLEAN, "the 'if' condition")
+            _expect(ctx, clause.condition, BOOLEAN, if_condition)
 
 
-def _expect(ctx: Context, expr: ast.Expr, wanted: str, what: str) -> None:
+def _expect(ctx: Context, expr: ast.Expr, wanted: str, subject: Subject) -> None:
     got = infer(ctx, expr)
-    _judge(ctx, expr, got, wanted, what)
+    _judge(ctx, expr, got, wanted, subject)
 
 
-def _judge(ctx: Context, expr: ast.Expr, got: str, wanted: str, what: str) -> None:
+def _judge(ctx: Context, expr: ast.Expr, got: str, wanted: str, subject: Subject) -> None:
     if got in (wanted, UNKNOWN) or got is None:
         return
-    described = _describe(ctx, expr, what)
-    got_words = {NUMBER: "a number", BOOLEAN: "a Boolean"}.get(got, "neither (a string or scheme name)")
+    variant, fields = _subject(ctx, expr, subject)  # got: BOOLEAN, NUMBER or OTHER
     if wanted == BOOLEAN:
-        ctx.report(codes.PF201, expr.span, what=described, got=got_words,
-                   hint="compare it, e.g. `> 0`" if got == NUMBER else None)
+        ctx.report(codes.PF201, expr.span, variant=variant, got=got,
+                   hint="compare" if got == NUMBER else None, **fields)
     else:
-        ctx.report(codes.PF202, expr.span, what=described, got=got_words)
+        ctx.report(codes.PF202, expr.span, variant=variant, got=got, **fields)
 
 
-def _describe(ctx: Context, expr: ast.Expr, what: str) -> str:
+def _subject(ctx: Context, expr: ast.Expr, subject: Subject) -> Subject:
+    """A name or a literal is its own subject; anything else is the context's."""
     if isinstance(expr, ast.Ref):
-        if id(expr) in ctx.param_of:
-            return f"parameter '{expr.name.text}'"
-        return f"evaluation '{expr.name.text}'"
+        kind = "parameter" if id(expr) in ctx.param_of else "evaluation"
+        return kind, {"name": expr.name.text}
     if isinstance(expr, (ast.Number, ast.Bool)):
-        return "this literal"
-    return what
+        return "literal", {}
+    return subject
 
 
 def infer(ctx: Context, root: ast.Expr) -> str | None:
@@ -88,17 +93,18 @@ def _node_type(ctx: Context, node: ast.Expr, types: dict[int, str | None]) -> st
     if isinstance(node, ast.Unary):
         operand = types[id(node.operand)]
         if node.op == "not":
-            _judge(ctx, node.operand, operand, BOOLEAN, "the operand of 'not'")
+            _judge(ctx, node.operand, operand, BOOLEAN, ("not-operand", {}))
             return BOOLEAN
-        _judge(ctx, node.operand, operand, NUMBER, "the operand of '-'")
+        _judge(ctx, node.operand, operand, NUMBER, ("minus-operand", {}))
         return NUMBER
     left, right = types[id(node.left)], types[id(node.right)]
+    operand: Subject = ("operand", {"operator": node.op})
     if node.op in ast.BOOLEAN_OPS:
         for side, t in ((node.left, left), (node.right, right)):
-            _judge(ctx, side, t, BOOLEAN, f"an operand of '{node.op}'")
+            _judge(ctx, side, t, BOOLEAN, operand)
         return BOOLEAN
     for side, t in ((node.left, left), (node.right, right)):
-        _judge(ctx, side, t, NUMBER, f"an operand of '{node.op}'")
+        _judge(ctx, side, t, NUMBER, operand)
     return BOOLEAN if node.op in ast.COMPARISON_OPS else NUMBER
 
 
@@ -113,8 +119,7 @@ def _ref_type(ctx: Context, node: ast.Ref) -> str | None:
         return BOOLEAN
     if evaluation.returns == RETURNS_NUMBER:
         return NUMBER
-    ctx.report(codes.PF203, node.name.span, name=node.name.text,
-               hint="annotate it `-> bool` or `-> float` in its vocabulary")
+    ctx.report(codes.PF203, node.name.span, name=node.name.text, hint="annotate")
     return UNKNOWN
 
 
@@ -127,37 +132,36 @@ _ACCEPTS = {
     BOOL: {"bool"},
     SCHEME: {"SchemeType", "str"},
 }
-_WORDS = {INT: "an int", FLOAT: "a number", STR: "a string", BOOL: "a Boolean",
-          SCHEME: "a scheme type name", "SchemeType": "a scheme type name"}
 
 
-def _value_kind(ctx: Context, value: ast.Value) -> tuple[str, str]:
-    """(type, description) of a config value; a definition parameter gives its own type."""
+def _value_kind(ctx: Context, value: ast.Value) -> tuple[str, str, dict[str, object]]:
+    """(type, PF204 variant, its fields) of a config value; a definition parameter gives its
+    own type."""
     param: DefParam | None = ctx.param_of.get(id(value))
     if param is not None:
-        return param.type, f"parameter '{param.name}' ({param.type})"
+        return param.type, "parameter", {"param": param.name, "param_type": param.type}
     if isinstance(value, ast.NumberValue):
         kind = "int" if isinstance(value.value, int) else "float"
-        return kind, f"{kind} {value.value!r}"
+        return kind, "number", {"number_type": kind, "value": value.value}
     if isinstance(value, ast.StringValue):
-        return "str", f"string {value.value!r}"
+        return "str", "string", {"value": value.value}
     if isinstance(value, ast.BoolValue):
-        return "bool", str(value.value)
-    return "SchemeType", f"name '{value.name.text}'"
+        return "bool", "bool", {"value": value.value}
+    return "SchemeType", "name", {"value": value.name.text}
 
 
 def _config_values(ctx: Context, statement: ast.Statement) -> None:
     for item in statement.config:
-        kind, described = _value_kind(ctx, item.value)
+        kind, variant, fields = _value_kind(ctx, item.value)
         for _, param in receivers(ctx, statement, item.key.text):
             expected = param.type
             if expected in (None, KEY, OPTIONAL_KEY):
                 continue  # untyped: no PF204
             if kind not in _ACCEPTS[expected]:
-                hint = None
-                if expected == INT and kind == "float" and isinstance(param, DefParam):
-                    hint = (f"the parameter's default {param.default!r} makes it an int; "
-                            f"write {float(param.default)!r} to accept any number")
-                ctx.report(codes.PF204, item.value.span, key=item.key.text,
-                           expected=_WORDS[expected], got=described, hint=hint)
+                # a definition's `n=1` makes n an int: say how to accept any number
+                int_default = expected == INT and kind == "float" and isinstance(param, DefParam)
+                ctx.report(codes.PF204, item.value.span, variant=variant, key=item.key.text,
+                           expected=expected, hint="int-default" if int_default else None,
+                           default=param.default,
+                           as_float=float(param.default) if int_default else None, **fields)
                 break

@@ -47,12 +47,13 @@ def load_vocabularies(program: Program, extra: tuple[str, ...], cwd: Path | None
     diagnostics: list[Diagnostic] = []
     first_char = _first_char(program)
     for problem in program.config.problems:
-        diagnostics.append(make(codes.PF106, first_char, name="[tool.playful]", reason=problem))
+        diagnostics.append(make(codes.PF106, first_char, variant=problem.variant,
+                                **dict(problem.fields)))
     for spec, is_file, from_dir, span in _requests(program, extra):
         try:
             vocabulary, texts = load_vocabulary(spec, is_file, from_dir, search)
         except VocabularyError as exc:
-            diagnostics.append(make(codes.PF106, span, name=spec, reason=str(exc)))
+            diagnostics.append(make(codes.PF106, span, variant=exc.variant, name=spec, **exc.fields))
             continue
         if vocabulary.path in by_path:
             continue
@@ -94,7 +95,7 @@ def _problems(program: Program, vocabulary: Vocabulary, texts: dict[str, str],
         start = source.offset_of(loc.line, loc.column)
         line_end = start + len(source.line_text(loc.line)) - (loc.column - 1)
         out.append(make(codes.PF108, Span(source.path, start, max(start + 1, line_end)),
-                        detail=problem.message))
+                        variant=problem.variant, **dict(problem.fields)))
     return out
 
 
@@ -107,7 +108,7 @@ def symbols_of(vocabularies: list[Vocabulary]) -> list[Symbol]:
                 kind = BUILTIN
             else:
                 kind = LEAF if isinstance(info, LeafInfo) else EVALUATION
-            out.append(Symbol(name, kind, None, info, f"vocabulary {vocabulary.name}"))
+            out.append(Symbol(name, kind, None, info, vocabulary.name))
     return out
 
 
@@ -147,6 +148,6 @@ def vocabulary_collisions(program: Program, vocabularies: list[Vocabulary], symb
         span = getattr(vocabulary, "import_span", None) or _first_char(program)
         labels = tuple(Label(f"'{symbol.name}' is the {s.describe()} here", where)
                        for s in (known, symbol) if (where := symbol_span(program, s, cwd)) is not None)
-        out.append(make(codes.PF103, span, name=symbol.name, labels=labels,
-                        hint=f"'{symbol.name}' is already the {known.describe()}"))
+        out.append(make(codes.PF103, span, name=symbol.name, labels=labels, hint="vocabulary-name",
+                        kind=known.kind, vocabulary=known.vocabulary))
     return out

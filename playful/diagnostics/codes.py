@@ -1,21 +1,67 @@
 """THE registry of diagnostic codes.
 
 Every code the toolchain can report is created here, once: its short name,
-severity, message template (``str.format`` fields), an explanation ("what it
-does / why") and an example. Messages are worded nowhere else; the text
-renderer, ``playc explain``, SARIF ``rules[]`` and the man page all read this
-table.
+severity, the shapes of its message, its hints, an explanation ("what it does
+/ why") and an example. Messages and hints are worded nowhere else; the
+text renderer, ``playc explain``, SARIF ``rules[]`` and the man page all read
+this table.
+
+Shapes are ``str.format`` templates. A code has one message shape
+(``template``) or several named ones (``variants``); callers name the shape and
+pass its fields — names, numbers, tokens, paths — never sentences. ``hints`` are
+the code's hint shapes, formatted with the same fields. A field written
+``{field:TABLE}`` with a table of :data:`TERMS` is a token of a closed
+vocabulary worded here: ``{got:value-type}`` with ``got="number"`` reads "a number".
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import string
+from dataclasses import dataclass, field
 from enum import Enum
+from types import MappingProxyType
+from typing import Iterator, Mapping
 
 
 class Severity(str, Enum):
     ERROR = "error"
     WARNING = "warning"
+
+
+# Closed vocabularies that messages word: a field formatted ``{field:TABLE}`` is a key here.
+TERMS: Mapping[str, Mapping[str, str]] = MappingProxyType({
+    "value-type": {"bool": "a Boolean", "number": "a number",
+                   "other": "neither (a string or scheme name)"},
+    "param-type": {"bool": "a Boolean", "int": "an int", "float": "a number", "str": "a string",
+                   "SchemeType": "a scheme type name"},
+    "symbol-kind": {"definition": "a definition", "included root": "an included root",
+                    "leaf": "a leaf", "evaluation": "an evaluation", "built-in": "a built-in"},
+})
+
+
+class _Formatter(string.Formatter):
+    def format_field(self, value: object, format_spec: str) -> str:
+        table = TERMS.get(format_spec)
+        if table is not None:
+            return table[value]
+        return super().format_field(value, format_spec)
+
+
+_FORMATTER = _Formatter()
+
+
+def field_names(template: str) -> frozenset[str]:
+    """The names of the fields a template formats."""
+    return frozenset(name for _, name, _, _ in _FORMATTER.parse(template) if name)
+
+
+def field_terms(template: str) -> dict[str, str]:
+    """Field name -> :data:`TERMS` table, for the fields a template words from a table."""
+    return {name: spec for _, name, spec, _ in _FORMATTER.parse(template) if name and spec in TERMS}
+
+
+def _format(template: str, fields: Mapping[str, object]) -> str:
+    return _FORMATTER.vformat(template, (), fields)
 
 
 @dataclass(frozen=True, slots=True)
@@ -25,12 +71,35 @@ class Code:
     code: str
     name: str
     severity: Severity
-    template: str
+    template: str | None  # the message's shape; None when the code only has named variants
     explanation: str
     example: str = ""
+    variants: Mapping[str, str] = field(default_factory=dict)  # variant name -> template
+    hints: Mapping[str, str] = field(default_factory=dict)  # hint name -> template
 
-    def format(self, **fields: object) -> str:
-        return self.template.format(**fields)
+    def shape(self, variant: str | None = None) -> str:
+        """The template of one message shape (``None``: the code's own ``template``)."""
+        template = self.template if variant is None else self.variants.get(variant)
+        if template is None:
+            raise KeyError(f"{self.code} has no message shape {variant!r}")
+        return template
+
+    def shapes(self) -> Iterator[tuple[str | None, str]]:
+        """(variant name or None, template) of every message shape."""
+        if self.template is not None:
+            yield None, self.template
+        yield from self.variants.items()
+
+    def fields(self, variant: str | None = None) -> frozenset[str]:
+        """The field names a message shape needs."""
+        return field_names(self.shape(variant))
+
+    def format(self, variant: str | None = None, /, **fields: object) -> str:
+        return _format(self.shape(variant), fields)
+
+    def hint(self, hint: str, /, **fields: object) -> str:
+        """The hint named ``hint``, worded from ``fields``."""
+        return _format(self.hints[hint], fields)
 
 
 _E, _W = Severity.ERROR, Severity.WARNING
@@ -44,15 +113,17 @@ def _reflow(text: str) -> str:
 REGISTRY: dict[str, Code] = {}
 
 
-def _code(code: str, name: str, severity: Severity, template: str, explanation: str,
-          example: str = "") -> Code:
-    entry = Code(code, name, severity, template, _reflow(explanation), example.strip("\n"))
+def _code(code: str, name: str, severity: Severity, template: str | None, explanation: str,
+          example: str = "", *, variants: Mapping[str, str] | None = None,
+          hints: Mapping[str, str] | None = None) -> Code:
+    entry = Code(code, name, severity, template, _reflow(explanation), example.strip("\n"),
+                 MappingProxyType(dict(variants or {})), MappingProxyType(dict(hints or {})))
     REGISTRY[code] = entry
     return entry
 
 
 PF001 = _code(
-    "PF001", "syntax-error", _E, "{detail}",
+    "PF001", "syntax-error", _E, None,
     """
 The text is not Playful: a token appears where the grammar does not allow it, a
 string is not closed, a character is not part of the language, the file is not
@@ -61,10 +132,27 @@ there. Every syntax error of a file is reported, one per logical line.
 """,
     """
 ball_chase, switch sit if battery_low     # PF001: expected 'to' after 'switch'
-""")
+""",
+    variants={
+        # `expected` and `found` describe tokens ("a name", "keyword 'if'", "the end of the line")
+        "unexpected": "expected {expected}, found {found}",
+        "unexpected-unclosed": "expected {expected}, found {found} (the '(' at line {line}, "
+                               "column {column} is never closed, so the statement ran on into "
+                               "this line)",
+        "unexpected-character": "unexpected character {character!r}",
+        "unterminated-string": "unterminated string: the closing quote is missing",
+        "number-too-large": "number {number} is too large",
+        "not-utf8": "this file is not UTF-8 text: byte 0x{byte:02x} cannot be decoded",
+        "parentheses-too-deep": "parentheses nested too deeply (more than {limit} levels)",
+        "expression-too-deep": "expression too long or nested too deeply (more than {limit} "
+                               "levels of operators); split it into evaluations",
+        "nested-definition": "a definition cannot be nested in another; write it at the top level",
+        "nested-directive": "'{keyword}' must be written at the top level, not inside a definition",
+        "empty-definition": "expected an indented block of statements after '{name}:'",
+    })
 
 PF002 = _code(
-    "PF002", "bad-indentation", _E, "{detail}",
+    "PF002", "bad-indentation", _E, None,
     """
 Blocks are given by indentation. All statements of one definition start with
 exactly the same leading whitespace, deeper than the definition's header. Mixing
@@ -76,7 +164,16 @@ because the tree you meant cannot be told from the text.
 following:
   looking
     walk_to, whenever far     # PF002: unexpected indentation
-""")
+""",
+    variants={
+        # `line` and `block` describe whitespace ("2 spaces", "1 tab + 2 spaces")
+        "no-header": "unexpected indentation: this line follows no definition header",
+        "deeper": "unexpected indentation: deeper than the block's {block}",
+        "unknown-dedent": "dedent to an unknown level: the block is indented with {block}",
+        "mixed": "inconsistent indentation: tabs and spaces mixed in a block "
+                 "(this line: {line}, the block: {block})",
+        "inconsistent": "inconsistent indentation: {line} where the block uses {block}",
+    })
 
 PF003 = _code(
     "PF003", "include-not-found", _E, "included file {path!r} not found (looked in {where})",
@@ -87,7 +184,10 @@ holds it, then along the search path: the package's stdlib, then the
 """,
     """
 include "ball_trackin.play"     # PF003: not found
-""")
+""",
+    variants={
+        "unreadable": "included file {path!r} cannot be read ({file}: {reason})",
+    })
 
 PF004 = _code(
     "PF004", "include-cycle", _E, "include cycle: {cycle}",
@@ -110,7 +210,12 @@ file's root and no leaf of an imported vocabulary. Usually a typo or a missing
     """
 import nao
 look_att     # PF101: unknown node 'look_att'; did you mean 'look_at'?
-""")
+""",
+    hints={
+        "did-you-mean": "did you mean '{suggestion}'?",
+        "not-a-node": "'{name}' is {kind:symbol-kind}, not a node",
+        "no-vocabulary": "no vocabulary is imported: add `import nao`, or -I",
+    })
 
 PF102 = _code(
     "PF102", "unknown-evaluation", _E, "unknown evaluation {name!r}",
@@ -121,7 +226,11 @@ implementation silently treated such names as False; Playful reports them.
 """,
     """
 look_at, whenever time_agoo < 1     # PF102
-""")
+""",
+    hints={
+        "did-you-mean": "did you mean '{suggestion}'?",
+        "not-an-evaluation": "'{name}' is {kind:symbol-kind}, not an evaluation",
+    })
 
 PF103 = _code(
     "PF103", "duplicate-name", _E, "{name!r} is defined more than once",
@@ -135,7 +244,11 @@ following:
   looking
 following:          # PF103: 'following' is defined more than once
   walk_to
-""")
+""",
+    hints={
+        "vocabulary-name": "'{name}' is already the {kind} '{name}' (vocabulary {vocabulary})",
+        "program": "write either top-level statements or one 'program:' definition",
+    })
 
 PF104 = _code(
     "PF104", "recursive-composite", _E, "definition {name!r} contains itself: {cycle}",
@@ -149,7 +262,8 @@ looking:
 """)
 
 PF105 = _code(
-    "PF105", "unknown-config-key", _E, "config key {key!r} {problem}",
+    "PF105", "unknown-config-key", _E,
+    "config key {key!r} is no parameter of '{node}' or of its evaluations",
     """
 A `| key = value` pair is passed to the statement's node and to each of its
 evaluations that declares a parameter of that name. A key that nobody declares
@@ -157,17 +271,46 @@ would be silently ignored, so it is an error.
 """,
     """
 walk_to | sped=0.2     # PF105
-""")
+""",
+    variants={
+        "given-twice": "config key {key!r} is given twice to '{node}'",
+    },
+    hints={
+        "did-you-mean": "did you mean '{suggestion}'?",
+        "target": "`target` is set by targeting, never by config",
+    })
+
+# Why a vocabulary cannot be found or read (vocab.loader.VocabularyError): PF106's variants,
+# and the reason the engine gives when it cannot bind a compiled program's vocabulary.
+VOCABULARY_REASONS: Mapping[str, str] = MappingProxyType({
+    "no-file": "no file {spec!r} next to the script or on the search path",
+    "not-a-module-name": "{spec!r} is not a module name",
+    "no-stdlib-module": "the stdlib has no module {spec!r}",
+    "no-module": "no module {spec!r} on the script's directory, configured paths or sys.path",
+    # `reason` and `error` are the operating system's or Python's own words
+    "unreadable": "cannot read {path}: {reason}",
+    "not-utf8": "{path} is not UTF-8 text",
+    "invalid-python": "invalid Python in {path} at line {line}: {error}",
+    "not-static": "cannot read {path} statically: {error}",
+})
 
 PF106 = _code(
-    "PF106", "vocabulary-not-found", _E, "vocabulary {name!r} not found or unreadable: {reason}",
+    "PF106", "vocabulary-not-found", _E, None,
     """
 An `import` (or `-I`, `--sim`, or `vocabularies` in pyproject.toml) names a
 vocabulary the checker cannot find as a file, or cannot read.
 """,
     """
 import naoo     # PF106
-""")
+""",
+    variants={
+        **{variant: "vocabulary {name!r} not found or unreadable: " + reason
+           for variant, reason in VOCABULARY_REASONS.items()},
+        # [tool.playful] in pyproject.toml, which names vocabularies
+        "config-unreadable": "[tool.playful] cannot be read: {file}: {error}",
+        "config-not-table": "[tool.playful] in {file} is not a table",
+        "config-not-strings": "tool.playful.{key} in {file} must be a list of strings",
+    })
 
 PF107 = _code(
     "PF107", "unused-definition", _W, "definition {name!r} is never used",
@@ -181,7 +324,7 @@ spare:          # PF107
 """)
 
 PF108 = _code(
-    "PF108", "unreadable-vocabulary-definition", _E, "{detail}",
+    "PF108", "unreadable-vocabulary-definition", _E, None,
     """
 A leaf class or evaluation in a vocabulary cannot be read statically: a
 non-literal `resources`, a parameter without a default, an unsupported
@@ -190,27 +333,64 @@ decorator form. Reported in the Python file, since the checker never runs it.
     """
 class look_at(Leaf):
     resources = tuple(HEAD)     # PF108: resources must be a literal tuple
-""")
+""",
+    variants={
+        "not-string-tuple": "'{setting}' of leaf class {class_name!r} must be a literal tuple of strings",
+        "name-not-string": "'name' of leaf class {class_name!r} must be a string literal",
+        "frequency-not-positive": "'frequency' of leaf class {class_name!r} must be a positive "
+                                  "number literal",
+        "threaded-not-bool": "'threaded' of leaf class {class_name!r} must be True or False",
+        "leaf-param-no-default": "parameter '{param}' of leaf class {class_name!r} has no default",
+        "scheme-default": "SchemeType parameter '{param}' needs a string literal default",
+        "evaluation-param-no-default": "config parameter '{param}' of evaluation {function!r} "
+                                       "has no default",
+        "evaluation-options": "@evaluation options of {function!r} must be literals",
+        "async-evaluation": "evaluation {function!r} is async; evaluations are plain functions",
+    })
+
+# What a type error is about (PF201, PF202): the variant names the subject.
+_SUBJECTS = {
+    "condition": "the '{keyword}' condition",
+    "priority": "the priority",
+    "not-operand": "the operand of 'not'",
+    "minus-operand": "the operand of '-'",
+    "operand": "an operand of '{operator}'",
+    "parameter": "parameter '{name}'",
+    "evaluation": "evaluation '{name}'",
+    "literal": "this literal",
+}
+
+
+def _type_error(expected: str, *subjects: str) -> dict[str, str]:
+    return {s: f"{expected} expected: {_SUBJECTS[s]} is {{got:value-type}}" for s in subjects}
+
 
 PF201 = _code(
-    "PF201", "boolean-expected", _E, "Boolean expected: {what} is {got}",
+    "PF201", "boolean-expected", _E, None,
     """
 `whenever`, `if`, `not`, `and` and `or` need Boolean values; a number there is
 almost always a missing comparison.
 """,
     """
 walk_to, whenever distance     # PF201: did you mean `distance > 1`?
-""")
+""",
+    variants=_type_error("Boolean", "condition", "not-operand", "operand", "parameter", "evaluation",
+                         "literal"),
+    hints={
+        "compare": "compare it, e.g. `> 0`",
+    })
 
 PF202 = _code(
-    "PF202", "number-expected", _E, "number expected: {what} is {got}",
+    "PF202", "number-expected", _E, None,
     """
 `priority of`, arithmetic and comparisons need numbers; a Boolean there is a
 mistake (Playful does not convert True to 1).
 """,
     """
 look_at, priority of far     # PF202
-""")
+""",
+    variants=_type_error("number", "priority", "minus-operand", "operand", "parameter", "evaluation",
+                         "literal"))
 
 PF203 = _code(
     "PF203", "untyped-evaluation", _W, "evaluation {name!r} has no return annotation; its type is not checked",
@@ -222,10 +402,13 @@ cannot tell a Boolean from a number. Annotate it `-> bool` or `-> float`.
 @evaluation
 def happy(memory):     # used in a script: PF203 at each use
     ...
-""")
+""",
+    hints={
+        "annotate": "annotate it `-> bool` or `-> float` in its vocabulary",
+    })
 
 PF204 = _code(
-    "PF204", "config-type", _E, "config value for {key!r} must be {expected}, got {got}",
+    "PF204", "config-type", _E, None,
     """
 A config value does not fit the parameter's annotation: int fits int and float,
 float fits float, str fits str, bool fits bool, a bare name or a string fits a
@@ -233,7 +416,19 @@ SchemeType, and a definition's parameter fits where its type does.
 """,
     """
 walk_to | speed="fast"     # PF204: speed must be float
-""")
+""",
+    variants={variant: "config value for {key!r} must be {expected:param-type}, got " + value
+              for variant, value in {
+                  "parameter": "parameter '{param}' ({param_type})",
+                  "number": "{number_type} {value!r}",
+                  "string": "string {value!r}",
+                  "bool": "{value}",
+                  "name": "name '{value}'",
+              }.items()},
+    hints={
+        "int-default": "the parameter's default {default!r} makes it an int; "
+                       "write {as_float!r} to accept any number",
+    })
 
 PF301 = _code(
     "PF301", "resource-conflict", _W, "{leaf!r} and {other!r} can claim {resource} at the same time with equal priority",
@@ -246,7 +441,10 @@ behavior". Give the branches distinct priorities, or put them in a state machine
     """
 walk_to, whenever far
 turning              # PF301: both claim 'legs' at priority 1
-""")
+""",
+    hints={
+        "distinct": "give the competing branches distinct priorities, or make them states of a machine",
+    })
 
 PF302 = _code(
     "PF302", "targeted-resource-tie", _W, "instances of {statement!r} tie for resource {resource!r}: no priority depends on the target",
@@ -258,17 +456,30 @@ paper's multiple-balls variant does with `2 + 1/distance`).
 """,
     """
 targeting ball: following, whenever time_ago < 2, priority of 2     # PF302
-""")
+""",
+    hints={
+        "depend": "make a priority depend on the target, e.g. `priority of 2 + 1/distance`",
+    })
 
 PF401 = _code(
-    "PF401", "bad-state-machine", _E, "{detail}",
+    "PF401", "bad-state-machine", _E, None,
     """
 `switch to X` must name exactly one sibling statement of the same parent, and a
 `targeting` statement cannot be a state of a machine.
 """,
     """
 ball_chase, switch to sleep if battery_low     # PF401: no sibling 'sleep'
-""")
+""",
+    variants={
+        "no-sibling": "'switch to {name}' names no sibling statement in '{parent}'",
+        "no-sibling-at-root": "'switch to {name}' names no sibling statement in the program's root",
+        "ambiguous": "'switch to {name}' is ambiguous: {count} sibling statements in '{parent}' "
+                     "use '{name}'",
+        "ambiguous-at-root": "'switch to {name}' is ambiguous: {count} sibling statements in the "
+                             "program's root use '{name}'",
+        "targeting-target": "'switch to {name}' names a targeting statement, which cannot be a state",
+        "targeting-state": "a targeting statement cannot be a state ('{name}' has 'switch to')",
+    })
 
 PF402 = _code(
     "PF402", "unreachable-state", _W, "state {name!r} is not reachable from the initial state {initial!r}",
@@ -291,7 +502,11 @@ program produces T, the targeted branch can never exist.
 """,
     """
 targeting balls: following     # PF501 (the producer says out=ball)
-""")
+""",
+    hints={
+        "produced": "scheme types produced: {produced}",
+        "none-produced": "scheme types produced: none",
+    })
 
 PF502 = _code(
     "PF502", "target-needed", _E, "{name!r} needs a target and is used outside any targeting branch",
@@ -301,7 +516,11 @@ default only makes sense inside a `targeting T:` branch, which hands it the key.
 """,
     """
 look_at, whenever time_ago < 1     # PF502: look_at and time_ago need a target
-""")
+""",
+    hints={
+        "targeting": "put it under `targeting T:`, which hands it the key",
+    })
+
 
 def lookup(code: str) -> Code | None:
     """The registry entry for ``code`` (case-insensitive), or None."""

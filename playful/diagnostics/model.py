@@ -39,7 +39,9 @@ class Diagnostic:
         return self.severity is Severity.ERROR
 
 
-def make(code: Code, span: Span, *, hint: str | None = None,
+def make(code: Code, span: Span, /, *, variant: str | None = None, hint: str | None = None,
          labels: tuple[Label, ...] = (), **fields: object) -> Diagnostic:
-    """Build a diagnostic from a registry entry and its template's fields."""
-    return Diagnostic(code.code, code.format(**fields), span, hint, labels)
+    """Build a diagnostic from a registry entry: the message shape ``variant`` (None: the
+    code's template) and the hint named ``hint`` (None: no hint), both worded from ``fields``."""
+    hint_text = None if hint is None else code.hint(hint, **fields)
+    return Diagnostic(code.code, code.format(variant, **fields), span, hint_text, labels)

@@ -25,8 +25,7 @@ def decode(path: str, data: bytes, real_path: Path | None = None) -> tuple[Sourc
         # The text shown with the diagnostic: undecodable bytes as U+FFFD, nothing parsed.
         source = SourceFile(path, data.decode("utf-8", errors="replace"), real_path)
         span = source.span(offset, offset + 1)
-        detail = f"this file is not UTF-8 text: byte 0x{data[exc.start]:02x} cannot be decoded"
-        return source, [make(codes.PF001, span, detail=detail)]
+        return source, [make(codes.PF001, span, variant="not-utf8", byte=data[exc.start])]
 
 
 def parse_source(source: SourceFile) -> tuple[ast.Module, list[Diagnostic]]:

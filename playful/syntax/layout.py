@@ -95,9 +95,12 @@ def indentation_of(text: str, offset: int) -> str:
 
 @dataclass(slots=True)
 class IndentProblem:
-    """Why a line's indentation is wrong (for PF002)."""
+    """Why a line's indentation is wrong: a PF002 variant of the registry, and the
+    whitespace of the line and of its block, described (``2 spaces``)."""
 
-    message: str
+    variant: str
+    line: str = ""
+    block: str = ""
 
 
 class BlockTracker:
@@ -125,7 +128,7 @@ class BlockTracker:
         if indent == "":
             return None
         if not self.in_header_block:
-            return IndentProblem("unexpected indentation: this line follows no definition header")
+            return IndentProblem("no-header")
         if self.block_indent is None:
             self.block_indent = indent
             return None
@@ -133,21 +136,15 @@ class BlockTracker:
             return None
         expected = self.block_indent
         if indent.startswith(expected):
-            return IndentProblem(
-                "unexpected indentation: deeper than the block's "
-                f"{describe_whitespace(expected)}")
-        if expected.startswith(indent):
-            return IndentProblem(
-                "dedent to an unknown level: the block is indented with "
-                f"{describe_whitespace(expected)}")
-        if set(indent) != set(expected) or len(indent) == len(expected):
-            return IndentProblem(
-                f"inconsistent indentation: tabs and spaces mixed in a block "
-                f"(this line: {describe_whitespace(indent)}, the block: "
-                f"{describe_whitespace(expected)})")
-        return IndentProblem(
-            f"inconsistent indentation: {describe_whitespace(indent)} where the block "
-            f"uses {describe_whitespace(expected)}")
+            variant = "deeper"
+        elif expected.startswith(indent):
+            variant = "unknown-dedent"
+        elif set(indent) != set(expected) or len(indent) == len(expected):
+            variant = "mixed"
+        else:
+            variant = "inconsistent"
+        return IndentProblem(variant, line=describe_whitespace(indent),
+                             block=describe_whitespace(expected))
 
 
 def describe_whitespace(ws: str) -> str:

@@ -276,7 +276,7 @@ class _FileParse:
             problem = self.blocks.judge(indent)
             if problem is not None:
                 self.error(codes.PF002, first.start_pos - len(indent), first.start_pos,
-                           detail=problem.message)
+                           variant=problem.variant, line=problem.line, block=problem.block)
         in_block = indent != "" and (self.header is not None or self.orphan_block)
         if in_block:
             self.block_lines += 1
@@ -299,15 +299,14 @@ class _FileParse:
         for tok in line.tokens:
             if tok.type == "BAD":
                 self.error(codes.PF001, tok.start_pos, tok.end_pos,
-                           detail=f"unexpected character {tok.value!r}")
+                           variant="unexpected-character", character=tok.value)
                 return None
             if tok.type == "STRING" and (len(tok.value) < 2 or tok.value[-1] != tok.value[0]):
-                self.error(codes.PF001, tok.start_pos, tok.end_pos,
-                           detail="unterminated string: the closing quote is missing")
+                self.error(codes.PF001, tok.start_pos, tok.end_pos, variant="unterminated-string")
                 return None
             if tok.type == "NUMBER" and math.isinf(float(tok.value)):
                 self.error(codes.PF001, tok.start_pos, tok.end_pos,
-                           detail=f"number {tok.value} is too large")
+                           variant="number-too-large", number=tok.value)
                 return None
         if line.max_paren_depth > MAX_NESTING:
             self.too_deep(line.tokens)
@@ -319,14 +318,13 @@ class _FileParse:
             return None
         if isinstance(item, ast.Statement) and _statement_depth(item) > MAX_EXPRESSION_DEPTH:
             self.error(codes.PF001, line.tokens[0].start_pos, line.tokens[-1].end_pos,
-                       detail=f"expression too long or nested too deeply (more than "
-                              f"{MAX_EXPRESSION_DEPTH} levels of operators); split it into evaluations")
+                       variant="expression-too-deep", limit=MAX_EXPRESSION_DEPTH)
             return None
         return item
 
     def too_deep(self, tokens) -> None:
         self.error(codes.PF001, tokens[0].start_pos, tokens[-1].end_pos,
-                   detail=f"parentheses nested too deeply (more than {MAX_NESTING} levels)")
+                   variant="parentheses-too-deep", limit=MAX_NESTING)
 
     def top_level_item(self, item) -> None:
         if isinstance(item, ast.Include):
@@ -346,11 +344,11 @@ class _FileParse:
             self.body.append(item)
             return
         if isinstance(item, Header):
-            what = "a definition cannot be nested in another; write it at the top level"
-        else:
-            word = "include" if isinstance(item, ast.Include) else "import"
-            what = f"'{word}' must be written at the top level, not inside a definition"
-        self.error(codes.PF001, item.span.start, item.span.end, detail=what)
+            self.error(codes.PF001, item.span.start, item.span.end, variant="nested-definition")
+            return
+        keyword = "include" if isinstance(item, ast.Include) else "import"
+        self.error(codes.PF001, item.span.start, item.span.end, variant="nested-directive",
+                   keyword=keyword)
 
     def close_definition(self) -> None:
         if self.orphan_block:
@@ -368,8 +366,7 @@ class _FileParse:
             return
         if not self.body:
             self.error(codes.PF001, header.span.start, header.span.end,
-                       detail=f"expected an indented block of statements after "
-                              f"'{header.name.text}:'")
+                       variant="empty-definition", name=header.name.text)
             return
         self.definitions.append(ast.Definition(
             header.name, header.params, tuple(self.body),
@@ -389,13 +386,13 @@ class _FileParse:
             start, end = tok.start_pos, tok.end_pos
             found = _describe_token(tok)
         expected = _describe_expected(set(exc.expected))
-        detail = f"expected {expected}, found {found}"
         unclosed = line.open_parens[0] if line.open_parens else None
         if unclosed is not None and tok.line > unclosed.line:
-            col = self.source.line_col(unclosed.start_pos)[1]
-            detail += (f" (the '(' at line {unclosed.line}, column {col} is never closed, "
-                       "so the statement ran on into this line)")
-        self.error(codes.PF001, start, end, detail=detail)
+            column = self.source.line_col(unclosed.start_pos)[1]
+            self.error(codes.PF001, start, end, variant="unexpected-unclosed", expected=expected,
+                       found=found, line=unclosed.line, column=column)
+        else:
+            self.error(codes.PF001, start, end, variant="unexpected", expected=expected, found=found)
 
 
 def _statement_depth(statement: ast.Statement) -> int:

@@ -14,7 +14,7 @@ from pathlib import Path
 from .static import FileSummary, summarize
 
 # Bump when the summary's shape or meaning changes.
-READER_VERSION = 4
+READER_VERSION = 5
 _memory: dict[str, FileSummary] = {}
 
 

@@ -24,7 +24,19 @@ from .static import FileSummary, snake_case
 
 
 class VocabularyError(Exception):
-    """A vocabulary that cannot be found or read (PF106); the message is the reason."""
+    """A vocabulary that cannot be found or read: ``variant`` names the reason (a PF106 shape of
+    the registry), ``fields`` its fields; the vocabulary's ``name`` is the caller's to add.
+    ``str()`` is the reason, worded by the registry."""
+
+    def __init__(self, variant: str, **fields: object) -> None:
+        super().__init__(variant, fields)
+        self.variant = variant
+        self.fields = fields
+
+    def __str__(self) -> str:
+        from ..diagnostics.codes import VOCABULARY_REASONS
+
+        return VOCABULARY_REASONS[self.variant].format(**self.fields)
 
 
 @lru_cache(maxsize=1)
@@ -71,20 +83,20 @@ def locate(spec: str, is_file: bool, from_dir: Path, search: SearchPath) -> tupl
             if fs.is_file(candidate):
                 path = fs.resolve(candidate)
                 return "file", f"playful_vocab_{snake_case(path.stem)}", path, None
-        raise VocabularyError(f"no file {spec!r} next to the script or on the search path")
+        raise VocabularyError("no-file", spec=spec)
     if not all(part.isidentifier() for part in spec.split(".")):
-        raise VocabularyError(f"{spec!r} is not a module name")
+        raise VocabularyError("not-a-module-name", spec=spec)
     top = spec.split(".")[0]
     if top in stdlib_vocabularies():
         found = _module_file(stdlib_root(), spec)
         if found is None:
-            raise VocabularyError(f"the stdlib has no module {spec!r}")
+            raise VocabularyError("no-stdlib-module", spec=spec)
         return "stdlib", f"playful.stdlib.{spec}", fs.resolve(found), None
     for root in search.module_roots():
         found = _module_file(root, spec)
         if found is not None:
             return "module", spec, fs.resolve(found), fs.resolve(root)
-    raise VocabularyError(f"no module {spec!r} on the script's directory, configured paths or sys.path")
+    raise VocabularyError("no-module", spec=spec)
 
 
 @dataclass
@@ -116,13 +128,13 @@ class _Reader:
             sha, summary = summary_for(data)
             text = importlib.util.decode_source(data)
         except OSError as exc:
-            raise VocabularyError(f"cannot read {path}: {exc.strerror or exc}") from exc
+            raise VocabularyError("unreadable", path=path, reason=exc.strerror or exc) from exc
         except UnicodeDecodeError as exc:
-            raise VocabularyError(f"{path} is not UTF-8 text") from exc
+            raise VocabularyError("not-utf8", path=path) from exc
         except SyntaxError as exc:
-            raise VocabularyError(f"invalid Python in {path} at line {exc.lineno}: {exc.msg}") from exc
+            raise VocabularyError("invalid-python", path=path, line=exc.lineno, error=exc.msg) from exc
         except (ValueError, RecursionError, MemoryError) as exc:
-            raise VocabularyError(f"cannot read {path} statically: {type(exc).__name__}") from exc
+            raise VocabularyError("not-static", path=path, error=type(exc).__name__) from exc
         self.files[path] = _File(path, sha, summary, text)
         self.vocabulary.files[str(path)] = sha
         return self.files[path]
@@ -277,6 +289,11 @@ def _evaluation_info(vocabulary: Vocabulary, path: Path, raw: dict) -> Evaluatio
     )
 
 
+def _problems(path: Path, raw: list[dict]) -> list[Problem]:
+    return [Problem(p["variant"], tuple(p["fields"].items()), Location(str(path), p["line"], p["column"]))
+            for p in raw]
+
+
 def load_vocabulary(spec: str, is_file: bool, from_dir: Path, search: SearchPath) -> tuple[Vocabulary, dict[str, str]]:
     """Read a vocabulary statically; returns it and the texts of the Python files read.
 
@@ -291,16 +308,13 @@ def load_vocabulary(spec: str, is_file: bool, from_dir: Path, search: SearchPath
         info = _leaf_info(vocabulary, raw)
         for name in (info.name, *info.aliases):
             vocabulary.leaves.setdefault(name, info)
-        vocabulary.problems += [Problem(p["message"], Location(str(raw["file"]), p["line"], p["column"]))
-                                for p in raw["problems"]]
+        vocabulary.problems += _problems(raw["file"], raw["problems"])
     for file_path, raw in evaluations:
         info = _evaluation_info(vocabulary, file_path, raw)
         for name in (info.name, *info.aliases):
             vocabulary.evaluations.setdefault(name, info)
-        vocabulary.problems += [Problem(p["message"], Location(str(file_path), p["line"], p["column"]))
-                                for p in raw["problems"]]
+        vocabulary.problems += _problems(file_path, raw["problems"])
     for f in reader.files.values():
-        vocabulary.problems += [Problem(p["message"], Location(str(f.path), p["line"], p["column"]))
-                                for p in f.summary.problems]
+        vocabulary.problems += _problems(f.path, f.summary.problems)
     vocabulary.problems = list(dict.fromkeys(vocabulary.problems))
     return vocabulary, {str(p): f.text for p, f in reader.files.items()}

@@ -86,10 +86,18 @@ class EvaluationInfo:
 
 @dataclass(frozen=True, slots=True)
 class Problem:
-    """Something in a vocabulary the checker cannot read statically (PF108)."""
+    """Something in a vocabulary the checker cannot read statically: ``variant`` names the
+    PF108 message shape of the registry, ``fields`` its fields."""
 
-    message: str
+    variant: str
+    fields: tuple[tuple[str, Any], ...]
     location: Location
+
+    @property
+    def message(self) -> str:
+        from ..diagnostics.codes import PF108
+
+        return PF108.format(self.variant, **dict(self.fields))
 
 
 @dataclass(slots=True)

@@ -38,7 +38,7 @@ class FileSummary:
     from_imports: dict[str, list] = field(default_factory=dict)  # local -> [module, name, level]
     star_imports: list[list] = field(default_factory=list)       # [module, level]
     module_imports: dict[str, str] = field(default_factory=dict)  # local -> module (`import a.b as c`)
-    problems: list[dict[str, Any]] = field(default_factory=list)  # module-level PF108s
+    problems: list[dict[str, Any]] = field(default_factory=list)  # module-level PF108s (see problem)
 
     def to_json(self) -> dict[str, Any]:
         return {"classes": self.classes, "evaluations": self.evaluations,
@@ -64,8 +64,9 @@ class _Reader:
         column = len(text.encode("utf-8")[:byte_col].decode("utf-8", "replace")) + 1
         return {"line": line, "column": column}
 
-    def problem(self, node: ast.AST, message: str) -> dict[str, Any]:
-        return {"message": message, **self.where(node)}
+    def problem(self, node: ast.AST, variant: str, **fields: str) -> dict[str, Any]:
+        """A PF108 as JSON data: the registry's variant, its fields, where."""
+        return {"variant": variant, "fields": fields, **self.where(node)}
 
     # -- which names mean playful's API
     def api_name(self, node: ast.expr) -> str | None:
@@ -173,7 +174,7 @@ class _Reader:
             items = self.strings(value)
             if items is None:
                 info["problems"].append(self.problem(
-                    stmt, f"'{name}' of leaf class {info['class']!r} must be a literal tuple of strings"))
+                    stmt, "not-string-tuple", setting=name, class_name=info["class"]))
             else:
                 settings[name] = list(items)
             return
@@ -185,10 +186,9 @@ class _Reader:
             "threaded": ok and isinstance(literal, bool),
         }[name]
         if not valid:
-            what = {"name": "a string literal", "frequency": "a positive number literal",
-                    "threaded": "True or False"}[name]
-            info["problems"].append(self.problem(
-                stmt, f"'{name}' of leaf class {info['class']!r} must be {what}"))
+            variant = {"name": "name-not-string", "frequency": "frequency-not-positive",
+                       "threaded": "threaded-not-bool"}[name]
+            info["problems"].append(self.problem(stmt, variant, class_name=info["class"]))
             return
         settings[name] = literal
 
@@ -207,7 +207,7 @@ class _Reader:
             return
         if stmt.value is None:
             info["problems"].append(self.problem(
-                stmt, f"parameter '{name}' of leaf class {info['class']!r} has no default"))
+                stmt, "leaf-param-no-default", param=name, class_name=info["class"]))
             return
         info["params"].append(self.param(name, kind, stmt.value, stmt, info["problems"]))
 
@@ -215,8 +215,7 @@ class _Reader:
               problems: list) -> dict[str, Any]:
         ok, value = self.literal(default)
         if kind == SCHEME and not (ok and isinstance(value, str)):
-            problems.append(self.problem(
-                node, f"SchemeType parameter '{name}' needs a string literal default"))
+            problems.append(self.problem(node, "scheme-default", param=name))
         if ok and not isinstance(value, (bool, int, float, str, type(None))):
             ok, value = False, None
         return {"name": name, "type": kind, "default": value, "default_known": ok}
@@ -250,13 +249,13 @@ class _Reader:
                 continue
             if default is None:
                 problems.append(self.problem(
-                    arg, f"config parameter '{arg.arg}' of evaluation {node.name!r} has no default"))
+                    arg, "evaluation-param-no-default", param=arg.arg, function=node.name))
                 continue
             params.append(self.param(arg.arg, self.annotation(arg.annotation), default, arg, problems))
         name = options.get("name") or node.name
         aliases = options.get("aliases") or ()
         if not isinstance(name, str) or not isinstance(aliases, (tuple, list)):
-            problems.append(self.problem(node, f"@evaluation options of {node.name!r} must be literals"))
+            problems.append(self.problem(node, "evaluation-options", function=node.name))
             name, aliases = node.name, ()
         return {
             "function": node.name, "name": name, "aliases": list(aliases),
@@ -293,6 +292,5 @@ def summarize(data: bytes) -> FileSummary:
             if is_evaluation:
                 summary.evaluations.append(reader.evaluation(node, options))
         elif isinstance(node, ast.AsyncFunctionDef) and reader.evaluation_decorator(node)[0]:
-            summary.problems.append(reader.problem(
-                node, f"evaluation {node.name!r} is async; evaluations are plain functions"))
+            summary.problems.append(reader.problem(node, "async-evaluation", function=node.name))
     return summary
