@@ -234,3 +234,38 @@ def test_a_diagnostic_in_a_definition_used_twice_is_reported_once_with_the_uses(
     lines = [result.sources.position(label.span).line for label in d.labels]
     assert lines == [4, 5] and all("'f' is used here" in label.message for label in d.labels)
 
+
+def _labels(result, code):
+    (d,) = [d for d in result.diagnostics if d.code == code]
+    return [(label.role, result.sources.position(label.span).line) for label in d.labels]
+
+
+def test_labels_say_what_their_place_is_to_the_diagnostic(tmp_path):
+    from playful.diagnostics.model import Role
+
+    script = tmp_path / "s.play"
+    script.write_text("import nao\nd:\n  sit\nd:\n  sit\nwalk_to, whenever far\nturning\n"
+                      "targeting ball: look_at\nball_detection | out=ball\n")
+    result = check_file(script)
+    assert _labels(result, "PF103") == [(Role.FIRST_DEFINITION, 2)]
+    assert _labels(result, "PF301") == [(Role.OTHER_LEAF, 6)]
+    assert _labels(result, "PF302") == [(Role.CLAIM, 8)]
+
+
+def test_uses_are_labelled_once_by_role_whatever_the_wording(tmp_path):
+    from playful.diagnostics.model import Role
+
+    script = tmp_path / "s.play"
+    script.write_text("import nao\nf:\n  look_at\nf\nf, priority of 2\n")
+    result = check_file(script)
+    # PF502 labels its uses itself ("used here, outside any targeting branch"): no second set
+    assert _labels(result, "PF502") == [(Role.USE, 4), (Role.USE, 5)]
+
+
+def test_noqa_for_pf301_is_on_either_leaf_not_on_a_use_of_their_definition(tmp_path):
+    body = "import nao\nd:\n  walk_to{a}\n  turning\nd, priority of 1{u}\nd, priority of 2\n"
+    script = tmp_path / "s.play"
+    script.write_text(body.format(a="", u="   # noqa: PF301"))
+    assert [c for c, _ in codes(check_file(script)) if c == "PF301"] == ["PF301"]
+    script.write_text(body.format(a="   # noqa: PF301", u=""))
+    assert [c for c, _ in codes(check_file(script)) if c == "PF301"] == []

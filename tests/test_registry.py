@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from playful.diagnostics.codes import REGISTRY, TERMS, Code, field_names, field_terms
+from playful.diagnostics.codes import LABELS, REGISTRY, TERMS, Code, field_names, field_terms
 
 REPO = Path(__file__).parent.parent
 SOURCES = sorted([*(REPO / "playful").rglob("*.py"), *(REPO / "cli").rglob("*.py")])
@@ -56,6 +56,8 @@ def all_shapes():
             yield f"{code.code}:{variant or '-'}", template
         for hint, template in code.hints.items():
             yield f"{code.code} hint {hint}", template
+    for shape in LABELS.values():
+        yield f"label {shape.name}", shape.template
 
 
 SHAPES = dict(all_shapes())
@@ -66,7 +68,9 @@ def test_every_shape_formats_with_the_fields_it_declares(name):
     template = SHAPES[name]
     assert field_names(template) or "{" not in template
     for fields in sample_fields(template):
-        if " hint " in name:
+        if name.startswith("label "):
+            text = LABELS[name.split()[1]].format(**fields)
+        elif " hint " in name:
             code, _, hint = name.split()
             text = REGISTRY[code].hint(hint, **fields)
         else:
@@ -110,8 +114,9 @@ class Site:
     path: Path
     call: ast.Call
     function: ast.AST | None
-    kind: str  # "diagnostic" | "deferred"
-    code: Code
+    kind: str  # "diagnostic" | "deferred" | "label"
+    code: Code | None
+    labels: set | None  # possible label shape names; None: unknown
     variants: set | None  # possible variant names (None: the code's template); None: unknown
     hints: set | None
     fields: set[str]
@@ -207,14 +212,17 @@ def sites_in(path: Path) -> list[Site]:
         forwards = any(k.arg is None for k in call.keywords)
         function = function_of(call)
         if callee in DIAGNOSTIC_CALLEES and call.args and _code_of(call.args[0]):
-            out.append(Site(path, call, function, "diagnostic", REGISTRY[_code_of(call.args[0])],
+            out.append(Site(path, call, function, "diagnostic", REGISTRY[_code_of(call.args[0])], None,
                             literal_strings(keywords.get("variant"), function),
                             literal_strings(keywords.get("hint"), function), fields, forwards))
         elif callee in DEFERRED and len(call.args) > DEFERRED[callee][1]:
             code, index, extra = DEFERRED[callee]
-            out.append(Site(path, call, function, "deferred", REGISTRY[code],
+            out.append(Site(path, call, function, "deferred", REGISTRY[code], None,
                             literal_strings(call.args[index], function), {None}, fields, forwards,
                             extra))
+        elif callee == "label" and call.args:
+            out.append(Site(path, call, function, "label", None,
+                            literal_strings(call.args[0], function), None, None, fields, forwards))
     return out
 
 
@@ -222,8 +230,8 @@ SITES = [site for path in SOURCES for site in sites_in(path)]
 
 
 def test_the_call_sites_are_found():
-    kinds = {kind: sum(s.kind == kind for s in SITES) for kind in ("diagnostic", "deferred")}
-    assert kinds["diagnostic"] >= 40 and kinds["deferred"] >= 15, kinds
+    kinds = {kind: sum(s.kind == kind for s in SITES) for kind in ("diagnostic", "deferred", "label")}
+    assert kinds["diagnostic"] >= 40 and kinds["deferred"] >= 15 and kinds["label"] >= 9, kinds
 
 
 def _all_fields(code: Code) -> set[str]:
@@ -238,6 +246,9 @@ def _all_fields(code: Code) -> set[str]:
 def test_every_call_site_names_a_shape_of_the_registry():
     unknown = []
     for site in SITES:
+        if site.kind == "label":
+            unknown += [f"{site}: label {name!r}" for name in site.labels or () if name not in LABELS]
+            continue
         for variant in site.variants or ():
             if variant is None and site.code.template is None or \
                     variant is not None and variant not in site.code.variants:
@@ -251,6 +262,15 @@ def test_every_call_site_names_a_shape_of_the_registry():
 def test_every_call_site_passes_the_fields_its_shapes_need():
     wrong = []
     for site in SITES:
+        if site.kind == "label":
+            for name in site.labels or ():
+                needed = field_names(LABELS[name].template)
+                if not site.forwards and needed - site.fields:
+                    wrong.append(f"{site}: label {name!r} needs {sorted(needed - site.fields)}")
+            everything = set().union(*(field_names(LABELS[n].template) for n in site.labels or LABELS))
+            if site.fields - everything:
+                wrong.append(f"{site}: no label shape words {sorted(site.fields - everything)}")
+            continue
         passed = site.fields | site.extra
         stray = site.fields - _all_fields(site.code)
         if stray:
@@ -292,7 +312,7 @@ def test_the_prose_check_sees_the_forms_it_forbids():
 
 
 def test_no_shape_is_dead():
-    """Every variant and hint of the registry is named somewhere in the code."""
+    """Every variant, hint and label of the registry is named somewhere in the code."""
     named = set()
     for path in SOURCES:
         if path.name == "codes.py":
@@ -301,5 +321,17 @@ def test_no_shape_is_dead():
                   if isinstance(n, ast.Constant) and isinstance(n.value, str)}
     dead = [f"{c.code}:{v}" for c in REGISTRY.values() for v in c.variants if v not in named]
     dead += [f"{c.code} hint {h}" for c in REGISTRY.values() for h in c.hints if h not in named]
+    dead += [f"label {name}" for name in LABELS if name not in named]
     assert not dead, dead
 
+
+def test_labels_are_made_from_registry_shapes():
+    """Passes build labels with `label(shape, span, ...)`, so each has its role."""
+    direct = []
+    for path in SOURCES:
+        if path.name in ("model.py", "compiled.py") and path.parent.name in ("diagnostics", "playful"):
+            continue  # the constructor itself, and labels read back from the compile cache
+        for node in ast.walk(ast.parse(path.read_text("utf-8"))):
+            if isinstance(node, ast.Call) and _callee(node) == "Label":
+                direct.append(f"{path.relative_to(REPO)}:{node.lineno}")
+    assert not direct, direct

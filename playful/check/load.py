@@ -15,7 +15,7 @@ from pathlib import Path
 from .. import fs
 from ..config import ProjectConfig, load_config
 from ..diagnostics import codes
-from ..diagnostics.model import Diagnostic, Label, make
+from ..diagnostics.model import Diagnostic, label, make
 from ..source import SourceFile, SourceMap, Span, display_path
 from ..syntax import ast, decode, parse_source
 
@@ -167,7 +167,7 @@ class _Loader:
         elif known.file is not loaded:
             self.diagnostics.append(make(
                 codes.PF103, directive.path_span, name=name,
-                labels=(Label(f"'{name}' is first the root of {known.file.path}", known.span),)))
+                labels=(label("first-root", known.span, name=name, file=known.file.path),)))
 
 
 def _find(relative: str, folders: list[Path]) -> Path | None:

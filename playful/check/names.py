@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from typing import Callable, Iterable
 
 from ..diagnostics import codes
-from ..diagnostics.model import Diagnostic, Label, make
+from ..diagnostics.model import Diagnostic, label, make
 from ..source import Span
 from ..syntax import ast
 from .load import Program
@@ -33,9 +33,6 @@ class Symbol:
     span: Span | None
     target: object = None
     vocabulary: str = ""
-
-    def describe(self) -> str:
-        return f"{self.kind} '{self.name}'" + (f" (vocabulary {self.vocabulary})" if self.vocabulary else "")
 
 
 def collect_names(program: Program, external: Iterable[Symbol] = (),
@@ -68,7 +65,9 @@ def _declare(table: dict[str, Symbol], diagnostics: list[Diagnostic], symbol: Sy
         table[symbol.name] = symbol
         return
     where = first.span or (locate(first) if locate else None)
-    labels = (Label(f"first defined here as {first.describe()}", where),) if where else ()
+    shape = "first-vocabulary-definition" if first.vocabulary else "first-definition"
+    labels = (label(shape, where, kind=first.kind, name=first.name, vocabulary=first.vocabulary),) \
+        if where else ()
     diagnostics.append(make(codes.PF103, symbol.span, name=symbol.name, labels=labels,
                             hint=None if first.span else "vocabulary-name", kind=first.kind,
                             vocabulary=first.vocabulary))
@@ -80,8 +79,8 @@ def _program_beside_statements(module: ast.Module) -> list[Diagnostic]:
     if programs and module.statements:
         first = module.statements[0]
         out.append(make(codes.PF103, programs[0].name.span, name="program", hint="program",
-                        labels=(Label("top-level statements already form the program", first.span),)))
+                        labels=(label("program-statements", first.span),)))
     for extra in programs[1:]:
         out.append(make(codes.PF103, extra.name.span, name="program",
-                        labels=(Label("first 'program:' here", programs[0].name.span),)))
+                        labels=(label("first-program", programs[0].name.span),)))
     return out

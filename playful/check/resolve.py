@@ -10,7 +10,7 @@ from __future__ import annotations
 import difflib
 
 from ..diagnostics import codes
-from ..diagnostics.model import Label
+from ..diagnostics.model import label
 from ..syntax import ast
 from ..vocab.model import EvaluationInfo, LeafInfo
 from .context import DEFINITION_SCOPE, Context, Scope
@@ -115,7 +115,7 @@ def _check_config_keys(ctx: Context, statement: ast.Statement) -> None:
         if key in seen:
             ctx.report(codes.PF105, item.key.span, variant="given-twice", key=key,
                        node=statement.node.text,
-                       labels=(Label("first given here", seen[key].key.span),))
+                       labels=(label("first-given", seen[key].key.span),))
             continue
         seen[key] = item
         if receivers(ctx, statement, key):

@@ -14,7 +14,7 @@ PF302.
 from __future__ import annotations
 
 from ..diagnostics import codes
-from ..diagnostics.model import Label
+from ..diagnostics.model import Role, label
 from ..source import Span
 from ..syntax import ast
 from .context import Context, Scope
@@ -145,7 +145,7 @@ class _Analysis:
         self.ctx.report(
             codes.PF301, later.node.span, leaf=later.node.text, other=first.node.text,
             resource=names, hint="distinct",
-            labels=(Label(f"'{first.node.text}' also claims {names}", first.node.span),))
+            labels=(label("other-leaf", first.node.span, leaf=first.node.text, resources=names),))
 
     # -- PF302
     def ties(self, statement: ast.Statement) -> None:
@@ -158,7 +158,7 @@ class _Analysis:
         span = Span(statement.span.file, statement.span.start, statement.targeting.span.end)
         self.ctx.report(
             codes.PF302, span, statement=statement.node.text, resource=resource, hint="depend",
-            labels=(Label(f"'{leaf.node.text}' claims '{resource}'", leaf.node.span),))
+            labels=(label("claim", leaf.node.span, leaf=leaf.node.text, resource=resource),))
 
     def untied_claim(self, statement: ast.Statement, seen: set[str]) -> tuple[str, ast.Statement] | None:
         """The first resource-claiming leaf below with no target-dependent priority on the way."""
@@ -200,4 +200,6 @@ def check_resources(ctx: Context, machines: dict[int, Machine]) -> None:
 
 def pf301_label_spans(diagnostic) -> tuple[Span, ...]:
     """The other leaf's span, so `# noqa` on either leaf's line suppresses a PF301."""
-    return tuple(label.span for label in diagnostic.labels) if diagnostic.code == "PF301" else ()
+    if diagnostic.code != codes.PF301.code:
+        return ()
+    return tuple(other.span for other in diagnostic.labels if other.role is Role.OTHER_LEAF)

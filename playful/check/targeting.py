@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 from ..diagnostics import codes
-from ..diagnostics.model import Label
+from ..diagnostics.model import Label, label
 from ..syntax import ast
 from ..vocab.model import TARGET_REQUIRED
 from .context import Context, Scope, literal_of
-
-MAX_USE_LABELS = 5
+from .uses import MAX_USE_LABELS
 
 
 def used_scopes(ctx: Context) -> list[Scope]:
@@ -109,8 +108,8 @@ def check_target_needs(ctx: Context) -> None:
     for scope in ctx.scopes:
         if scope.name not in uses:
             continue  # only ever used under targeting (or not used at all)
-        labels = tuple(Label(f"'{scope.name}' is used here, outside any targeting branch",
-                             use.node.span) for use in uses[scope.name][:MAX_USE_LABELS])
+        labels = tuple(label("untargeted-use", use.node.span, owner=scope.name)
+                       for use in uses[scope.name][:MAX_USE_LABELS])
         for statement in scope.statements:
             if statement.targeting is None:
                 _needs(ctx, statement, labels)

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from ..diagnostics.model import Diagnostic, Label
+from ..diagnostics.model import Diagnostic, Role, label
 from .context import DEFINITION_SCOPE, INCLUDED_SCOPE, Context
 
-MAX_USE_LABELS = 5
+MAX_USE_LABELS = 5  # uses shown with one diagnostic (here and for PF502)
 
 
 def with_use_labels(ctx: Context, diagnostics: list[Diagnostic]) -> list[Diagnostic]:
@@ -30,10 +30,9 @@ def with_use_labels(ctx: Context, diagnostics: list[Diagnostic]) -> list[Diagnos
     for d in diagnostics:
         owner = next((name for file, start, end, name in bodies
                       if d.span.file == file and start <= d.span.start < end), None)
-        if owner is None or any("used here" in label.message for label in d.labels):
+        if owner is None or any(existing.role is Role.USE for existing in d.labels):
             out.append(d)
             continue
-        labels = tuple(Label(f"'{owner}' is used here", use.node.span)
-                       for use in uses[owner][:MAX_USE_LABELS])
+        labels = tuple(label("use", use.node.span, owner=owner) for use in uses[owner][:MAX_USE_LABELS])
         out.append(replace(d, labels=d.labels + labels))
     return out

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from .. import fs
 from ..diagnostics import codes
-from ..diagnostics.model import Diagnostic, Label, make
+from ..diagnostics.model import Diagnostic, label, make
 from ..source import SourceFile, Span, display_path
 from ..vocab.builtins import builtin_vocabulary
 from ..vocab.loader import SearchPath, VocabularyError, load_vocabulary
@@ -146,8 +146,10 @@ def vocabulary_collisions(program: Program, vocabularies: list[Vocabulary], symb
             continue
         vocabulary = owner.get(id(symbol.target))
         span = getattr(vocabulary, "import_span", None) or _first_char(program)
-        labels = tuple(Label(f"'{symbol.name}' is the {s.describe()} here", where)
-                       for s in (known, symbol) if (where := symbol_span(program, s, cwd)) is not None)
+        labels = tuple(label(shape, where, name=s.name, kind=s.kind, vocabulary=s.vocabulary)
+                       for shape, s in (("first-vocabulary-symbol", known),
+                                        ("duplicate-vocabulary-symbol", symbol))
+                       if (where := symbol_span(program, s, cwd)) is not None)
         out.append(make(codes.PF103, span, name=symbol.name, labels=labels, hint="vocabulary-name",
                         kind=known.kind, vocabulary=known.vocabulary))
     return out

@@ -2,14 +2,15 @@
 
 Every code the toolchain can report is created here, once: its short name,
 severity, the shapes of its message, its hints, an explanation ("what it does
-/ why") and an example. Messages and hints are worded nowhere else; the
+/ why") and an example. Messages, hints and labels are worded nowhere else; the
 text renderer, ``playc explain``, SARIF ``rules[]`` and the man page all read
 this table.
 
 Shapes are ``str.format`` templates. A code has one message shape
 (``template``) or several named ones (``variants``); callers name the shape and
 pass its fields — names, numbers, tokens, paths — never sentences. ``hints`` are
-the code's hint shapes, formatted with the same fields. A field written
+the code's hint shapes, formatted with the same fields. :data:`LABELS` are the
+shapes of secondary locations, each with its :class:`Role`. A field written
 ``{field:TABLE}`` with a table of :data:`TERMS` is a token of a closed
 vocabulary worded here: ``{got:value-type}`` with ``got="number"`` reads "a number".
 """
@@ -26,6 +27,18 @@ from typing import Iterator, Mapping
 class Severity(str, Enum):
     ERROR = "error"
     WARNING = "warning"
+
+
+class Role(str, Enum):
+    """What a label's location is to its diagnostic. Passes and renderers read this, never
+    the label's wording."""
+
+    NOTE = "note"                          # nothing more is known (e.g. read back from a cache)
+    USE = "use"                            # a use of the definition the diagnostic is in
+    FIRST_DEFINITION = "first-definition"  # where a repeated name or key was first defined or given
+    DUPLICATE = "duplicate"                # a later definition of a repeated name
+    OTHER_LEAF = "other-leaf"              # PF301: the other leaf claiming the resource
+    CLAIM = "claim"                        # PF302: the leaf whose claim the instances tie on
 
 
 # Closed vocabularies that messages word: a field formatted ``{field:TABLE}`` is a key here.
@@ -102,6 +115,18 @@ class Code:
         return _format(self.hints[hint], fields)
 
 
+@dataclass(frozen=True, slots=True)
+class LabelShape:
+    """A secondary location's wording and what it is to the diagnostic."""
+
+    name: str
+    role: Role
+    template: str
+
+    def format(self, **fields: object) -> str:
+        return _format(self.template, fields)
+
+
 _E, _W = Severity.ERROR, Severity.WARNING
 
 
@@ -111,6 +136,7 @@ def _reflow(text: str) -> str:
     return "\n\n".join(paragraphs)
 
 REGISTRY: dict[str, Code] = {}
+LABELS: dict[str, LabelShape] = {}
 
 
 def _code(code: str, name: str, severity: Severity, template: str | None, explanation: str,
@@ -120,6 +146,12 @@ def _code(code: str, name: str, severity: Severity, template: str | None, explan
                  MappingProxyType(dict(variants or {})), MappingProxyType(dict(hints or {})))
     REGISTRY[code] = entry
     return entry
+
+
+def _label(name: str, role: Role, template: str) -> LabelShape:
+    shape = LabelShape(name, role, template)
+    LABELS[name] = shape
+    return shape
 
 
 PF001 = _code(
@@ -520,6 +552,25 @@ look_at, whenever time_ago < 1     # PF502: look_at and time_ago need a target
     hints={
         "targeting": "put it under `targeting T:`, which hands it the key",
     })
+
+
+# ------------------------------------------------------------------ labels
+
+_VOCABULARY_SYMBOL = "'{name}' is the {kind} '{name}' (vocabulary {vocabulary}) here"
+
+_label("use", Role.USE, "'{owner}' is used here")
+_label("untargeted-use", Role.USE, "'{owner}' is used here, outside any targeting branch")
+_label("first-definition", Role.FIRST_DEFINITION, "first defined here as {kind} '{name}'")
+_label("first-vocabulary-definition", Role.FIRST_DEFINITION,
+       "first defined here as {kind} '{name}' (vocabulary {vocabulary})")
+_label("first-vocabulary-symbol", Role.FIRST_DEFINITION, _VOCABULARY_SYMBOL)
+_label("duplicate-vocabulary-symbol", Role.DUPLICATE, _VOCABULARY_SYMBOL)
+_label("first-root", Role.FIRST_DEFINITION, "'{name}' is first the root of {file}")
+_label("program-statements", Role.FIRST_DEFINITION, "top-level statements already form the program")
+_label("first-program", Role.FIRST_DEFINITION, "first 'program:' here")
+_label("first-given", Role.FIRST_DEFINITION, "first given here")
+_label("other-leaf", Role.OTHER_LEAF, "'{leaf}' also claims {resources}")
+_label("claim", Role.CLAIM, "'{leaf}' claims '{resource}'")
 
 
 def lookup(code: str) -> Code | None:

@@ -5,15 +5,23 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..source import Span
-from .codes import REGISTRY, Code, Severity
+from .codes import LABELS, REGISTRY, Code, Role, Severity
+
+__all__ = ["Diagnostic", "Label", "Role", "label", "make"]
 
 
 @dataclass(frozen=True, slots=True)
 class Label:
-    """A secondary location shown with a diagnostic ("first defined here")."""
+    """A secondary location shown with a diagnostic ("first defined here").
+
+    ``role`` says what the location is to the diagnostic; code that needs to
+    know reads it, never ``message``. It follows the span so that ``Label(message,
+    span)`` stays valid for labels whose role is not known (e.g. read back from a cache).
+    """
 
     message: str
     span: Span
+    role: Role = Role.NOTE
 
 
 @dataclass(frozen=True, slots=True)
@@ -45,3 +53,9 @@ def make(code: Code, span: Span, /, *, variant: str | None = None, hint: str | N
     code's template) and the hint named ``hint`` (None: no hint), both worded from ``fields``."""
     hint_text = None if hint is None else code.hint(hint, **fields)
     return Diagnostic(code.code, code.format(variant, **fields), span, hint_text, labels)
+
+
+def label(shape_name: str, span: Span, /, **fields: object) -> Label:
+    """A label of the registry's shape ``shape_name`` (see :data:`.codes.LABELS`), with its role."""
+    shape = LABELS[shape_name]
+    return Label(shape.format(**fields), span, shape.role)
