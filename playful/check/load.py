@@ -15,7 +15,7 @@ from pathlib import Path
 from .. import fs
 from ..config import ProjectConfig, load_config
 from ..diagnostics import codes
-from ..diagnostics.model import Diagnostic, Label, make
+from ..diagnostics.model import Diagnostic, label, make
 from ..source import SourceFile, SourceMap, Span, display_path, is_script_name
 from ..syntax import ast, decode, parse_source
 
@@ -153,16 +153,16 @@ class _Loader:
                 data = fs.read_bytes(target)
             except OSError as exc:
                 self.diagnostics.append(make(
-                    codes.PF003, directive.path_span, path=directive.path,
-                    where=f"{display}: {exc.strerror or exc}"))
+                    codes.PF003, directive.path_span, variant="unreadable", path=directive.path,
+                    file=display, reason=exc.strerror or exc))
                 return
             source, problems = decode(display, data, target)
             loaded = self.add(source, target, problems)
         self.register_root(loaded, directive)
 
     def not_a_script(self, directive: ast.Include) -> None:
-        self.diagnostics.append(make(codes.PF003, directive.path_span, path=directive.path,
-                                     where="nowhere: only .play files can be included"))
+        self.diagnostics.append(make(codes.PF003, directive.path_span, variant="not-a-script",
+                                     path=directive.path))
 
     def describe_folder(self, folder: Path) -> str:
         if fs.resolve(folder) == stdlib_dir().resolve():
@@ -177,7 +177,7 @@ class _Loader:
         elif known.file is not loaded:
             self.diagnostics.append(make(
                 codes.PF103, directive.path_span, name=name,
-                labels=(Label(f"'{name}' is first the root of {known.file.path}", known.span),)))
+                labels=(label("first-root", known.span, name=name, file=known.file.path),)))
 
 
 def _find(relative: str, folders: list[Path]) -> Path | None:

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 from ..diagnostics import codes
-from ..diagnostics.model import Label
+from ..diagnostics.model import Label, label
 from ..syntax import ast
 from ..vocab.model import TARGET_REQUIRED
 from .context import Context, Scope, literal_of
-
-MAX_USE_LABELS = 5
+from .uses import MAX_USE_LABELS
 
 
 def used_scopes(ctx: Context) -> list[Scope]:
@@ -80,9 +79,9 @@ def check_producers(ctx: Context) -> None:
         for statement in scope.statements:
             t = statement.targeting
             if t is not None and t.text not in produced:
-                known = ", ".join(sorted(produced)) or "none"
                 ctx.report(codes.PF501, t.span, type=t.text,
-                           hint=f"scheme types produced: {known}")
+                           hint="produced" if produced else "none-produced",
+                           produced=", ".join(sorted(produced)))
 
 
 def untargeted_uses(ctx: Context) -> dict[str, list[ast.Statement]]:
@@ -109,8 +108,8 @@ def check_target_needs(ctx: Context) -> None:
     for scope in ctx.scopes:
         if scope.name not in uses:
             continue  # only ever used under targeting (or not used at all)
-        labels = tuple(Label(f"'{scope.name}' is used here, outside any targeting branch",
-                             use.node.span) for use in uses[scope.name][:MAX_USE_LABELS])
+        labels = tuple(label("untargeted-use", use.node.span, owner=scope.name)
+                       for use in uses[scope.name][:MAX_USE_LABELS])
         for statement in scope.statements:
             if statement.targeting is None:
                 _needs(ctx, statement, labels)
@@ -118,10 +117,10 @@ def check_target_needs(ctx: Context) -> None:
 
 def _needs(ctx: Context, statement: ast.Statement, labels: tuple[Label, ...]) -> None:
     leaf = ctx.leaf(statement)
-    hint = "put it under `targeting T:`, which hands it the key"
     if leaf is not None and leaf.target == TARGET_REQUIRED:
         ctx.report(codes.PF502, statement.node.span, name=statement.node.text, labels=labels,
-                   hint=hint)
+                   hint="targeting")
     for ref, evaluation in ctx.evaluations_in(statement):
         if evaluation.target == TARGET_REQUIRED:
-            ctx.report(codes.PF502, ref.name.span, name=ref.name.text, labels=labels, hint=hint)
+            ctx.report(codes.PF502, ref.name.span, name=ref.name.text, labels=labels,
+                       hint="targeting")

@@ -2,18 +2,26 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from ..source import Span
-from .codes import REGISTRY, Code, Severity
+from .codes import LABELS, REGISTRY, Code, Role, Severity
+
+__all__ = ["Diagnostic", "Label", "Role", "label", "make"]
 
 
 @dataclass(frozen=True, slots=True)
 class Label:
-    """A secondary location shown with a diagnostic ("first defined here")."""
+    """A secondary location shown with a diagnostic ("first defined here").
+
+    ``role`` says what the location is to the diagnostic; code that needs to
+    know reads it, never ``message``. It follows the span so that ``Label(message,
+    span)`` stays valid for labels whose role is not known (e.g. read back from a cache).
+    """
 
     message: str
     span: Span
+    role: Role = Role.NOTE
 
 
 @dataclass(frozen=True, slots=True)
@@ -39,33 +47,15 @@ class Diagnostic:
         return self.severity is Severity.ERROR
 
 
-def make(code: Code, span: Span, *, hint: str | None = None,
+def make(code: Code, span: Span, /, *, variant: str | None = None, hint: str | None = None,
          labels: tuple[Label, ...] = (), **fields: object) -> Diagnostic:
-    """Build a diagnostic from a registry entry and its template's fields."""
-    return Diagnostic(code.code, code.format(**fields), span, hint, labels)
+    """Build a diagnostic from a registry entry: the message shape ``variant`` (None: the
+    code's template) and the hint named ``hint`` (None: no hint), both worded from ``fields``."""
+    hint_text = None if hint is None else code.hint(hint, **fields)
+    return Diagnostic(code.code, code.format(variant, **fields), span, hint_text, labels)
 
 
-@dataclass(slots=True)
-class DiagnosticBag:
-    """Collects diagnostics from passes; passes only append."""
-
-    items: list[Diagnostic] = field(default_factory=list)
-
-    def add(self, code: Code, span: Span, *, hint: str | None = None,
-            labels: tuple[Label, ...] = (), **fields: object) -> Diagnostic:
-        diagnostic = make(code, span, hint=hint, labels=labels, **fields)
-        self.items.append(diagnostic)
-        return diagnostic
-
-    def extend(self, diagnostics) -> None:
-        self.items.extend(diagnostics)
-
-    @property
-    def has_errors(self) -> bool:
-        return any(d.is_error for d in self.items)
-
-    def __iter__(self):
-        return iter(self.items)
-
-    def __len__(self) -> int:
-        return len(self.items)
+def label(shape_name: str, span: Span, /, **fields: object) -> Label:
+    """A label of the registry's shape ``shape_name`` (see :data:`.codes.LABELS`), with its role."""
+    shape = LABELS[shape_name]
+    return Label(shape.format(**fields), span, shape.role)

@@ -16,7 +16,7 @@ from .. import fs
 from .static import FileSummary, summarize
 
 # Bump when the summary's shape or meaning changes.
-READER_VERSION = 4
+READER_VERSION = 5
 _memory: dict[str, FileSummary] = {}
 
 
