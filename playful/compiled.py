@@ -28,7 +28,7 @@ from . import fs
 if TYPE_CHECKING:
     from .pipeline import Compiled
 
-FORMAT = 2
+FORMAT = 3
 MAX_ENTRIES = 200
 
 
@@ -143,7 +143,8 @@ def _spans(diagnostic) -> list:
 
 
 def _diagnostic_json(d) -> list[Any]:
-    return [d.code, d.message, list(d.span), d.hint, [[l.message, list(l.span)] for l in d.labels]]
+    return [d.code, d.message, list(d.span), d.hint,
+            [[l.message, list(l.span), l.role.value] for l in d.labels]]
 
 
 def _loaded(entry: dict[str, Any]) -> Compiled:
@@ -159,12 +160,12 @@ def _loaded(entry: dict[str, Any]) -> Compiled:
         sources.add(SourceFile(display, text, Path(real) if real else None))
     diagnostics = []
     if entry["diagnostics"]:
-        from .diagnostics.codes import REGISTRY
+        from .diagnostics.codes import REGISTRY, Role
         from .diagnostics.model import Diagnostic, Label
 
         diagnostics = [Diagnostic(REGISTRY[code].code, str(message), Span(str(f), int(s), int(e)),
                                   None if hint is None else str(hint),
-                                  tuple(Label(str(text), Span(str(lf), int(ls), int(le)))
-                                        for text, (lf, ls, le) in labels))
+                                  tuple(Label(str(text), Span(str(lf), int(ls), int(le)), Role(role))
+                                        for text, (lf, ls, le), role in labels))
                        for code, message, (f, s, e), hint, labels in entry["diagnostics"]]
     return Compiled(program, diagnostics, sources, cached=True)

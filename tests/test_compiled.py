@@ -247,3 +247,17 @@ def test_an_inconsistent_cache_entry_only_means_compiling_afresh(tmp_path):
     entry.write_text(json.dumps(data))
     again = load(path, path.name)
     assert not again.cached and again.ir == first.ir
+
+
+def test_kept_warnings_keep_their_labels_roles(tmp_path):
+    from playful.diagnostics.codes import Role
+
+    from helpers import PAPER
+
+    script = tmp_path / "algorithm2.play"
+    script.write_text((PAPER / "algorithm2.play").read_text())
+    first, second = load_twice(script, ("nao",))
+    assert second.cached
+    roles = [[label.role for label in d.labels] for d in second.diagnostics]
+    assert roles == [[label.role for label in d.labels] for d in first.diagnostics]
+    assert [Role.CLAIM] in roles
