@@ -45,7 +45,6 @@ class BoundLeaf:
     frequency: float | None
     threaded: bool
     params: dict[str, Any]        # name -> default (from the IR)
-    scheme_params: frozenset[str]
     target: str
 
 
@@ -224,8 +223,7 @@ def bind_leaf(name: str, symbol: ir.LeafSymbol, module, vocabulary: str) -> Boun
     for param in params:
         if not hasattr(cls, param):
             raise BindError(f"leaf {name!r} has no parameter {param!r} any more; recompile")
-    schemes = frozenset(p.name for p in symbol.params if p.type == "SchemeType")
-    return BoundLeaf(name, cls, resources, symbol.frequency, symbol.threaded, params, schemes, symbol.target)
+    return BoundLeaf(name, cls, resources, symbol.frequency, symbol.threaded, params, symbol.target)
 
 
 def bind_evaluation(name: str, symbol: ir.EvaluationSymbol, module, vocabulary: str,

@@ -70,7 +70,7 @@ def _snapshot_style(snapshot, node: str, data: dict[str, Any], label: str) -> di
     return {"color": FADED, "fontcolor": FADED}
 
 
-def _edge_style(graph, source: str, target: str, data: dict[str, Any]) -> dict[str, str]:
+def _edge_style(graph, target: str, data: dict[str, Any]) -> dict[str, str]:
     snapshot = graph.graph.get("snapshot")
     label = data.get("label", "")
     if data.get("transition"):
@@ -162,5 +162,5 @@ def to_dot(graph, title: str | None = None, rankdir: str = "auto") -> str:
                 sub.body.append(_statement(ids[node], {"tooltip": _escape(node), **_unlike_leaves(style)}))
     for source, target, data in graph.edges(data=True):
         dot.body.append(_statement(f"{ids[source]} -> {ids[target]}",
-                                   _edge_style(graph, source, target, data)))
+                                   _edge_style(graph, target, data)))
     return dot.source

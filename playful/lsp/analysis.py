@@ -99,20 +99,6 @@ class Analysis:
                 out.append(d)
         return out
 
-    def statement_at(self, offset: int) -> tuple[ast.Statement, Scope] | None:
-        ctx = self.result.context
-        if ctx is None:
-            return None
-        for scope in ctx.scopes:
-            for statement in scope.statements:
-                span = statement.span
-                if span.file == self.display and span.start <= offset <= span.end:
-                    return statement, scope
-        return None
-
-    def names_of_kind(self, *kinds: str) -> dict[str, Any]:
-        return {name: s for name, s in self.result.names.items() if s.kind in kinds}
-
     # ------------------------------------------------------------------ hover
     def hover(self, offset: int) -> tuple[str, tuple[int, int]] | None:
         """Markdown for the name and the diagnostics at ``offset``, with the range it covers."""

@@ -60,7 +60,7 @@ class SimSession:
         if self.progress is not None:
             self.progress.update(t + self.period)
 
-    def finish(self, interrupted: bool = False) -> None:
+    def finish(self) -> None:
         """End of run (or Ctrl-C): leave the robot in its safe posture, close outputs."""
         self.wall_end = time.perf_counter()
         if self.progress is not None:
