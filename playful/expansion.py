@@ -1,51 +1,125 @@
-"""How large a program's expanded tree is (SPEC §14), on plain data shared by checker and IR."""
+"""The expansion budget (SPEC §7 PF109, §14): how many statement instances a program's tree has.
+
+A program's tree is its root's statements, each with the whole body of the composite
+(definition or included root) it names expanded beneath it. A composite used twice is
+expanded twice, so a few lines that use a definition twice, whose body uses the next one
+twice, and so on, describe a tree exponentially larger than the text. No such program is
+run or drawn: a tree of more than :data:`MAX_INSTANCES` statement instances is refused.
+
+A ``targeting`` statement counts once: one instance, its subtree expanded once (its
+instances at run time come and go with memory keys, which no static count can know).
+
+This module is plain data in, plain data out, and imports nothing of the toolchain's
+stages: the checker (on the AST) and the IR validator (on an IR document) share it.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+
+__all__ = ["MAX_INSTANCES", "Overflow", "expanded_size", "subtree_sizes"]
 
 MAX_INSTANCES = 100_000
 
+# Sizes are counted exactly up to here and saturate above it, so every addition stays a
+# small-integer addition and the count stays linear in the program's size (a chain of n
+# doublings would otherwise be an n-bit number).
+EXACT_UP_TO = 10**18
 
-@dataclass(frozen=True)
+_ON_PATH, _DONE = 1, 2
+
+
+@dataclass(frozen=True, slots=True)
 class Overflow:
-    """The expanded tree passes the limit: ``count`` (capped at the limit + 1) and the chain of
-    bodies from the root that multiplies it."""
+    """A tree over the budget.
+
+    ``count`` is the number of statement instances of the expanded tree when ``exact``;
+    otherwise counting stopped once past :data:`EXACT_UP_TO` (or ``limit``, if larger) and
+    the tree has at least ``count``.
+    ``chain`` names the composites from the root (first) down the child contributing the
+    most instances at each step, to a composite whose body holds no composite.
+    """
 
     count: int
+    exact: bool
     chain: tuple[str, ...]
+    limit: int
 
 
 def expanded_size(bodies: Mapping[str, Sequence[str | None]], root: str,
                   limit: int = MAX_INSTANCES) -> Overflow | None:
-    """None when expanding ``root`` gives at most ``limit`` statement instances.
+    """The overflow of the tree rooted at ``root``, or None when it has ``limit`` statement
+    instances or fewer (or when a composite reachable from ``root`` contains itself).
 
-    ``bodies`` lists, per body, what each statement expands: a body name, or None for a leaf.
-    A body that is missing or on a cycle counts as a leaf (cycles are reported elsewhere).
+    ``bodies`` maps each composite's name to its body: per statement, the name of the
+    composite it expands, or None for a leaf. A name that is no key of ``bodies`` counts
+    as a leaf; a ``root`` that is none has an empty body. A cycle is not judged here (the
+    checker reports it as PF104): the answer is None.
+
+    Linear in the total length of the bodies reachable from ``root``; no recursion.
     """
-    size: dict[str, int] = {}
-    on_path: set[str] = set()
+    cap = max(limit, EXACT_UP_TO)
+    sizes = subtree_sizes(bodies, root, cap)
+    if sizes is None:
+        return None
+    count = sizes[root]
+    if count <= limit:
+        return None
+    return Overflow(count, count <= cap, _heaviest_chain(bodies, root, sizes), limit)
+
+
+def subtree_sizes(bodies: Mapping[str, Sequence[str | None]], root: str,
+                  cap: int = EXACT_UP_TO) -> dict[str, int] | None:
+    """Statement instances below each composite reachable from ``root`` (``root`` included),
+    saturating at ``cap + 1`` (meaning: more than ``cap``); None when one of them contains
+    itself.
+
+    An iterative depth-first walk: each body is read twice, once going down, once summing.
+    """
+    state: dict[str, int] = {root: _ON_PATH}
     stack = [(root, iter(bodies.get(root, ())))]
-    on_path.add(root)
+    sizes: dict[str, int] = {}
     while stack:
         name, children = stack[-1]
-        child = next(children, False)
-        if child is False:
+        for child in children:
+            if child is None or child not in bodies:
+                continue
+            seen = state.get(child)
+            if seen is None:
+                state[child] = _ON_PATH
+                stack.append((child, iter(bodies[child])))
+                break
+            if seen == _ON_PATH:
+                return None
+        else:
             stack.pop()
-            on_path.discard(name)
-            total = sum(1 + (size.get(c, 0) if c is not None else 0) for c in bodies.get(name, ()))
-            size[name] = min(total, limit + 1)
-            continue
-        if child is not None and child not in size and child not in on_path and child in bodies:
-            on_path.add(child)
-            stack.append((child, iter(bodies[child])))
-    if size.get(root, 0) <= limit:
-        return None
+            state[name] = _DONE
+            sizes[name] = _body_size(bodies.get(name, ()), sizes, cap)
+    return sizes
+
+
+def _body_size(body: Sequence[str | None], sizes: Mapping[str, int], cap: int) -> int:
+    total = 0
+    for child in body:
+        total += 1 if child is None else 1 + sizes.get(child, 0)
+        if total > cap:
+            return cap + 1
+    return total
+
+
+def _heaviest_chain(bodies: Mapping[str, Sequence[str | None]], root: str,
+                    sizes: Mapping[str, int]) -> tuple[str, ...]:
+    """From ``root`` down, at each step the child composite whose uses in the body add up to
+    the most instances (the first such on a tie), until a body holds no composite."""
     chain = [root]
+    name = root
     while True:
-        children = [c for c in bodies.get(chain[-1], ()) if c is not None and c not in chain]
-        if not children:
-            break
-        chain.append(max(children, key=lambda c: size.get(c, 0)))
-    return Overflow(size[root], tuple(chain))
+        weights: dict[str, int] = {}
+        for child in bodies.get(name, ()):
+            if child is not None and child in sizes:
+                weights[child] = weights.get(child, 0) + 1 + sizes[child]
+        if not weights:
+            return tuple(chain)
+        name = max(weights, key=weights.__getitem__)
+        chain.append(name)
