@@ -85,7 +85,8 @@ def roff_literal(text: str) -> str:
     """Text for a no-fill block (examples): escapes only; hyphens kept as minus signs."""
     lines = []
     for line in text.split("\n"):
-        line = roff_text(line, code_bold=False).replace("-", "\\-")
+        # the text's own hyphens only, not those of the glyphs it is given (\(-> for →)
+        line = roff_text(line.replace("-", "\uE000"), code_bold=False).replace("\\[uE000]", "\\-")
         lines.append(line if line else "\\&")
     return "\n".join(lines)
 
