@@ -9,14 +9,21 @@ from __future__ import annotations
 
 import gc
 import json
+import os
+import resource
 import subprocess
 import sys
 import time
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 
 import pytest
 
+from playful.check import check_file
+from playful.pipeline import compile_file
 from playful.expansion import EXACT_UP_TO, MAX_INSTANCES, Overflow, expanded_size, subtree_sizes
+
+BIN = Path(sys.executable).parent
 
 
 def doubling(n: int, leaf: str | None = None) -> dict[str, list[str | None]]:
@@ -26,6 +33,14 @@ def doubling(n: int, leaf: str | None = None) -> dict[str, list[str | None]]:
         bodies[f"d{i}"] = [f"d{i + 1}", f"d{i + 1}"]
     bodies[f"d{n}"] = [leaf]
     return bodies
+
+
+def doubling_script(n: int) -> str:
+    lines = ["import console", "d0"]
+    for i in range(n):
+        lines += [f"d{i}:", f"  d{i + 1}", f"  d{i + 1}"]
+    lines += [f"d{n}:", '  say | text="hi"']
+    return "\n".join(lines) + "\n"
 
 
 # ----------------------------------------------------------------- counting
@@ -208,3 +223,87 @@ def test_twice_the_program_is_at_most_two_and_a_half_times_the_time():
         if was_enabled:
             gc.enable()
     assert ratio <= 2.5, ratio
+
+
+# ----------------------------------------------------------------- the checker
+
+
+def test_the_checker_reports_the_chain_on_the_root_statement(tmp_path):
+    script = tmp_path / "double.play"
+    script.write_text(doubling_script(22))
+    result = check_file(script, display="double.play", cwd=tmp_path)
+    (d,) = result.errors()
+    pos = result.sources.position(d.span)
+    assert (d.code, pos.line, pos.column, pos.end_column) == ("PF109", 2, 1, 3)
+    assert "12,582,911" in d.message and "100,000" in d.message
+    assert "d0 → d1 → … → d22" in d.message
+    assert compile_file(script, display="double.play", cwd=tmp_path).ir is None
+
+
+def test_a_short_chain_is_named_in_full(tmp_path):
+    script = tmp_path / "s.play"
+    lines = ["import console", "say", "wide", "wide:"] + ["  row"] * 400 + ["row:"] + ["  say"] * 400
+    script.write_text("\n".join(lines) + "\n")
+    (d,) = check_file(script, display="s.play", cwd=tmp_path).errors()
+    assert d.code == "PF109" and d.message.endswith(": wide → row")
+
+
+def test_a_20000_long_doubling_chain_is_checked_without_recursion(tmp_path):
+    script = tmp_path / "long.play"
+    script.write_text(doubling_script(20_000))
+    result = check_file(script, display="long.play", cwd=tmp_path)
+    (d,) = result.errors()
+    assert d.code == "PF109" and "at least" in d.message and "d0 → d1 → … → d20000" in d.message
+
+
+# ----------------------------------------------------------------- the commands
+
+
+def _limited(megabytes: int):
+    def limit() -> None:
+        size = megabytes * 2**20
+        resource.setrlimit(resource.RLIMIT_AS, (size, size))
+    return limit
+
+
+def _command(*args, cwd: Path) -> subprocess.CompletedProcess:
+    """A console script, with 1.5 GB of address space at most: a regression fails, not swaps."""
+    env = {**os.environ, "PLAYFUL_NO_CACHE": "1", "NO_COLOR": "1"}
+    return subprocess.run([str(BIN / args[0]), *map(str, args[1:])], capture_output=True,
+                          text=True, cwd=cwd, env=env, timeout=120, preexec_fn=_limited(1536))
+
+
+def test_playful_run_runs_nothing(tmp_path):
+    script = tmp_path / "double.play"
+    script.write_text(doubling_script(22))
+    trace = tmp_path / "t.jsonl"
+    out = _command("playful", "run", script, "--fast", "--duration", "0.1", "--trace", trace,
+                   cwd=tmp_path)
+    assert out.returncode == 1, out.stderr
+    text = out.stdout + out.stderr
+    assert "PF109" in text and "d0 → d1 → … → d22" in text and "nothing was run" in text
+    assert not trace.exists() and "hi" not in out.stdout
+
+
+def test_playful_graph_draws_nothing(tmp_path):
+    script = tmp_path / "double.play"
+    script.write_text(doubling_script(22))
+    for name in ("tree.dot", "tree.svg"):
+        target = tmp_path / name
+        out = _command("playful", "graph", script, "-o", target, cwd=tmp_path)
+        assert out.returncode == 1, out.stderr
+        text = out.stdout + out.stderr
+        assert "PF109" in text and "d0 → d1 → … → d22" in text and "no graph was drawn" in text
+        assert not target.exists()
+
+
+def test_playc_check_and_compile_exit_1(tmp_path):
+    script = tmp_path / "double.play"
+    script.write_text(doubling_script(22))
+    check = _command("playc", "check", "--format", "json", script, cwd=tmp_path)
+    assert check.returncode == 1
+    (record,) = json.loads(check.stdout)
+    assert (record["code"], record["line"], record["column"]) == ("PF109", 2, 1)
+    ir = tmp_path / "double.json"
+    assert _command("playc", "compile", script, "-o", ir, cwd=tmp_path).returncode == 1
+    assert not ir.exists()

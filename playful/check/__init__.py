@@ -113,6 +113,7 @@ def _check(path: Path, display: str | None, imports: tuple[str, ...], cwd: Path 
 
 def run_passes(ctx: Context) -> None:
     """The checker's passes, in order; each only appends facts and diagnostics."""
+    from .expansion import check_expansion
     from .machines import find_machines
     from .resolve import resolve
     from .resources import check_resources
@@ -121,6 +122,7 @@ def run_passes(ctx: Context) -> None:
 
     build_scopes(ctx)
     resolve(ctx)
+    check_expansion(ctx)
     check_types(ctx)
     ctx.machines = find_machines(ctx)
     check_producers(ctx)

@@ -400,6 +400,36 @@ def _type_error(expected: str, *subjects: str) -> dict[str, str]:
     return {s: f"{expected} expected: {_SUBJECTS[s]} is {{got:value-type}}" for s in subjects}
 
 
+PF109 = _code(
+    "PF109", "tree-too-large", _E, None,
+    """
+Every use of a definition (or an included file's root) expands its whole body once
+more, so a few lines can describe an enormous tree: a definition using the next one
+twice, that one using the next twice, and so on, doubles the tree at every step.
+Playful refuses a program whose expanded tree would have more than 100,000
+statement instances (a `targeting` statement counts once, its subtree expanded
+once): it could be neither run nor drawn. The message names the chain of
+composites that multiplies, from the root's statement where it starts down, at each
+step the composite adding the most instances: use fewer copies along it.
+""",
+    """
+d0                # PF109: ... more than 100,000: d0 → d1 → … → d22
+d0:
+  d1
+  d1
+d1:
+  d2
+  d2
+# ... and so on, to d22
+""",
+    variants={
+        # `chain` is the composites' names joined by " → ", "…" standing for those left out
+        "exact": "the expanded tree would have {count:,} statement instances, more than "
+                 "{limit:,}: {chain}",
+        "at-least": "the expanded tree would have at least {count:,} statement instances, "
+                    "more than {limit:,}: {chain}",
+    })
+
 PF201 = _code(
     "PF201", "boolean-expected", _E, None,
     """

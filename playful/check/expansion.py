@@ -1,0 +1,40 @@
+"""PF109: the expanded tree would exceed the expansion budget (SPEC §7, §14).
+
+The counting is :func:`playful.expansion.expanded_size`, shared with the IR validator;
+this pass hands it each composite's body as names and reports on the root's statement
+that starts the multiplying chain.
+"""
+
+from __future__ import annotations
+
+from ..diagnostics import codes
+from ..expansion import expanded_size
+from .context import Context
+
+# A longer chain is shown as its first names, an ellipsis and its last name.
+SHOWN_IN_FULL = 6
+
+
+def check_expansion(ctx: Context) -> None:
+    if any(d.code == codes.PF104.code for d in ctx.diagnostics):
+        return  # a recursive composite has no finite tree to count
+    bodies = {scope.name: [child.name if (child := ctx.child_scope(s)) is not None else None
+                           for s in scope.statements]
+              for scope in ctx.scopes}
+    root = ctx.scopes[0]
+    overflow = expanded_size(bodies, root.name)
+    if overflow is None:
+        return
+    chain = overflow.chain[1:]
+    start = next((s for s in root.statements
+                  if chain and (child := ctx.child_scope(s)) is not None and child.name == chain[0]),
+                 root.statements[0])
+    ctx.report(codes.PF109, start.node.span, variant="exact" if overflow.exact else "at-least",
+               count=overflow.count, limit=overflow.limit, chain=chain_text(chain or ("program",)))
+
+
+def chain_text(chain: tuple[str, ...]) -> str:
+    """``d0 → d1 → … → d22`` for a long chain (its first two names and its last), every
+    name of a short one."""
+    shown = chain if len(chain) <= SHOWN_IN_FULL else (*chain[:2], "…", chain[-1])
+    return " → ".join(shown)
