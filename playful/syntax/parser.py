@@ -32,6 +32,7 @@ from lark.parsers.lalr_analysis import Shift
 from .. import fs
 from ..diagnostics import codes
 from ..diagnostics.model import Diagnostic, make
+from ..limits import MAX_EXPRESSION_DEPTH, MAX_NESTING
 from ..source import SourceFile, Span
 from . import ast
 from .build import AstBuilder, Header
@@ -44,11 +45,10 @@ KEYWORDS = {
     "True": "TRUE", "False": "FALSE", "true": "TRUE", "false": "FALSE",
 }
 
-# Parentheses nested deeper than MAX_NESTING, or expression trees deeper than
-# MAX_EXPRESSION_DEPTH (a chain `a or b or c ...` is as deep as it is long), are
-# PF001: compiled expressions then evaluate well within Python's recursion limit.
-MAX_NESTING = 100
-MAX_EXPRESSION_DEPTH = 256
+# MAX_NESTING and MAX_EXPRESSION_DEPTH come from playful.limits (and stay importable from
+# here): parentheses nested deeper than MAX_NESTING, or operators nested deeper than
+# MAX_EXPRESSION_DEPTH (a chain `a or b or c ...` of n operands is n - 1 deep), are PF001;
+# compiled expressions then evaluate well within Python's recursion limit.
 
 _TOKEN_WORDS = {
     "NAME": "a name", "NUMBER": "a number", "STRING": "a string",
@@ -416,17 +416,20 @@ class _FileParse:
 
 
 def _statement_depth(statement: ast.Statement) -> int:
+    """How deep operators nest in the statement's deepest expression: an atom is 0 levels,
+    each unary or binary operator one more than its deepest operand."""
     deepest = 0
     for root in ast.statement_expressions(statement):
-        stack = [(root, 1)]
+        stack = [(root, 0)]
         while stack:
             node, depth = stack.pop()
-            deepest = max(deepest, depth)
             if isinstance(node, ast.Binary):
                 stack.append((node.left, depth + 1))
                 stack.append((node.right, depth + 1))
             elif isinstance(node, ast.Unary):
                 stack.append((node.operand, depth + 1))
+            elif depth > deepest:
+                deepest = depth
     return deepest
 
 
