@@ -18,7 +18,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-__all__ = ["MAX_INSTANCES", "Overflow", "expanded_size", "subtree_sizes"]
+__all__ = ["MAX_INSTANCES", "Overflow", "chain_text", "expanded_size", "subtree_sizes"]
 
 MAX_INSTANCES = 100_000
 
@@ -123,3 +123,14 @@ def _heaviest_chain(bodies: Mapping[str, Sequence[str | None]], root: str,
             return tuple(chain)
         name = max(weights, key=weights.__getitem__)
         chain.append(name)
+
+
+# A longer chain is shown as its first names, an ellipsis and its last name.
+SHOWN_IN_FULL = 6
+
+
+def chain_text(chain: tuple[str, ...]) -> str:
+    """``d0 → d1 → … → d22`` for a long chain (its first two names and its last), every
+    name of a short one."""
+    shown = chain if len(chain) <= SHOWN_IN_FULL else (*chain[:2], "…", chain[-1])
+    return " → ".join(shown)

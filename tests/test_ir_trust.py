@@ -279,3 +279,20 @@ def _env() -> dict:
     import os
 
     return {**os.environ, "PLAYFUL_NO_CACHE": "1", "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
+
+
+def test_an_ir_tampered_into_a_huge_tree_is_refused_before_anything_is_built(tmp_path):
+    """The expansion budget holds for IRs too: copies of uses added by hand are counted."""
+    levels = 14
+    lines = ["import console", "d0"]
+    for k in range(levels):
+        lines += [f"d{k}:", f"  d{k + 1}", f"  d{k + 1}"]
+    lines += [f"d{levels}:", "  count"]
+    script = tmp_path / "doubling.play"
+    script.write_text("\n".join(lines) + "\n")
+    data = compiled_json(script)
+    for definition in data["definitions"]:
+        if len(definition["statements"]) == 2:
+            definition["statements"].append(copy.deepcopy(definition["statements"][0]))
+    assert_refused(run_ir(tmp_path, data), "statement instances, more than 100,000: d0 → d1 → … → d14",
+                   "PF109")

@@ -8,11 +8,8 @@ that starts the multiplying chain.
 from __future__ import annotations
 
 from ..diagnostics import codes
-from ..expansion import expanded_size
+from ..expansion import chain_text, expanded_size
 from .context import Context
-
-# A longer chain is shown as its first names, an ellipsis and its last name.
-SHOWN_IN_FULL = 6
 
 
 def check_expansion(ctx: Context) -> None:
@@ -31,10 +28,3 @@ def check_expansion(ctx: Context) -> None:
                  root.statements[0])
     ctx.report(codes.PF109, start.node.span, variant="exact" if overflow.exact else "at-least",
                count=overflow.count, limit=overflow.limit, chain=chain_text(chain or ("program",)))
-
-
-def chain_text(chain: tuple[str, ...]) -> str:
-    """``d0 → d1 → … → d22`` for a long chain (its first two names and its last), every
-    name of a short one."""
-    shown = chain if len(chain) <= SHOWN_IN_FULL else (*chain[:2], "…", chain[-1])
-    return " → ".join(shown)

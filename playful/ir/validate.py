@@ -14,7 +14,8 @@ from __future__ import annotations
 import re
 from typing import Iterator
 
-from ..expansion import MAX_INSTANCES, expanded_size
+from ..diagnostics import codes
+from ..expansion import chain_text, expanded_size
 from .model import (
     ARITHMETIC, BOOLEAN_OPS, COMPARISONS, DEFINITION, LEAF, Body, Bool, ConfigItem, Definition,
     EvaluationRef, Expr, IRError, Number, Operation, ParamRef, Program, Span, Statement,
@@ -288,9 +289,9 @@ class _Validator:
         bodies[""] = [s.node if s.kind == DEFINITION else None for s in self.program.root.statements]
         overflow = expanded_size(bodies, "")
         if overflow is not None:
-            chain = " → ".join(name for name in overflow.chain if name)
-            raise self.fail("root", f"the expanded tree would exceed {MAX_INSTANCES:,} statement "
-                                    f"instances ({chain})")
+            message = codes.PF109.format("exact" if overflow.exact else "at-least", count=overflow.count,
+                                         limit=overflow.limit, chain=chain_text(overflow.chain[1:] or ("program",)))
+            raise self.fail("root", f"{message} [{codes.PF109.code}]")
 
     def targets(self) -> None:
         """Leaves and evaluations that need a target are used only under ``targeting``."""
