@@ -75,9 +75,9 @@ def _foreign(draw, data) -> None:
     entry = draw(FOREIGN_VOCABULARY)
     index = draw(st.integers(0, len(data["vocabularies"])))
     if index < len(data["vocabularies"]):
-        data["vocabularies"][index] = dict(entry)
+        data["vocabularies"][index] = copy.deepcopy(entry)
         return
-    data["vocabularies"].append(dict(entry))
+    data["vocabularies"].append(copy.deepcopy(entry))
     symbol = draw(st.sampled_from(sorted(data["leaves"]) + sorted(data["evaluations"])))
     table = data["leaves"] if symbol in data["leaves"] else data["evaluations"]
     table[symbol]["vocabulary"] = index
@@ -103,7 +103,7 @@ def _random_edit(draw, data) -> None:
         else:
             parent.pop(path[-1])
     elif kind == "retype":
-        parent[path[-1]] = draw(ODD_VALUES)
+        parent[path[-1]] = copy.deepcopy(draw(ODD_VALUES))  # never the shared constant itself
     else:
         other, value = draw(st.sampled_from(places))
         if other[:len(path)] != path and path[:len(other)] != other:  # neither inside the other

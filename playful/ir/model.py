@@ -3,8 +3,10 @@
 A :class:`Program` is the resolved behavior tree (root body, definitions,
 statements with their clauses as expression trees, config, spans back to the
 ``.play`` sources), the vocabulary symbols it refers to and the sources. Every
-record is a frozen dataclass; :func:`to_json` and :func:`from_json` convert to
-and from the JSON document. :func:`from_json` checks the document's *shape*
+record is immutable and typed: a ``NamedTuple`` (defining one costs a tenth of
+a frozen dataclass, and every ``playful run`` of a cached script imports this
+module), and the :class:`Program` a frozen dataclass. :func:`to_json` and
+:func:`from_json` convert to and from the JSON document. :func:`from_json` checks the document's *shape*
 (every field there, of its type, nothing more) and names the first problem by
 its JSON path; :mod:`.validate` then checks that the parts fit together.
 
@@ -17,7 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Iterator, Mapping, Union
+from typing import Any, Iterator, Mapping, NamedTuple, Union
 
 from ..limits import MAX_EXPRESSION_DEPTH
 
@@ -45,8 +47,7 @@ class IRError(Exception):
 
 # ----------------------------------------------------------------------------- records
 
-@dataclass(frozen=True, slots=True)
-class Span:
+class Span(NamedTuple):
     """``[source index, line, column, end line, end column]``: 1-based, columns in code points."""
 
     source: int
@@ -56,40 +57,35 @@ class Span:
     end_column: int
 
 
-@dataclass(frozen=True, slots=True)
-class Number:
+class Number(NamedTuple):
     """A number literal in an expression."""
 
     value: int | float
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
-class Bool:
+class Bool(NamedTuple):
     """``True`` or ``False`` in an expression."""
 
     value: bool
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
-class EvaluationRef:
+class EvaluationRef(NamedTuple):
     """A call of the evaluation of that script name (once per tick per statement instance)."""
 
     name: str
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
-class ParamRef:
+class ParamRef(NamedTuple):
     """The value of a parameter of the enclosing definition."""
 
     name: str
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
-class Operation:
+class Operation(NamedTuple):
     """An operator applied to one (``not``, ``neg``) or two operands."""
 
     op: str
@@ -100,8 +96,7 @@ class Operation:
 Expr = Union[Number, Bool, EvaluationRef, ParamRef, Operation]
 
 
-@dataclass(frozen=True, slots=True)
-class Value:
+class Value(NamedTuple):
     """A config or parameter value: ``kind`` is number, string, bool, name (a scheme type) or
     param (the enclosing definition's parameter of that name)."""
 
@@ -113,8 +108,7 @@ class Value:
         return self.kind == "param"
 
 
-@dataclass(frozen=True, slots=True)
-class ConfigItem:
+class ConfigItem(NamedTuple):
     """``key = value`` in a statement's config or a definition's parameter list."""
 
     key: str
@@ -122,8 +116,7 @@ class ConfigItem:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
-class Priority:
+class Priority(NamedTuple):
     """``priority of VALUE [if CONDITION]``."""
 
     value: Expr
@@ -131,8 +124,7 @@ class Priority:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
-class Switch:
+class Switch(NamedTuple):
     """``switch to TO if CONDITION``; ``target`` is the index of the sibling statement named ``to``."""
 
     to: str
@@ -141,8 +133,7 @@ class Switch:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
-class Statement:
+class Statement(NamedTuple):
     """One statement: its node (a leaf, or a definition expanded here), clauses and config."""
 
     node: str
@@ -160,8 +151,7 @@ class Statement:
         return self.kind == LEAF
 
 
-@dataclass(frozen=True, slots=True)
-class Machine:
+class Machine(NamedTuple):
     """The state machine of a body: its states (statement indices, declaration order) and the
     initial one (current from the machine's first active tick)."""
 
@@ -169,8 +159,7 @@ class Machine:
     initial: int
 
 
-@dataclass(frozen=True, slots=True)
-class Root:
+class Root(NamedTuple):
     """The program's implicit root body."""
 
     statements: tuple[Statement, ...]
@@ -181,8 +170,7 @@ class Root:
     params: tuple[ConfigItem, ...] = ()
 
 
-@dataclass(frozen=True, slots=True)
-class Definition:
+class Definition(NamedTuple):
     """A composite body: a ``name [| params]:`` definition or an included file's root."""
 
     name: str
@@ -197,8 +185,7 @@ class Definition:
 Body = Union[Root, Definition]
 
 
-@dataclass(frozen=True, slots=True)
-class Source:
+class Source(NamedTuple):
     """A ``.play`` file the program came from: as diagnostics show it, where it was, its text."""
 
     path: str
@@ -207,8 +194,7 @@ class Source:
     text: str
 
 
-@dataclass(frozen=True, slots=True)
-class VocabularyRef:
+class VocabularyRef(NamedTuple):
     """A vocabulary module the program uses: stdlib and module vocabularies by name, files by
     absolute path and content hash."""
 
@@ -220,8 +206,7 @@ class VocabularyRef:
     sys_path: str | None = None
 
 
-@dataclass(frozen=True, slots=True)
-class Param:
+class Param(NamedTuple):
     """A config parameter of a leaf or evaluation: name, recognised type (None: untyped), default."""
 
     name: str
@@ -229,8 +214,7 @@ class Param:
     default: Any = None
 
 
-@dataclass(frozen=True, slots=True)
-class LeafSymbol:
+class LeafSymbol(NamedTuple):
     """A leaf class of a vocabulary, as the checker read it."""
 
     vocabulary: int  # index in Program.vocabularies
@@ -245,8 +229,7 @@ class LeafSymbol:
         return next((p for p in self.params if p.name == name), None)
 
 
-@dataclass(frozen=True, slots=True)
-class EvaluationSymbol:
+class EvaluationSymbol(NamedTuple):
     """An ``@evaluation`` function of a vocabulary, as the checker read it."""
 
     vocabulary: int

@@ -9,7 +9,6 @@ nothing: the JSON, its shape (:func:`.model.from_json`) and its consistency
 from __future__ import annotations
 
 import json
-from importlib import resources
 from typing import Any
 
 from .model import IR_VERSION, IRError, Program, from_json, to_json
@@ -48,4 +47,6 @@ def load(text: str) -> Program:
 
 def schema() -> dict[str, Any]:
     """The JSON Schema of the IR, shipped in the package."""
+    from importlib import resources  # costs 8 ms at import; only tests and tools want the schema
+
     return json.loads(resources.files(__package__).joinpath("schema.json").read_text("utf-8"))

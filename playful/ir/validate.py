@@ -11,10 +11,9 @@ that would expand past the instance budget. It never imports or runs anything.
 
 from __future__ import annotations
 
-import re
+from string import hexdigits
 from typing import Iterator
 
-from ..diagnostics import codes
 from ..expansion import chain_text, expanded_size
 from .model import (
     ARITHMETIC, BOOLEAN_OPS, COMPARISONS, DEFINITION, LEAF, Body, Bool, ConfigItem, Definition,
@@ -22,9 +21,20 @@ from .model import (
     statement_expressions,
 )
 
-_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-_DOTTED = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*\Z")
-_SHA256 = re.compile(r"[0-9a-f]{64}\Z")
+
+
+def _is_name(text: str) -> bool:
+    """``[A-Za-z_][A-Za-z0-9_]*``, as the language spells names (SPEC §2)."""
+    return text.isascii() and text.isidentifier()
+
+
+def _is_dotted(text: str) -> bool:
+    return all(_is_name(part) for part in text.split("."))
+
+
+def _is_sha256(text: str) -> bool:
+    return len(text) == 64 and all(c in hexdigits and not c.isupper() for c in text)
+
 
 BOOLEAN, NUMBER, ANY, OTHER = "Boolean", "number", "any", "other"
 
@@ -69,17 +79,17 @@ class _Validator:
         if not self.program.sources:
             raise self.fail("sources", "a program has at least one source")
         for i, source in enumerate(self.program.sources):
-            if not _SHA256.match(source.sha256):
+            if not _is_sha256(source.sha256):
                 raise self.fail(f"sources/{i}/sha256", "not a sha256 digest")
 
     def vocabularies(self) -> None:
         used = {s.vocabulary for s in (*self.program.leaves.values(), *self.program.evaluations.values())}
         for i, v in enumerate(self.program.vocabularies):
             where = f"vocabularies/{i} ('{v.name}')"
-            if not _DOTTED.match(v.module):
+            if not _is_dotted(v.module):
                 raise self.fail(f"{where}/module", f"{v.module!r} is not a module name")
             if v.kind == "file":
-                if not v.path or not v.path.startswith("/") or not v.sha256 or not _SHA256.match(v.sha256):
+                if not v.path or not v.path.startswith("/") or not v.sha256 or not _is_sha256(v.sha256):
                     raise self.fail(where, "a file vocabulary has an absolute path and a sha256 digest")
             if i not in used:
                 raise self.fail(where, "no leaf or evaluation of the program comes from this vocabulary")
@@ -89,18 +99,18 @@ class _Validator:
         for table, symbols in (("leaves", self.program.leaves), ("evaluations", self.program.evaluations)):
             for name, symbol in symbols.items():
                 where = f"{table}/{name}"
-                if not _IDENTIFIER.match(name):
+                if not _is_name(name):
                     raise self.fail(where, f"{name!r} is not a script name")
                 if symbol.vocabulary >= count:
                     raise self.fail(f"{where}/vocabulary", f"index {symbol.vocabulary} is out of range "
                                                            f"({count} vocabularies)")
-                if not _DOTTED.match(symbol.qualname):
+                if not _is_dotted(symbol.qualname):
                     raise self.fail(f"{where}/qualname", f"{symbol.qualname!r} is not a qualified name")
                 names = [p.name for p in symbol.params]
                 if len(set(names)) != len(names):
                     raise self.fail(f"{where}/params", "a parameter is listed twice")
                 for p in symbol.params:
-                    if not _IDENTIFIER.match(p.name) or p.name in ("target", "memory", "robot", "now"):
+                    if not _is_name(p.name) or p.name in ("target", "memory", "robot", "now"):
                         raise self.fail(f"{where}/params", f"{p.name!r} cannot be a config parameter")
         for name, evaluation in self.program.evaluations.items():
             if len(set(evaluation.injected)) != len(evaluation.injected):
@@ -118,7 +128,7 @@ class _Validator:
                 raise self.fail(f"evaluations/{name}", f"'{name}' is also a {seen[name]}")
             seen[name] = "evaluation"
         for i, d in enumerate(self.program.definitions):
-            if not _IDENTIFIER.match(d.name):
+            if not _is_name(d.name):
                 raise self.fail(f"definitions/{i}/name", f"{d.name!r} is not a name")
             if d.name in seen:
                 raise self.fail(f"definitions/{i}", f"'{d.name}' is also a {seen[d.name]}", d.span)
@@ -149,7 +159,7 @@ class _Validator:
         if s.kind == DEFINITION and self.program.definition(s.node) is None:
             detail = "a leaf, not a definition" if s.node in self.program.leaves else "no definition of the program"
             raise self.fail(f"{where}/node", f"'{s.node}' is {detail}", s.span)
-        if s.targeting is not None and not _IDENTIFIER.match(s.targeting):
+        if s.targeting is not None and not _is_name(s.targeting):
             raise self.fail(f"{where}/targeting", f"{s.targeting!r} is not a scheme type", s.span)
         for e in s.whenever:
             self.expression(f"{where}/whenever", e, BOOLEAN, params)
@@ -289,6 +299,8 @@ class _Validator:
         bodies[""] = [s.node if s.kind == DEFINITION else None for s in self.program.root.statements]
         overflow = expanded_size(bodies, "")
         if overflow is not None:
+            from ..diagnostics import codes
+
             message = codes.PF109.format("exact" if overflow.exact else "at-least", count=overflow.count,
                                          limit=overflow.limit, chain=chain_text(overflow.chain[1:] or ("program",)))
             raise self.fail("root", f"{message} [{codes.PF109.code}]")

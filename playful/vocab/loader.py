@@ -14,7 +14,6 @@ import importlib.util
 import sys
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib import resources
 from pathlib import Path
 
 from .. import fs
@@ -42,7 +41,9 @@ class VocabularyError(Exception):
 
 @lru_cache(maxsize=1)
 def stdlib_root() -> Path:
-    return Path(str(resources.files("playful.stdlib")))
+    # The package's folder (importlib.resources would cost 8 ms to import on every run).
+    spec = importlib.util.find_spec("playful.stdlib")
+    return Path(next(iter(spec.submodule_search_locations)))
 
 
 @lru_cache(maxsize=1)

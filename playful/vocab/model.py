@@ -1,13 +1,14 @@
 """What the checker knows about a vocabulary, read statically (SPEC §4).
 
-Plain frozen dataclasses that serialise to JSON (for the cache, the IR and
-``playc vocab --format json``).
+Immutable records that serialise to JSON (for the cache, the IR and ``playc vocab
+--format json``): the symbols are ``NamedTuple``s, which cost a tenth of a frozen
+dataclass to define, and ``playful run`` imports this module to verify what it binds.
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
-from typing import Any
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
 
 # Parameter types the checker understands; None means untyped.
 BOOL, INT, FLOAT, STR, SCHEME, KEY, OPTIONAL_KEY = "bool", "int", "float", "str", "SchemeType", "Key", "Key?"
@@ -17,8 +18,7 @@ TARGET_REQUIRED, TARGET_OPTIONAL, TARGET_NONE = "required", "optional", "none"
 RETURNS_BOOL, RETURNS_NUMBER = "bool", "number"
 
 
-@dataclass(frozen=True, slots=True)
-class Param:
+class Param(NamedTuple):
     """A config parameter: name, recognised type (None: untyped), literal default."""
 
     name: str
@@ -27,8 +27,7 @@ class Param:
     default_known: bool = True
 
 
-@dataclass(frozen=True, slots=True)
-class Location:
+class Location(NamedTuple):
     """Where a symbol is defined in its Python file (1-based line, column)."""
 
     file: str
@@ -36,8 +35,7 @@ class Location:
     column: int
 
 
-@dataclass(frozen=True, slots=True)
-class LeafInfo:
+class LeafInfo(NamedTuple):
     """A leaf class as the checker read it."""
 
     name: str
@@ -63,8 +61,7 @@ class LeafInfo:
         return next((p for p in self.params if p.name == name), None)
 
 
-@dataclass(frozen=True, slots=True)
-class EvaluationInfo:
+class EvaluationInfo(NamedTuple):
     """An evaluation function as the checker read it."""
 
     name: str
@@ -131,6 +128,8 @@ class Vocabulary:
 
 
 def _plain(value: Any) -> Any:
+    if hasattr(value, "_asdict"):
+        return _plain(value._asdict())
     if isinstance(value, dict):
         return {k: _plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
@@ -140,6 +139,6 @@ def _plain(value: Any) -> Any:
 
 def to_json(info: LeafInfo | EvaluationInfo) -> dict[str, Any]:
     """JSON data of a symbol (tuples as lists), as the IR and ``playc vocab`` carry it."""
-    out = _plain(asdict(info))
+    out = _plain(info)
     out["kind"] = info.kind
     return out
