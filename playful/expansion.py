@@ -16,7 +16,7 @@ stages: the checker (on the AST) and the IR validator (on an IR document) share 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from typing import NamedTuple
 
 __all__ = ["MAX_INSTANCES", "Overflow", "chain_text", "expanded_size", "subtree_sizes"]
 
@@ -30,8 +30,7 @@ EXACT_UP_TO = 10**18
 _ON_PATH, _DONE = 1, 2
 
 
-@dataclass(frozen=True, slots=True)
-class Overflow:
+class Overflow(NamedTuple):
     """A tree over the budget.
 
     ``count`` is the number of statement instances of the expanded tree when ``exact``;

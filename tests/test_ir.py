@@ -112,3 +112,10 @@ def test_errors_give_no_ir(tmp_path):
 def test_bad_ir_documents_are_refused_clearly(text, message):
     with pytest.raises(IRError, match=message):
         load(text)
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in (PAPER.parent.parent.parent / "examples").glob("*.play")))
+def test_every_example_compiles_to_a_schema_valid_ir_that_reads_back_equal(name):
+    path = PAPER.parent.parent.parent / "examples" / name
+    data = compiled(path, imports=("nao",) if "ball" in path.read_text() else ())
+    assert load(dump(data)).to_json() == data
