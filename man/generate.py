@@ -180,15 +180,20 @@ def synopsis_block(group: click.Group, prog: str) -> str:
 def codes_block() -> str:
     from playful.diagnostics.codes import REGISTRY, Severity
 
+    checked = [code for code in REGISTRY.values() if code.one_line is None]
+    sections = (
+        ("Errors", None, [c for c in checked if c.severity is Severity.ERROR]),
+        ("Warnings", "Warnings do not change the exit status unless \\fB\\-\\-warnings\\-as\\-errors\\fR "
+                     "is given.", [c for c in checked if c.severity is Severity.WARNING]),
+        ("Run time", "Reported by \\fBplayful run\\fR while the program runs, at the statement "
+                     "concerned; in text, one line each. They do not change the exit status, except that "
+                     "a fault under \\fB\\-\\-on\\-fault stop\\fR ends the run with exit status 3.",
+         [code for code in REGISTRY.values() if code.one_line is not None]),
+    )
     out = []
-    for severity, title in ((Severity.ERROR, "Errors"), (Severity.WARNING, "Warnings")):
-        out += [f".SS {title}"]
-        if severity is Severity.WARNING:
-            out += ["Warnings do not change the exit status unless \\fB\\-\\-warnings\\-as\\-errors\\fR "
-                    "is given."]
-        for code in REGISTRY.values():
-            if code.severity is not severity:
-                continue
+    for title, intro, entries in sections:
+        out += [f".SS {title}"] + ([intro] if intro else [])
+        for code in entries:
             name = roff_text(code.name).replace("-", "\\-")
             out += [".TP", f"\\fB{code.code}\\fR {name}"]
             paragraphs = code.explanation.split("\n\n")

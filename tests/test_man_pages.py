@@ -82,12 +82,16 @@ def test_the_codes_section_is_the_registry():
     block = generate.blocks_in(page("playful.5"))["codes"]
     assert block == generate.codes_block()
     listed = re.findall(r"^\\fB(PF\d{3})\\fR (\S+)$", block, re.MULTILINE)
-    errors = [c for c in REGISTRY.values() if c.severity is Severity.ERROR]
-    warnings = [c for c in REGISTRY.values() if c.severity is Severity.WARNING]
-    assert listed == [(c.code, c.name.replace("-", "\\-")) for c in errors + warnings]
-    errors_part, warnings_part = block.split(".SS Warnings")
+    checked = [c for c in REGISTRY.values() if c.one_line is None]
+    errors = [c for c in checked if c.severity is Severity.ERROR]
+    warnings = [c for c in checked if c.severity is Severity.WARNING]
+    run_time = [c for c in REGISTRY.values() if c.one_line is not None]  # the engine's
+    assert run_time and listed == [(c.code, c.name.replace("-", "\\-")) for c in errors + warnings + run_time]
+    errors_part, rest = block.split(".SS Warnings")
+    warnings_part, run_time_part = rest.split(".SS Run time")
     assert all(f"\\fB{c.code}\\fR" in errors_part for c in errors)
     assert all(f"\\fB{c.code}\\fR" in warnings_part for c in warnings)
+    assert all(f"\\fB{c.code}\\fR" in run_time_part for c in run_time)
     for code in REGISTRY.values():  # the explanation's first words, as roff
         assert generate.roff_text(code.explanation.split("\n\n")[0]) in block
 

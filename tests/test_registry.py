@@ -14,7 +14,7 @@ from playful.diagnostics.codes import LABELS, REGISTRY, TERMS, Code, field_names
 
 REPO = Path(__file__).parent.parent
 SOURCES = sorted([*(REPO / "playful").rglob("*.py"), *(REPO / "cli").rglob("*.py")])
-NOT_FIELDS = {"variant", "hint", "labels"}
+NOT_FIELDS = {"variant", "hint", "labels", "traceback"}
 
 # Calls that defer a message to a later `make`: callee -> (code, index of the variant
 # argument, fields the caller that makes the diagnostic adds).

@@ -13,6 +13,10 @@ the code's hint shapes, formatted with the same fields. :data:`LABELS` are the
 shapes of secondary locations, each with its :class:`Role`. A field written
 ``{field:TABLE}`` with a table of :data:`TERMS` is a token of a closed
 vocabulary worded here: ``{got:value-type}`` with ``got="number"`` reads "a number".
+
+The checker's codes come first; the engine's run-time codes (PF9xx, what
+``playful run`` reports while a program runs) are at the end, and each says how
+its text form reads as one line (:attr:`Code.one_line`).
 """
 
 from __future__ import annotations
@@ -89,6 +93,11 @@ class Code:
     example: str = ""
     variants: Mapping[str, str] = field(default_factory=dict)  # variant name -> template
     hints: Mapping[str, str] = field(default_factory=dict)  # hint name -> template
+    one_line: str | None = None
+    """For a run-time code: the text format renders the diagnostic as this one line,
+    ``{where}`` (``FILE:LINE:COL``) and ``{message}`` filled in, as a running
+    program's log reads (a fault's traceback follows it).
+    None: the usual header, source excerpt, labels and hint."""
 
     def shape(self, variant: str | None = None) -> str:
         """The template of one message shape (``None``: the code's own ``template``)."""
@@ -141,9 +150,10 @@ LABELS: dict[str, LabelShape] = {}
 
 def _code(code: str, name: str, severity: Severity, template: str | None, explanation: str,
           example: str = "", *, variants: Mapping[str, str] | None = None,
-          hints: Mapping[str, str] | None = None) -> Code:
+          hints: Mapping[str, str] | None = None, one_line: str | None = None) -> Code:
     entry = Code(code, name, severity, template, _reflow(explanation), example.strip("\n"),
-                 MappingProxyType(dict(variants or {})), MappingProxyType(dict(hints or {})))
+                 MappingProxyType(dict(variants or {})), MappingProxyType(dict(hints or {})),
+                 one_line)
     REGISTRY[code] = entry
     return entry
 
@@ -609,3 +619,65 @@ _label("claim", Role.CLAIM, "'{leaf}' claims '{resource}'")
 def lookup(code: str) -> Code | None:
     """The registry entry for ``code`` (case-insensitive), or None."""
     return REGISTRY.get(code.upper())
+
+
+# ---------------------------------------------------------------- run time (playful run)
+# The engine's diagnostics: reported while a program runs, at the statement concerned.
+# Text output reads as one line each (`one_line`); json, github and sarif give full records.
+
+PF901 = _code(
+    "PF901", "fault", _E, "fault in {path}: {error}",
+    """
+An evaluation or a leaf hook (`start`, `tick`, `stop`, a threaded tick) raised,
+or an evaluation returned a value of the wrong type. The run goes on: the
+statement owning it becomes inactive (its leaves stopped), a `fault` event is
+traced, and the statement is retried after a back-off of 1 s of engine time.
+Reported once per statement instance and error type, at the statement; in text
+the user's traceback follows. With `--on-fault stop` the run ends (exit 3).
+""",
+    """
+broken | after=0.1     # main.play:2:1: fault in broken: RuntimeError: broken leaf
+""", one_line="{where}: {message}")
+
+PF902 = _code(
+    "PF902", "tick-overrun", _W,
+    "{count} engine ticks overran their {period_ms:.1f} ms period in the last {seconds:.0f} s; "
+    "slowest leaf ticks: {slowest}",
+    """
+In a wall-clock run (without `--fast`) engine ticks took longer than the period
+1/`--frequency`, so engine time fell behind the wall clock. Reported at most every
+5 s, naming the slowest leaf ticks measured since the last report (the warning
+points at the slowest one). Make those ticks faster, run them in a worker thread
+(`threaded = True`), or lower `--frequency`.
+""",
+    """
+dawdler     # tick() sleeps 30 ms at 50 Hz: warning: 12 engine ticks overran their 20.0 ms period ...
+""", one_line="warning: {message}")
+
+PF903 = _code(
+    "PF903", "blocked-hook", _W,
+    "{hook} of {path} has blocked the engine for more than {limit:g} s; "
+    "a leaf doing blocking I/O should set `threaded = True`",
+    """
+A hook has not returned for longer than the watchdog's limit (2 s of wall time):
+while it runs, no other leaf ticks and no evaluation is called. Reported once per
+hook and leaf instance. A leaf that waits for a device or the network should set
+`threaded = True`, so that its `tick()` runs in a worker thread.
+""",
+    """
+camera_grab     # tick() waits 3 s: warning: tick() of camera_grab has blocked the engine for more than 2 s; ...
+""", one_line="warning: {message}")
+
+PF904 = _code(
+    "PF904", "starved-leaf", _W, "{path} has waited {seconds:.0f} s for resource '{resource}', held by {holder}",
+    """
+In a wall-clock run an active leaf has been denied a resource for a long time
+(10 s of engine time) by a leaf earlier in the arbitration order. That may be by
+design; if not, the holder's branch needs a lower priority or a `whenever` that
+lets go. Reported once per leaf instance; lock-step (`--fast`) runs, tests and
+batches, say nothing of it.
+""",
+    """
+walk_to, priority of 2
+turning        # note: turning has waited 10 s for resource 'legs', held by walk_to
+""", one_line="note: {message}")

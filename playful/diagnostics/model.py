@@ -33,6 +33,7 @@ class Diagnostic:
     span: Span
     hint: str | None = None
     labels: tuple[Label, ...] = ()
+    traceback: str | None = None  # a fault's: the user's frames, shown as they are after it
 
     @property
     def entry(self) -> Code:
@@ -48,11 +49,12 @@ class Diagnostic:
 
 
 def make(code: Code, span: Span, /, *, variant: str | None = None, hint: str | None = None,
-         labels: tuple[Label, ...] = (), **fields: object) -> Diagnostic:
+         labels: tuple[Label, ...] = (), traceback: str | None = None, **fields: object) -> Diagnostic:
     """Build a diagnostic from a registry entry: the message shape ``variant`` (None: the
-    code's template) and the hint named ``hint`` (None: no hint), both worded from ``fields``."""
+    code's template) and the hint named ``hint`` (None: no hint), both worded from ``fields``;
+    ``traceback``: a fault's user frames."""
     hint_text = None if hint is None else code.hint(hint, **fields)
-    return Diagnostic(code.code, code.format(variant, **fields), span, hint_text, labels)
+    return Diagnostic(code.code, code.format(variant, **fields), span, hint_text, labels, traceback)
 
 
 def label(shape_name: str, span: Span, /, **fields: object) -> Label:

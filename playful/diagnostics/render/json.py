@@ -21,6 +21,8 @@ def record(d: Diagnostic, sources: SourceMap) -> dict:
            "message": d.message, **location(d.span, sources), "hint": d.hint}
     out["labels"] = [{"message": label.message, **location(label.span, sources)}
                      for label in d.labels]
+    if d.traceback is not None:  # a fault's: the user's frames
+        out["traceback"] = d.traceback
     return out
 
 

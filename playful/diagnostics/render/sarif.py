@@ -47,7 +47,8 @@ def rules() -> list[dict]:
     return out
 
 
-def render_sarif(diagnostics: Sequence[Diagnostic], sources: SourceMap, **_) -> str:
+def render_sarif(diagnostics: Sequence[Diagnostic], sources: SourceMap, *, tool: str = "playc",
+                 **_) -> str:
     index = {code: i for i, code in enumerate(REGISTRY)}
     results = []
     for d in diagnostics:
@@ -63,12 +64,14 @@ def render_sarif(diagnostics: Sequence[Diagnostic], sources: SourceMap, **_) -> 
             result["relatedLocations"] = [
                 {"id": i, **_physical(label.span, sources), "message": {"text": label.message}}
                 for i, label in enumerate(d.labels)]
+        if d.traceback is not None:  # a fault's: the user's frames
+            result["properties"] = {"traceback": d.traceback}
         results.append(result)
     log = {
         "version": "2.1.0",
         "$schema": SARIF_SCHEMA,
         "runs": [{
-            "tool": {"driver": {"name": "playc", "version": __version__,
+            "tool": {"driver": {"name": tool, "version": __version__,
                                 "informationUri": "https://playful.is.tuebingen.mpg.de",
                                 "rules": rules()}},
             "columnKind": "unicodeCodePoints",

@@ -1,5 +1,7 @@
 """``--format text``: for people. ``file:line:col: severity[CODE]: message``, the source
 line (of a ``.play`` script only, SPEC §14), a caret run under the culprit, labels and a hint.
+A run-time code renders as the one line its registry entry gives (``Code.one_line``), then a
+fault's traceback as it is.
 
 Lines are built as (text, style) segments. Without colour they are joined as
 they are (fast for thousands of diagnostics); with colour (a terminal, or
@@ -45,12 +47,19 @@ def _excerpt(span: Span, sources: SourceMap, caret_style: str) -> list[Line]:
             [(blank, "blue"), (carets, caret_style)]]
 
 
-def _where(sources: SourceMap, span: Span) -> str:
+def _location(sources: SourceMap, span: Span) -> str:
     pos = sources.position(span)
-    return f"{span.file}:{pos.line}:{pos.column}: "
+    return f"{span.file}:{pos.line}:{pos.column}"
+
+
+def _where(sources: SourceMap, span: Span) -> str:
+    return _location(sources, span) + ": "
 
 
 def diagnostic_lines(d: Diagnostic, sources: SourceMap) -> list[Line]:
+    one_line = d.entry.one_line
+    if one_line is not None:
+        return _one_line(d, one_line, sources)
     severity = d.severity.value
     style = _SEVERITY_STYLE[severity]
     lines: list[Line] = [[(_where(sources, d.span), "bold"), (f"{severity}[{d.code}]", style),
@@ -62,6 +71,14 @@ def diagnostic_lines(d: Diagnostic, sources: SourceMap) -> list[Line]:
         lines += _excerpt(label.span, sources, "cyan")
     if d.hint:
         lines.append([("     = ", "blue"), ("hint: ", "bold"), (d.hint, "")])
+    return lines
+
+
+def _one_line(d: Diagnostic, template: str, sources: SourceMap) -> list[Line]:
+    where = _location(sources, d.span)
+    lines: list[Line] = [[(template.format(where=where, message=d.message), "")]]
+    if d.traceback:
+        lines += [[(line, "")] for line in d.traceback.split("\n")]
     return lines
 
 
