@@ -10,7 +10,13 @@ leaves in that depth-first order, which is the arbitration order.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from .instances import Composite, LeafInstance, StatementInstance
+from .scheduler import Fault
+
+if TYPE_CHECKING:
+    from .trace import Trace
 
 
 def priority_of(inst: StatementInstance) -> float:
@@ -25,15 +31,17 @@ def priority_of(inst: StatementInstance) -> float:
 
 
 class Activation:
-    """Runs the activation walk for one engine; reports faults and switches through it."""
+    """Runs the activation walk: switches and (in)activations go to ``trace``, an
+    evaluation that raises or returns the wrong type to ``fault``."""
 
-    def __init__(self, engine) -> None:
-        self.engine = engine
+    def __init__(self, trace: "Trace", fault: Fault) -> None:
+        self.trace = trace
+        self.fault = fault
 
-    def active_leaves(self, root: Composite) -> list[LeafInstance]:
+    def active_leaves(self, root: Composite, now: float) -> list[LeafInstance]:
+        """The active leaves at engine time ``now``, in arbitration order."""
         order: list[LeafInstance] = []
         stack: list = [root]
-        now = self.engine.clock.now
         while stack:
             item = stack.pop()
             if type(item) is LeafInstance:
@@ -83,7 +91,7 @@ class Activation:
                 return None
             priority = priority_of(inst)
         except Exception as exc:  # an evaluation raised or returned the wrong type
-            self.engine.fault(inst, exc)
+            self.fault(inst, exc)
             return None
         return None if priority < 0 else priority
 
@@ -91,7 +99,7 @@ class Activation:
         """The machine's current state for this tick (at most one switch per tick)."""
         if comp.current is None:
             comp.current = machine.initial
-            self.engine.trace.event("initial", path=comp.path,
+            self.trace.event("initial", path=comp.path,
                                     state=comp.slots[comp.current].statement.segment)
             return comp.current
         slot = comp.slots[comp.current]
@@ -101,12 +109,12 @@ class Activation:
         try:
             for target, condition in slot.statement.transitions:
                 if condition(inst):
-                    self.engine.trace.event("switch", path=comp.path, **{
+                    self.trace.event("switch", path=comp.path, **{
                         "from": slot.statement.segment, "to": comp.slots[target].statement.segment})
                     comp.current = target
                     break
         except Exception as exc:
-            self.engine.fault(inst, exc)
+            self.fault(inst, exc)
         return comp.current
 
     def set_active(self, inst: StatementInstance, active: bool) -> None:
@@ -114,7 +122,7 @@ class Activation:
             return
         inst.active = active
         if inst.child is not None:
-            self.engine.trace.event("active" if active else "inactive", path=inst.path)
+            self.trace.event("active" if active else "inactive", path=inst.path)
             if not active:
                 self.deactivate_below(inst.child)
 
@@ -128,6 +136,6 @@ class Activation:
                     if inst.active:
                         inst.active = False
                         if inst.child is not None:
-                            self.engine.trace.event("inactive", path=inst.path)
+                            self.trace.event("inactive", path=inst.path)
                             stack.append(inst.child)
 

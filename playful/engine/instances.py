@@ -92,10 +92,19 @@ class Composite:
 
 
 class TreeBuilder:
-    """Creates and removes instances; keeps the index of targeting slots by scheme type."""
+    """Creates and removes instances; keeps the index of targeting slots by scheme type.
 
-    def __init__(self, engine) -> None:
-        self.engine = engine
+    Evaluations are bound to ``memory``, ``robot`` and ``clock`` (``clock.tick``,
+    ``clock.now``); spawns and despawns go to ``trace``; ``frequency`` (the engine's,
+    in Hz) sets each leaf's tick period.
+    """
+
+    def __init__(self, memory, robot: Any, clock, trace, frequency: float) -> None:
+        self.memory = memory
+        self.robot = robot
+        self.clock = clock
+        self.trace = trace
+        self.frequency = frequency
         self.targeting: dict[str, dict[int, tuple[Composite, Slot]]] = {}
 
     # -- creation
@@ -109,7 +118,7 @@ class TreeBuilder:
                 slot.instances.append(self.instance(slot.statement, comp, None))
             else:
                 self.targeting.setdefault(slot.statement.targeting, {})[id(slot)] = (comp, slot)
-                for existing in self.engine.memory.keys(slot.statement.targeting):
+                for existing in self.memory.keys(slot.statement.targeting):
                     self.spawn_into(comp, slot, existing)
         return comp
 
@@ -119,7 +128,7 @@ class TreeBuilder:
         if statement.leaf is not None:
             params = {c.key: config_value(c.value, comp.env) for c in statement.config
                       if c.key in statement.leaf.params}
-            inst.leaf = LeafInstance(statement.leaf, inst, params, self.engine.frequency)
+            inst.leaf = LeafInstance(statement.leaf, inst, params, self.frequency)
         elif statement.definition is not None:
             body = statement.definition
             env = dict(body.params)
@@ -130,19 +139,18 @@ class TreeBuilder:
 
     def bind_call(self, slot: EvalSlot, inst: StatementInstance) -> Callable[[], Any]:
         evaluation = slot.evaluation
-        engine = self.engine
         kwargs = {k: config_value(v, inst.env) for k, v in slot.config.items()}
         injected = evaluation.injected
         if "target" in injected:
             kwargs["target"] = inst.key
         if "memory" in injected:
-            kwargs["memory"] = engine.memory
+            kwargs["memory"] = self.memory
         if "robot" in injected:
-            kwargs["robot"] = engine.robot
+            kwargs["robot"] = self.robot
         wants_now = "now" in injected
         check = checker(slot.expected, evaluation.name)
         fn = evaluation.fn
-        clock = engine.clock
+        clock = self.clock
         cache = [-1, None]
 
         def call():
@@ -159,7 +167,7 @@ class TreeBuilder:
         inst = self.instance(slot.statement, comp, key)
         slot.instances.append(inst)
         slot.by_key[key] = inst
-        self.engine.trace.event("spawn", path=inst.path, key=key_text(key))
+        self.trace.event("spawn", path=inst.path, key=key_text(key))
         return inst
 
     # -- memory events
@@ -175,7 +183,7 @@ class TreeBuilder:
                 continue
             slot.instances.remove(inst)
             self.remove(inst)
-            self.engine.trace.event("despawn", path=inst.path, key=key_text(key))
+            self.trace.event("despawn", path=inst.path, key=key_text(key))
 
     def remove(self, inst: StatementInstance) -> None:
         """Forget an instance's subtree: its targeting slots leave the index."""

@@ -67,27 +67,31 @@ class Engine:
         self.program = program
         self.options = options or RunOptions()
         self.frequency = float(self.options.frequency)
-        self.stop_grace = self.options.stop_grace
         self.stderr = self.options.stderr or sys.stderr
         self.clock = Clock()
         self.memory = Memory(lambda: self.clock.now)
         self.trace = Trace(self.options.trace, self.options.keep_trace)
         self.robot = robot
         self.bindings = bindings or bind(program)
-        self.running: set[LeafInstance] = set()
         self.running_order: list[LeafInstance] = []
         self.blocked: dict[LeafInstance, tuple[str, LeafInstance]] = {}
         self.before_tick: list[Callable[["Engine"], None]] = []
         self.after_tick: list[Callable[["Engine"], None]] = []
         self.stop_requested = False
         self.faulted = False
-        self.activation = Activation(self)
-        self.lifecycle = Lifecycle(self)
+        options, clock, trace = self.options, self.clock, self.trace
+        self.activation = Activation(trace, self.fault)
+        self.lifecycle = Lifecycle(clock, self.memory, robot, trace, self.fault, options.stop_grace)
         self.health = Health(self)
         self.trace.event("run", playful_trace=TRACE_VERSION, frequency=self.frequency,
                          duration=self.options.duration, **self.options.metadata)
-        self.tree = TreeBuilder(self)
+        self.tree = TreeBuilder(self.memory, robot, clock, trace, self.frequency)
         self.root = self.tree.root(compile_program(program, self.bindings))
+
+    @property
+    def running(self) -> set[LeafInstance]:
+        """The leaves started and not yet stopped (the lifecycle's)."""
+        return self.lifecycle.running
 
     # ------------------------------------------------------------------ ticks
 
@@ -100,7 +104,7 @@ class Engine:
             hook(self)
         for kind, key in self.memory.take_events():
             (self.tree.key_created if kind == CREATED else self.tree.key_deleted)(key)
-        order = self.activation.active_leaves(self.root)
+        order = self.activation.active_leaves(self.root, clock.now)
         running, blocked = arbitrate(order)
         self.note_blocked(blocked)
         lifecycle = self.lifecycle

@@ -10,10 +10,19 @@ from __future__ import annotations
 
 import math
 import threading
+from typing import TYPE_CHECKING, Any, Callable
 
-from .instances import LeafInstance
+from .instances import LeafInstance, StatementInstance
+
+if TYPE_CHECKING:
+    from .loop import Clock
+    from .memory import Memory
+    from .trace import Trace
 
 EPSILON = 1e-9
+
+Fault = Callable[[StatementInstance, BaseException], None]
+"""Isolates a fault of a statement instance (``Engine.fault``)."""
 
 
 class Worker:
@@ -59,10 +68,22 @@ class Worker:
 
 
 class Lifecycle:
-    """Starts, ticks and stops leaf objects for an engine."""
+    """Starts, ticks and stops leaf objects; owns the set of running leaves.
 
-    def __init__(self, engine) -> None:
-        self.engine = engine
+    A leaf object gets ``memory``, ``robot`` and the engine's clock; a hook that
+    raises goes to ``fault(statement instance, exception)``. ``stop_grace``: wall
+    seconds ``stop()`` waits for a threaded tick still under way.
+    """
+
+    def __init__(self, clock: "Clock", memory: "Memory", robot: Any, trace: "Trace", fault: Fault,
+                 stop_grace: float) -> None:
+        self.clock = clock
+        self.memory = memory
+        self.robot = robot
+        self.trace = trace
+        self.fault = fault
+        self.stop_grace = stop_grace
+        self.running: set[LeafInstance] = set()
         self.thread_errors: list[tuple[LeafInstance, BaseException]] = []
         self._errors_lock = threading.Lock()
 
@@ -71,35 +92,33 @@ class Lifecycle:
         """Create the leaf object on first start; False (and a fault) if its class fails."""
         if leaf.obj is not None:
             return True
-        engine = self.engine
         try:
             obj = leaf.bound.cls()
         except Exception as exc:
-            engine.fault(leaf.statement, exc)
+            self.fault(leaf.statement, exc)
             return False
-        obj.memory = engine.memory
-        obj.robot = engine.robot
+        obj.memory = self.memory
+        obj.robot = self.robot
         obj.target = leaf.statement.key
-        clock = engine.clock
+        clock = self.clock
         obj._clock = lambda: clock.now
         leaf.obj = obj
         return True
 
     def start(self, leaf: LeafInstance) -> bool:
-        engine = self.engine
         if not self.materialize(leaf):
             return False
         obj = leaf.obj
         for name, default in leaf.bound.params.items():
             setattr(obj, name, leaf.params.get(name, getattr(type(obj), name, default)))
         leaf.running = True
-        engine.running.add(leaf)
-        engine.trace.event("start", path=leaf.path)
-        leaf.next_due = engine.clock.now
+        self.running.add(leaf)
+        self.trace.event("start", path=leaf.path)
+        leaf.next_due = self.clock.now
         try:
             obj.start()
         except Exception as exc:
-            engine.fault(leaf.statement, exc)
+            self.fault(leaf.statement, exc)
             self.stop(leaf)
             return False
         if leaf.bound.threaded and leaf.worker is None:
@@ -107,23 +126,19 @@ class Lifecycle:
         return True
 
     def stop(self, leaf: LeafInstance) -> None:
-        engine = self.engine
         if not leaf.running:
             return
         leaf.running = False
-        engine.running.discard(leaf)
+        self.running.discard(leaf)
         if leaf.worker is not None:
-            leaf.worker.wait(engine.stop_grace)
+            leaf.worker.wait(self.stop_grace)
         try:
             leaf.obj.stop()
         except Exception as exc:
-            engine.fault(leaf.statement, exc)
-        engine.trace.event("stop", path=leaf.path)
+            self.fault(leaf.statement, exc)
+        self.trace.event("stop", path=leaf.path)
 
     # -- ticking
-    def due(self, leaf: LeafInstance, now: float) -> bool:
-        return leaf.next_due <= now + EPSILON
-
     def tick(self, leaf: LeafInstance, now: float) -> None:
         period = leaf.period
         leaf.next_due = now if period is None else (math.floor(now / period + EPSILON) + 1) * period
@@ -134,7 +149,7 @@ class Lifecycle:
         try:
             leaf.obj.tick()
         except Exception as exc:
-            self.engine.fault(leaf.statement, exc)
+            self.fault(leaf.statement, exc)
             self.stop(leaf)
 
     def wait_for_threads(self, leaves) -> None:
@@ -152,7 +167,7 @@ class Lifecycle:
         with self._errors_lock:
             errors, self.thread_errors = self.thread_errors, []
         for leaf, exc in errors:
-            self.engine.fault(leaf.statement, exc)
+            self.fault(leaf.statement, exc)
             self.stop(leaf)
 
     def close(self, leaf: LeafInstance) -> None:
