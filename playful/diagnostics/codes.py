@@ -652,7 +652,10 @@ points at the slowest one). Make those ticks faster, run them in a worker thread
 """,
     """
 dawdler     # tick() sleeps 30 ms at 50 Hz: warning: 12 engine ticks overran their 20.0 ms period ...
-""", one_line="warning: {message}")
+""", one_line="warning: {message}", variants={
+    # no leaf ticked since the last report (the time went to evaluations or the machine)
+    "unmeasured": "{count} engine ticks overran their {period_ms:.1f} ms period in the last "
+                  "{seconds:.0f} s; slowest leaf ticks: none measured"})
 
 PF903 = _code(
     "PF903", "blocked-hook", _W,

@@ -1,23 +1,42 @@
-"""Run-time health: wall-clock pacing and overrun warnings, a watchdog for blocking hooks,
-and a note when a leaf is starved of a resource for long. Everything here goes to
-stderr, never into the trace (so lock-step traces stay identical)."""
+"""Run-time health: wall-clock pacing and overrun warnings (PF902), a watchdog for
+blocking hooks (PF903), and a note when a leaf is starved of a resource for long
+(PF904). Everything here is reported as a diagnostic (:mod:`.diagnose`), never
+traced (so lock-step traces stay identical)."""
 
 from __future__ import annotations
 
 import threading
 import time
+from typing import Callable
 
+from .diagnose import Diagnose
 from .instances import LeafInstance
 
 
 class Health:
-    def __init__(self, engine) -> None:
-        self.engine = engine
+    """Times leaf ticks and paces a wall-clock run; reports what goes wrong through ``diagnose``.
+
+    ``tick(leaf, now)`` ticks a leaf (the lifecycle's); the rest are the run's settings
+    (``RunOptions``): the engine frequency, lock-step or not, the watchdog's limit in wall
+    seconds (None or 0: no watchdog), the wall seconds between overrun warnings, and the
+    engine seconds a leaf waits for a resource before a note (wall-clock runs only).
+    """
+
+    def __init__(self, tick: Callable[[LeafInstance, float], None], diagnose: Diagnose, *,
+                 frequency: float, fast: bool, watchdog: float | None,
+                 overrun_report_every: float, starvation_note: float) -> None:
+        self.tick = tick
+        self.diagnose = diagnose
+        self.frequency = frequency
+        self.fast = fast
+        self.watchdog = watchdog
+        self.overrun_report_every = overrun_report_every
+        self.starvation_note = starvation_note
         self.in_call: LeafInstance | None = None  # the leaf whose tick() runs now
         self.calls = 0                             # ticks begun, for the watchdog's sampling
         self.overruns = 0
         self.last_report = time.perf_counter()
-        self.slowest: dict[str, float] = {}
+        self.slowest: dict[LeafInstance, float] = {}
         self._watchdog: threading.Thread | None = None
         self._stop = threading.Event()
         self._warned_calls: set[str] = set()
@@ -26,38 +45,34 @@ class Health:
     def timed_tick(self, leaf: LeafInstance, now: float) -> None:
         self.calls += 1
         self.in_call = leaf
-        if self.engine.options.fast:
-            self.engine.lifecycle.tick(leaf, now)
+        if self.fast:
+            self.tick(leaf, now)
             self.in_call = None
             return
         start = time.perf_counter()
-        self.engine.lifecycle.tick(leaf, now)
+        self.tick(leaf, now)
         self.in_call = None
         spent = time.perf_counter() - start
-        if spent > self.slowest.get(leaf.path, 0.0):
-            self.slowest[leaf.path] = spent
+        if spent > self.slowest.get(leaf, 0.0):
+            self.slowest[leaf] = spent
 
     # -- wall-clock pacing
     def pace(self, start_wall: float, k: int) -> None:
-        target = start_wall + k / self.engine.frequency
+        target = start_wall + k / self.frequency
         lag = time.perf_counter() - target
         if lag < 0:
             time.sleep(-lag)
             return
-        if k and lag > 1.0 / self.engine.frequency:
+        if k and lag > 1.0 / self.frequency:
             self.overruns += 1
             self.report_overruns()
 
     def report_overruns(self) -> None:
         now = time.perf_counter()
-        if now - self.last_report < self.engine.options.overrun_report_every:
+        if now - self.last_report < self.overrun_report_every:
             return
-        period_ms = 1000.0 / self.engine.frequency
         slow = sorted(self.slowest.items(), key=lambda item: -item[1])[:3]
-        named = ", ".join(f"{path} ({seconds * 1000:.1f} ms)" for path, seconds in slow) or "none measured"
-        print(f"warning: {self.overruns} engine ticks overran their {period_ms:.1f} ms period in the "
-              f"last {now - self.last_report:.0f} s; slowest leaf ticks: {named}",
-              file=self.engine.stderr)
+        self.diagnose.tick_overrun(self.overruns, 1.0 / self.frequency, now - self.last_report, slow)
         self.overruns = 0
         self.slowest.clear()
         self.last_report = now
@@ -65,15 +80,13 @@ class Health:
     # -- starvation
     def starving(self, leaf: LeafInstance, resource: str, holder: LeafInstance, now: float) -> None:
         since = leaf.blocked_since
-        limit = self.engine.options.starvation_note
-        if since is not None and now - since >= limit and not leaf.starved_noted:
+        if since is not None and now - since >= self.starvation_note and not leaf.starved_noted:
             leaf.starved_noted = True
-            print(f"note: {leaf.path} has waited {now - since:.0f} s for resource '{resource}', "
-                  f"held by {holder.path}", file=self.engine.stderr)
+            self.diagnose.starved_leaf(leaf, resource, holder, now - since)
 
     # -- watchdog for a hook that blocks the engine
     def start_watchdog(self) -> None:
-        limit = self.engine.options.watchdog
+        limit = self.watchdog
         if limit is None or limit <= 0:
             return
         self._stop.clear()
@@ -98,6 +111,4 @@ class Health:
             path = leaf.path
             if time.perf_counter() - since > limit and path not in self._warned_calls:
                 self._warned_calls.add(path)
-                print(f"warning: tick() of {path} has blocked the engine for more than {limit:g} s; "
-                      "a leaf doing blocking I/O should set `threaded = True`",
-                      file=self.engine.stderr)
+                self.diagnose.blocked_hook(leaf, "tick()", limit)

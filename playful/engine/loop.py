@@ -16,10 +16,12 @@ from typing import IO, Any, Callable
 
 from ..ir.model import Program
 from ..ir.serialize import read as read_ir
+from ..source import SourceMap
 from .activation import Activation
 from .arbiter import arbitrate
 from .bind import Bindings, bind
 from .compile import compile_program
+from .diagnose import Diagnose, Report
 from .health import Health
 from .instances import LeafInstance, StatementInstance, TreeBuilder
 from .memory import CREATED, Memory
@@ -40,7 +42,13 @@ class Clock:
 
 @dataclass
 class RunOptions:
-    """How to run (``playful run``'s options, SPEC §1)."""
+    """How to run (``playful run``'s options, SPEC §1), read when the engine is made.
+
+    ``report`` receives each run-time diagnostic (PF901 fault, PF902 tick overrun,
+    PF903 blocked hook, PF904 starved leaf) as a :class:`~playful.diagnostics.model.Diagnostic`
+    whose span points into ``Engine.sources``; without one, they are written in the text
+    format to ``stderr`` (``sys.stderr`` when None).
+    """
 
     frequency: float = 50.0
     duration: float | None = None
@@ -54,6 +62,7 @@ class RunOptions:
     watchdog: float = 2.0              # wall seconds a hook may block before a warning
     overrun_report_every: float = 5.0  # wall seconds between tick-overrun warnings
     stderr: IO[str] | None = None
+    report: Report | None = None
     metadata: dict[str, Any] = field(default_factory=dict)
 
 
@@ -80,9 +89,14 @@ class Engine:
         self.stop_requested = False
         self.faulted = False
         options, clock, trace = self.options, self.clock, self.trace
+        self.diagnose = Diagnose(program, options.report or self._report_text)
         self.activation = Activation(trace, self.fault)
         self.lifecycle = Lifecycle(clock, self.memory, robot, trace, self.fault, options.stop_grace)
-        self.health = Health(self)
+        self.health = Health(self.lifecycle.tick, self.diagnose, frequency=self.frequency,
+                             fast=options.fast, watchdog=options.watchdog,
+                             overrun_report_every=options.overrun_report_every,
+                             starvation_note=options.starvation_note)
+        self._starvation_note = None if options.fast else options.starvation_note
         self.trace.event("run", playful_trace=TRACE_VERSION, frequency=self.frequency,
                          duration=self.options.duration, **self.options.metadata)
         self.tree = TreeBuilder(self.memory, robot, clock, trace, self.frequency)
@@ -92,6 +106,11 @@ class Engine:
     def running(self) -> set[LeafInstance]:
         """The leaves started and not yet stopped (the lifecycle's)."""
         return self.lifecycle.running
+
+    @property
+    def sources(self) -> SourceMap:
+        """The program's sources (from the IR), which run-time diagnostics point into."""
+        return self.diagnose.sources
 
     # ------------------------------------------------------------------ ticks
 
@@ -128,9 +147,10 @@ class Engine:
             hook(self)
 
     def note_blocked(self, blocked: list[tuple[LeafInstance, str, LeafInstance]]) -> None:
+        """Trace who is newly blocked or unblocked; a leaf starved for long gets a note."""
         now = self.clock.now
         current = {}
-        note_after = self.options.starvation_note
+        note_after = self._starvation_note  # None in lock-step
         for leaf, resource, holder in blocked:
             current[leaf] = (resource, holder)
             previous = self.blocked.get(leaf)
@@ -138,7 +158,7 @@ class Engine:
                 self.trace.event("blocked", path=leaf.path, resource=resource, by=holder.path)
                 if previous is None:
                     leaf.blocked_since = now
-            elif not self.options.fast and now - leaf.blocked_since >= note_after:
+            elif note_after is not None and now - leaf.blocked_since >= note_after:
                 self.health.starving(leaf, resource, holder, now)
         for leaf in self.blocked:
             if leaf not in current:
@@ -149,7 +169,7 @@ class Engine:
     # ------------------------------------------------------------------ faults
 
     def fault(self, inst: StatementInstance, exc: BaseException) -> None:
-        """Isolate a fault: the statement instance backs off; traced; printed once per type."""
+        """Isolate a fault: the statement instance backs off; traced; reported once per type."""
         now = self.clock.now
         inst.fault_until = now + self.options.fault_backoff
         error = f"{type(exc).__name__}: {exc}"
@@ -158,14 +178,15 @@ class Engine:
         kind = type(exc).__name__
         if kind not in inst.faults_shown:
             inst.faults_shown.add(kind)
-            where = inst.statement.location
-            print(f"{where}: fault in {inst.path or '<root>'}: {error}", file=self.stderr)
-            user_frames = [f for f in traceback.extract_tb(exc.__traceback__)
-                           if not f.filename.startswith(ENGINE_DIR)]
-            if user_frames:
-                print("".join(traceback.format_list(user_frames)).rstrip(), file=self.stderr)
+            self.diagnose.fault(inst, error, _user_traceback(exc))
         if self.options.on_fault == "stop":
             self.stop_requested = True
+
+    def _report_text(self, diagnostic) -> None:
+        """Without ``RunOptions.report``: the text format, on ``stderr``."""
+        from ..diagnostics.render.text import render_text
+
+        self.stderr.write(render_text([diagnostic], self.diagnose.sources))
 
     # ------------------------------------------------------------------ running
 
@@ -206,6 +227,12 @@ class Engine:
         for inst in _all_leaves(self.root):
             self.lifecycle.close(inst)
         self.trace.flush()
+
+
+def _user_traceback(exc: BaseException) -> str | None:
+    """The frames of a fault's traceback that are the user's (never the engine's own)."""
+    frames = [f for f in traceback.extract_tb(exc.__traceback__) if not f.filename.startswith(ENGINE_DIR)]
+    return "".join(traceback.format_list(frames)).rstrip() if frames else None
 
 
 def _all_leaves(root):
