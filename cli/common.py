@@ -16,6 +16,10 @@ EXIT_FAILED = 1
 EXIT_USAGE = 2
 EXIT_FAULT_STOP = 3
 
+# The diagnostics formats (playful.diagnostics.render.FORMATS), named here so that the
+# commands' start-up does not load the registry to list them.
+FORMATS = ("text", "json", "github", "sarif")
+
 
 def fail_internal(exc: BaseException) -> "NoReturn":  # noqa: F821 - typing only
     """Report a bug of the toolchain itself (exit 2); the traceback only with PLAYFUL_DEBUG=1."""

@@ -12,9 +12,8 @@ import click
 
 from playful import __version__
 
-from .common import EXIT_FAILED, EXIT_OK, EXIT_USAGE, default_format, guarded, plural, run_console, use_color
-
-FORMATS = ("text", "json", "github", "sarif")
+from .common import (EXIT_FAILED, EXIT_OK, EXIT_USAGE, FORMATS, default_format, guarded, plural, run_console,
+                     use_color)
 
 CHECK_HELP = """Check Playful scripts: parse, resolve, type-check; print diagnostics.
 

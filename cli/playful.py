@@ -9,7 +9,8 @@ import click
 
 from playful import __version__
 
-from .common import EXIT_FAILED, EXIT_FAULT_STOP, EXIT_OK, EXIT_USAGE, default_format, guarded, run_console, use_color
+from .common import (EXIT_FAILED, EXIT_FAULT_STOP, EXIT_OK, EXIT_USAGE, FORMATS, default_format, guarded,
+                     run_console, use_color)
 
 RUN_HELP = """Run a behavior: a .play script (checked and compiled in-process) or a .json IR.
 
@@ -18,6 +19,14 @@ Without --duration the run goes on until Ctrl-C, which stops every leaf and
 flushes the trace. Exit codes: 0 at the end of --duration or on Ctrl-C (also
 after isolated faults), 1 when the script has errors or cannot be loaded, 3 when
 --on-fault stop ended the run.
+
+Diagnostics go to stderr in the --format given: the script's check warnings,
+then what the run reports: PF901 a fault (the statement backs off and is
+retried), PF902 ticks overrunning their period, PF903 a hook blocking the
+engine, PF904 a leaf starved of a resource (`playc explain CODE` says more).
+text and github are written as each happens; json and sarif are one document,
+written when the run ends (at the end of --duration, on Ctrl-C, or when
+--on-fault stop ends it).
 
 \b
 Examples:
@@ -70,9 +79,12 @@ def _sim_options(values) -> dict[str, str]:
 @click.option("--monitor", is_flag=True, help="Show a live tree of the running behavior.")
 @click.option("--on-fault", type=click.Choice(("isolate", "stop")), default="isolate", show_default=True,
               help="isolate: a faulty leaf or evaluation backs off and the run goes on; stop: end the run (exit 3).")
+@click.option("--format", "fmt", type=click.Choice(FORMATS), default=None,
+              help="Diagnostics format on stderr; text and github as each happens, json and sarif "
+                   "as one document when the run ends [default: text; github when GITHUB_ACTIONS=true].")
 @guarded
 def run_command(file, imports, sim, fast, duration, frequency, trace_path, seed, sim_options,
-                perception, record, viewer, monitor, on_fault) -> None:
+                perception, record, viewer, monitor, on_fault, fmt) -> None:
     from playful.cli.run import RunRequest, execute
 
     options = _sim_options(sim_options)
@@ -82,7 +94,7 @@ def run_command(file, imports, sim, fast, duration, frequency, trace_path, seed,
         file=Path(file), display=file, imports=tuple(imports) + ((sim,) if sim else ()), sim=sim,
         fast=fast, duration=duration, frequency=frequency, trace_path=trace_path, seed=seed,
         sim_options=options, record=record, viewer=viewer, monitor=monitor, on_fault=on_fault,
-        diagnostics_format=default_format(), color=use_color(sys.stderr))
+        diagnostics_format=fmt or default_format(), color=use_color(sys.stderr))
     sys.exit(execute(request))
 
 

@@ -36,15 +36,20 @@ def _fail(message: str, code: int) -> int:
     return code
 
 
-def _show_diagnostics(loaded, request: RunRequest) -> None:
-    from playful.diagnostics.render import render
-
-    if loaded.diagnostics:
-        sys.stderr.write(render(loaded.diagnostics, loaded.sources, request.diagnostics_format,
-                                color=request.color))
-
-
 def execute(request: RunRequest) -> int:
+    """Check warnings and run-time diagnostics go to stderr in ``diagnostics_format``: a line
+    format (text, github) as each comes, a document (json, sarif) once, when the run ends."""
+    from playful.diagnostics.render.stream import DiagnosticStream
+
+    diagnostics = DiagnosticStream(request.diagnostics_format, sys.stderr, color=request.color,
+                                   tool="playful")
+    try:
+        return _execute(request, diagnostics)
+    finally:
+        diagnostics.close()
+
+
+def _execute(request: RunRequest, diagnostics) -> int:
     from playful.engine import BindError
     from playful.engine.bind import bind
     from playful.pipeline import LoadError, load
@@ -56,7 +61,7 @@ def execute(request: RunRequest) -> int:
         loaded = load(request.file, request.display, imports)
     except LoadError as exc:
         return _fail(str(exc), EXIT_USAGE if exc.usage else EXIT_FAILED)
-    _show_diagnostics(loaded, request)
+    diagnostics.extend(loaded.diagnostics, loaded.sources)
     if loaded.ir is None:
         return _fail(f"{request.display} has errors; nothing was run", EXIT_FAILED)
     if request.sim is not None and request.sim not in SIMS + ("null",):
@@ -75,11 +80,11 @@ def execute(request: RunRequest) -> int:
         what = "--record" if request.record else "--viewer" if request.viewer else "--sim-option"
         return _fail(f"{what} needs a simulation: add --sim nao", EXIT_FAILED)
     if sim is None:
-        return _run(request, loaded, bindings, None)
-    return _run_sim(request, loaded, bindings, sim)
+        return _run(request, loaded, bindings, diagnostics, None)
+    return _run_sim(request, loaded, bindings, diagnostics, sim)
 
 
-def _run(request: RunRequest, loaded, bindings, robot, session=None, summary=None) -> int:
+def _run(request: RunRequest, loaded, bindings, diagnostics, robot, session=None, summary=None) -> int:
     from playful.engine import Engine, RunOptions
 
     trace_file = None
@@ -98,8 +103,10 @@ def _run(request: RunRequest, loaded, bindings, robot, session=None, summary=Non
         if request.sim is not None:
             metadata.update(sim=request.sim, sim_options=dict(sorted(request.sim_options.items())))
         options = RunOptions(frequency=request.frequency, duration=request.duration, fast=request.fast,
-                             on_fault=request.on_fault, trace=trace_file, metadata=metadata)
+                             on_fault=request.on_fault, trace=trace_file, report=diagnostics,
+                             metadata=metadata)
         engine = Engine(loaded.ir, options, bindings=bindings, robot=robot)
+        diagnostics.include(engine.sources)
         if session is not None:
             if summary is not None:
                 summary.listen(engine.trace)
@@ -172,7 +179,7 @@ class _CliSession:
         return out
 
 
-def _run_sim(request: RunRequest, loaded, bindings, name: str) -> int:
+def _run_sim(request: RunRequest, loaded, bindings, diagnostics, name: str) -> int:
     from playful.sim import SimError, configure_gl, create
     from playful.sim.summary import RunSummary
 
@@ -219,4 +226,5 @@ def _run_sim(request: RunRequest, loaded, bindings, name: str) -> int:
         _CliSession(request, backend, recorder, viewer).close_unused()
         return _fail(str(exc), EXIT_FAILED)
     session = _CliSession(request, backend, recorder, viewer)
-    return _run(request, loaded, bindings, backend.robot, session=session, summary=RunSummary())
+    return _run(request, loaded, bindings, diagnostics, backend.robot, session=session,
+                summary=RunSummary())
