@@ -136,10 +136,16 @@ def test_ctrl_c_stops_every_leaf_and_flushes_the_trace(tmp_path):
 
 
 def test_engine_never_imports_syntax_or_check():
-    for path in (REPO / "playful" / "engine").rglob("*.py"):
-        text = path.read_text("utf-8")
-        for banned in ("syntax", "check"):
-            assert f"from ..{banned}" not in text and f"playful.{banned}" not in text, path
+    """Every engine module, imported in a fresh process, loads neither the parser nor the checker."""
+    code = (
+        "import importlib, pkgutil, sys\n"
+        "import playful.engine\n"
+        "for info in pkgutil.walk_packages(playful.engine.__path__, 'playful.engine.'):\n"
+        "    importlib.import_module(info.name)\n"
+        "print(sorted(m for m in sys.modules if m.startswith(('playful.check', 'playful.syntax', 'lark'))))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout + out.stderr
 
 
 def test_monitor_tree_shows_running_blocked_and_folded_inactive(tmp_path):
