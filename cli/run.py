@@ -106,7 +106,7 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, robot, session=None
                              on_fault=request.on_fault, trace=trace_file, report=diagnostics,
                              metadata=metadata)
         engine = Engine(loaded.ir, options, bindings=bindings, robot=robot)
-        diagnostics.include(engine.sources)
+        diagnostics.include_later(lambda: engine.sources)
         if session is not None:
             if summary is not None:
                 summary.listen(engine.trace)

@@ -15,15 +15,16 @@ thread reports while the engine's thread is blocked.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Callable, Sequence
+from typing import TYPE_CHECKING, Callable, Sequence
 
-from ..diagnostics import codes
-from ..diagnostics.model import Diagnostic, make
 from ..ir.model import Program
-from ..source import SourceFile, SourceMap, Span
 from .instances import LeafInstance, StatementInstance
 
-Report = Callable[[Diagnostic], None]
+if TYPE_CHECKING:  # imported on the first report: a run that reports nothing never loads them
+    from ..diagnostics.model import Diagnostic
+    from ..source import SourceMap, Span
+
+Report = Callable[["Diagnostic"], None]
 
 
 class Diagnose:
@@ -45,6 +46,8 @@ class Diagnose:
         return self._sources
 
     def _read_sources(self) -> None:
+        from ..source import SourceFile, SourceMap
+
         program = self._program
         files = program.sources
         sources = SourceMap()
@@ -60,6 +63,8 @@ class Diagnose:
 
     def span(self, inst: StatementInstance | None) -> Span:
         """The span of a statement instance's statement; none: line 1, column 1 of the program."""
+        from ..source import Span
+
         sources = self.sources
         location = inst.statement.location if inst is not None else None
         source = sources.get(location.file) if location is not None else None
@@ -71,9 +76,15 @@ class Diagnose:
                            source.offset_of(end_line, end_column))
 
     # -- what
+    def _make(self, code: str, span: Span, **fields) -> Diagnostic:
+        from ..diagnostics import codes
+        from ..diagnostics.model import make
+
+        return make(getattr(codes, code), span, **fields)
+
     def fault(self, inst: StatementInstance, error: str, traceback: str | None) -> None:
         """PF901: ``error`` is ``Type: message``; ``traceback`` the user's frames, if any."""
-        self.report(make(codes.PF901, self.span(inst), traceback=traceback,
+        self.report(self._make("PF901", self.span(inst), traceback=traceback,
                          path=inst.path or "<root>", error=error))
 
     def tick_overrun(self, count: int, period: float, seconds: float,
@@ -81,17 +92,17 @@ class Diagnose:
         """PF902, at the slowest leaf (``slowest``: leaves and their slowest tick, slowest first;
         none when no leaf ticked since the last report)."""
         ticks = ", ".join(f"{leaf.path} ({spent * 1000:.1f} ms)" for leaf, spent in slowest)
-        self.report(make(codes.PF902, self.span(slowest[0][0].statement if slowest else None),
+        self.report(self._make("PF902", self.span(slowest[0][0].statement if slowest else None),
                          variant=None if slowest else "unmeasured", count=count,
                          period_ms=period * 1000.0, seconds=seconds, slowest=ticks))
 
     def blocked_hook(self, leaf: LeafInstance, hook: str, limit: float) -> None:
         """PF903: ``hook`` (e.g. ``tick()``) of ``leaf`` has not returned for ``limit`` s."""
-        self.report(make(codes.PF903, self.span(leaf.statement), hook=hook, path=leaf.path,
+        self.report(self._make("PF903", self.span(leaf.statement), hook=hook, path=leaf.path,
                          limit=limit))
 
     def starved_leaf(self, leaf: LeafInstance, resource: str, holder: LeafInstance,
                      seconds: float) -> None:
         """PF904: ``leaf`` has been denied ``resource`` by ``holder`` for ``seconds``."""
-        self.report(make(codes.PF904, self.span(leaf.statement), path=leaf.path,
+        self.report(self._make("PF904", self.span(leaf.statement), path=leaf.path,
                          seconds=seconds, resource=resource, holder=holder.path))

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
-from ...source import SourceMap
-from ..model import Diagnostic
+if TYPE_CHECKING:  # the package is imported by every run; a clean run renders nothing
+    from ...source import SourceMap
+    from ..model import Diagnostic
 
 FORMATS = ("text", "json", "github", "sarif")
 

@@ -11,11 +11,11 @@ has a document to read).
 from __future__ import annotations
 
 import threading
-from typing import IO, Iterable
+from typing import IO, TYPE_CHECKING, Callable, Iterable
 
-from ...source import SourceMap
-from ..model import Diagnostic
-from . import render
+if TYPE_CHECKING:  # loaded once there is something to render: a clean run never imports them
+    from ...source import SourceMap
+    from ..model import Diagnostic
 
 LINE_FORMATS = ("text", "github")
 
@@ -27,16 +27,30 @@ class DiagnosticStream:
         self.fmt = fmt
         self.stream = stream
         self.options = {"color": color, "tool": tool}
-        self.sources = SourceMap()
+        self.sources: SourceMap | None = None
+        self._later: list[Callable[[], SourceMap]] = []
         self.kept: list[Diagnostic] = []
         self._lock = threading.Lock()  # the engine's watchdog reports from its own thread
         self._closed = False
 
     def include(self, sources: SourceMap | None) -> None:
         """Files the diagnostics may point into (a file known already is kept)."""
+        if self.sources is None:
+            from ...source import SourceMap
+
+            self.sources = SourceMap()
         for source in sources or ():
             if self.sources.get(source.path) is None:
                 self.sources.add(source)
+
+    def include_later(self, sources: Callable[[], SourceMap]) -> None:
+        """Files to include once there is something to render (``sources()`` is called then)."""
+        self._later.append(sources)
+
+    def _resolve(self) -> None:
+        later, self._later = self._later, []
+        for sources in later:
+            self.include(sources())
 
     def extend(self, diagnostics: Iterable[Diagnostic], sources: SourceMap | None = None) -> None:
         self.include(sources)
@@ -44,6 +58,9 @@ class DiagnosticStream:
         with self._lock:
             if self.fmt in LINE_FORMATS:
                 if diagnostics:
+                    from . import render
+
+                    self._resolve()
                     self.stream.write(render(diagnostics, self.sources, self.fmt, **self.options))
                     self.stream.flush()
             else:
@@ -58,5 +75,9 @@ class DiagnosticStream:
             if self._closed or self.fmt in LINE_FORMATS:
                 return
             self._closed = True
+            from . import render
+
+            self.include(None)
+            self._resolve()
             self.stream.write(render(self.kept, self.sources, self.fmt, **self.options))
             self.stream.flush()
