@@ -296,3 +296,11 @@ def test_an_ir_tampered_into_a_huge_tree_is_refused_before_anything_is_built(tmp
             definition["statements"].append(copy.deepcopy(definition["statements"][0]))
     assert_refused(run_ir(tmp_path, data), "statement instances, more than 100,000: d0 → d1 → … → d14",
                    "PF109")
+
+
+def test_the_checker_does_not_import_the_ir():
+    """Stages import one way: ``check`` knows nothing of ``ir`` (the pipeline lowers)."""
+    code = ("import sys\nimport playful.check\nfrom playful.pipeline import check_file\n"
+            "print(sorted(m for m in sys.modules if m.startswith(('playful.ir', 'playful.engine'))))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout + out.stderr
