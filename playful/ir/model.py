@@ -428,6 +428,8 @@ class _Shape:
 
     def object(self, data: Any, where: str, required: tuple[str, ...],
                optional: tuple[str, ...] = ()) -> dict[str, Any]:
+        if type(data) is dict and len(data) == len(required) and all(k in data for k in required):
+            return data  # the common case, checked at once
         if type(data) is not dict:
             raise self.fail(where, f"expected an object, found {_json_type(data)}")
         missing = [k for k in required if k not in data]
@@ -473,6 +475,9 @@ class _Shape:
 
     # -- parts
     def span(self, data: Any, where: str) -> Span:
+        if (type(data) is list and len(data) == 5 and all(type(v) is int for v in data)
+                and data[0] >= 0 and min(data[1], data[2], data[3], data[4]) >= 1):
+            return Span(*data)  # the common case, checked at once
         items = self.array(data, where)
         if len(items) != 5:
             raise self.fail(where, "a span has 5 integers [source, line, column, end line, end column]")
@@ -539,9 +544,14 @@ class _Shape:
                           self.value(data["value"], f"{where}/value"),
                           self.span(data["span"], f"{where}/span"))
 
+    _STATEMENT = ("node", "kind", "targeting", "whenever", "priority", "switch", "config", "span",
+                  "statement_span")
+
     def statement(self, data: Any, where: str) -> Statement:
-        self.object(data, where, ("node", "kind", "targeting", "whenever", "priority", "switch",
-                                  "config", "span", "statement_span"))
+        plain = self.plain_statement(data)
+        if plain is not None:
+            return plain
+        self.object(data, where, self._STATEMENT)
         priorities = []
         for i, p in enumerate(self.array(data["priority"], f"{where}/priority")):
             at = f"{where}/priority/{i}"
@@ -568,6 +578,22 @@ class _Shape:
             span=self.span(data["span"], f"{where}/span"),
             statement_span=self.span(data["statement_span"], f"{where}/statement_span"),
         )
+
+    def plain_statement(self, data: Any) -> Statement | None:
+        """The commonest statement, a bare node (no clauses, no config), read without building a
+        path for every field; None for anything else, which :meth:`statement` reads in full."""
+        if (type(data) is not dict or len(data) != 9 or data.get("whenever") != []
+                or data.get("priority") != [] or data.get("switch") != [] or data.get("config") != []):
+            return None
+        node, kind, targeting = data.get("node"), data.get("kind"), data.get("targeting")
+        if type(node) is not str or kind not in (LEAF, DEFINITION) or type(kind) is not str or not (
+                targeting is None or type(targeting) is str) or "span" not in data:
+            return None
+        try:
+            span, statement_span = self.span(data["span"], ""), self.span(data.get("statement_span"), "")
+        except IRError:
+            return None
+        return Statement(node, kind, targeting, (), (), (), (), span, statement_span)
 
     def machine(self, data: Any, where: str) -> Machine | None:
         if data is None:
