@@ -5,7 +5,6 @@ Regenerate goldens after an intended change with ``PLAYFUL_UPDATE_GOLDEN=1``.
 
 from __future__ import annotations
 
-import re
 import shutil
 from pathlib import Path
 

@@ -17,7 +17,6 @@ import pytest
 from click.testing import CliRunner
 
 from playful.cli import playful as playful_cli
-from playful.ir.serialize import dump
 from playful.pipeline import compile_file
 
 from helpers import PAPER

@@ -16,8 +16,8 @@ from typing import Iterator
 
 from ..expansion import chain_text, expanded_size
 from .model import (
-    ARITHMETIC, BOOLEAN_OPS, COMPARISONS, DEFINITION, LEAF, Body, Bool, ConfigItem, Definition,
-    EvaluationRef, Expr, IRError, Number, Operation, ParamRef, Program, Span, Statement,
+    ARITHMETIC, BOOLEAN_OPS, DEFINITION, LEAF, Body, Bool, Definition,
+    EvaluationRef, Expr, IRError, Number, Operation, Program, Span, Statement,
     statement_expressions,
 )
 
@@ -370,4 +370,4 @@ def _dependency_order(program: Program) -> list[Definition]:
     return order
 
 
-__all__ = ["validate", "IRError", "ConfigItem"]
+__all__ = ["validate", "IRError"]
