@@ -32,6 +32,18 @@ def fail_internal(exc: BaseException) -> "NoReturn":  # noqa: F821 - typing only
     sys.exit(EXIT_USAGE)
 
 
+def _reader_went_away() -> "NoReturn":  # noqa: F821 - typing only
+    """stdout's reader closed it (``playc check … | head``): stop quietly, as Unix tools do.
+    Python would report the broken pipe again when it flushes stdout at exit, so stdout is
+    pointed at /dev/null first."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+    sys.exit(EXIT_FAILED)
+
+
 def guarded(fn):
     """Run a command body; anything unexpected becomes an internal error, never a traceback."""
 
@@ -44,6 +56,8 @@ def guarded(fn):
         except KeyboardInterrupt:
             click.echo("interrupted", err=True)
             sys.exit(130)
+        except BrokenPipeError:
+            _reader_went_away()
         except Exception as exc:  # noqa: BLE001 - the last line of defence
             fail_internal(exc)
 

@@ -145,3 +145,14 @@ def test_console_script_runs():
     exe = Path(sys.executable).parent / "playc"
     out = subprocess.run([str(exe), "check", "-I", "nao", ALG2], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
+
+
+def test_a_reader_that_goes_away_is_no_internal_error(tmp_path):
+    """``playc check … | head -1``: the pipe closes early; playc stops quietly."""
+    script = tmp_path / "many.play"
+    script.write_text("".join(f"nowhere_{i}\n" for i in range(3000)))
+    exe = Path(sys.executable).parent / "playc"
+    pipeline = subprocess.run(f"'{exe}' check '{script}' | head -1", shell=True, capture_output=True,
+                              text=True, timeout=60)
+    assert "PF101" in pipeline.stdout
+    assert "internal error" not in pipeline.stderr and "Traceback" not in pipeline.stderr, pipeline.stderr
