@@ -12,7 +12,9 @@
 
 Runs are always lock-step (``--fast``) and deterministic. ``robot=`` hands any
 object to the leaves as ``self.robot`` (a fake robot, or a recorder the test
-inspects afterwards).
+inspects afterwards). A vocabulary that drives a robot (``import nao``) needs one:
+without ``robot=`` the scenario is refused with a :class:`ScenarioError` before anything runs,
+as ``playful run`` refuses it without ``--sim``.
 """
 
 from __future__ import annotations
@@ -27,7 +29,8 @@ from .pipeline import load
 
 
 class ScenarioError(AssertionError):
-    """The script did not compile; the message holds its diagnostics."""
+    """The script did not compile (the message holds its diagnostics), or its vocabulary drives a
+    robot and no ``robot=`` was given (the message ``playful run`` gives without ``--sim``)."""
 
 
 def _key(key: Key | str | tuple) -> Key:
@@ -74,9 +77,16 @@ class Scenario:
             from .diagnostics.render import render
 
             raise ScenarioError(render(loaded.diagnostics, loaded.sources, "text"))
+        from .engine.bind import bind
+
+        bindings = bind(loaded.ir)
+        needed = bindings.requires_sim()
+        if needed and self.robot is None:
+            raise ScenarioError(f"the vocabulary of {self.path} drives a robot: run it with "
+                                f"--sim {', '.join(sorted(needed))}")
         options = RunOptions(frequency=self.frequency, duration=duration, fast=True,
                              keep_trace=True, trace=trace, watchdog=0)
-        engine = Engine(loaded.ir, options, robot=self.robot)
+        engine = Engine(loaded.ir, options, bindings=bindings, robot=self.robot)
         pending = sorted(self.actions, key=lambda a: a.at)
 
         def inject(engine: Engine) -> None:

@@ -246,3 +246,27 @@ def test_numpy_scalars_are_accepted_as_booleans_and_numbers():
     assert is_number(numpy.float64(1.5)) and is_number(numpy.int32(2))
     assert not is_number(numpy.bool_(True)) and not is_boolean(numpy.float64(1.0))
     assert not is_number(True) and not is_boolean(1)
+
+
+def test_a_robot_vocabulary_without_a_robot_is_refused_as_playful_run_refuses_it(tmp_path, capfd):
+    from click.testing import CliRunner
+
+    from playful.cli import playful
+    from playful.testing import ScenarioError
+
+    script = tmp_path / "chase.play"
+    script.write_text("import nao\n\nball_detection\nhead_search\n")
+    with pytest.raises(ScenarioError) as refused:
+        Scenario(script).run(1.0)
+    assert isinstance(refused.value, AssertionError)
+    assert str(refused.value) == f"the vocabulary of {script} drives a robot: run it with --sim nao"
+    assert "Traceback" not in capfd.readouterr().err  # refused before any leaf ran
+    cli = CliRunner().invoke(playful.main, ["run", str(script), "--fast", "--duration", "1"])
+    assert cli.exit_code == 1 and f"playful: {refused.value}" in cli.output
+
+
+def test_a_robot_vocabulary_with_a_robot_object_runs(tmp_path):
+    script = tmp_path / "chase.play"
+    script.write_text("import nao\n\nball_detection\n")
+    result = Scenario(script, robot=object()).run(0.1)
+    assert result.reason == "duration" and result.of("start", "ball_detection")
