@@ -47,6 +47,44 @@ def main() -> None:
     """
 
 
+MAX_FREQUENCY = 1e6   # Hz: above it engine time k/F stops advancing in floating point
+MAX_TICKS = 1e12      # ticks of one --duration at --frequency
+
+
+class PositiveSeconds(click.ParamType):
+    """A finite number > 0 (and at most ``high``): NaN, infinities, zero and negatives are usage errors."""
+
+    name = "float"
+
+    def __init__(self, high: float | None = None, unit: str = "") -> None:
+        self.high = high
+        self.unit = unit
+
+    def convert(self, value, param, ctx):
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            self.fail(f"{value!r} is not a number.", param, ctx)
+        if number != number or number in (float("inf"), float("-inf")):
+            self.fail(f"{value!r} is not a finite number.", param, ctx)
+        if number <= 0:
+            self.fail(f"{value!r} is not a positive number.", param, ctx)
+        if self.high is not None and number > self.high:
+            self.fail(f"{value!r} is more than {self.high:g}{self.unit} (engine time k/F could not advance).",
+                      param, ctx)
+        return number
+
+
+def _check_timing(fast: bool, duration: float | None, frequency: float) -> None:
+    """A --duration/--frequency pair of more than MAX_TICKS ticks is a usage error; --fast without
+    --duration says once that it runs until Ctrl-C."""
+    if duration is not None and duration * frequency > MAX_TICKS:
+        raise click.BadParameter(f"{duration:g} s at {frequency:g} Hz is {duration * frequency:.3g} ticks, "
+                                 f"more than {MAX_TICKS:g}.", param_hint="'--duration'")
+    if fast and duration is None:
+        print("playful: --fast without --duration runs until Ctrl-C", file=sys.stderr)
+
+
 def _sim_options(values) -> dict[str, str]:
     options = {}
     for item in values:
@@ -63,10 +101,10 @@ def _sim_options(values) -> dict[str, str]:
               help="Vocabulary visible to a .play script, as if it said `import VOCAB` (repeatable).")
 @click.option("--sim", metavar="NAME", default=None, help="Simulation backend (e.g. nao); implies --import NAME.")
 @click.option("--fast", is_flag=True, help="Lock-step: engine time advances as fast as possible, deterministically.")
-@click.option("--duration", type=click.FloatRange(min=0), default=None, metavar="SECONDS",
-              help="Engine seconds to run [default: until Ctrl-C].")
-@click.option("--frequency", type=click.FloatRange(min=0, min_open=True), default=50.0, show_default=True,
-              metavar="HZ", help="Engine tick rate.")
+@click.option("--duration", type=PositiveSeconds(), default=None, metavar="SECONDS",
+              help="Engine seconds to run (finite, > 0) [default: until Ctrl-C].")
+@click.option("--frequency", type=PositiveSeconds(MAX_FREQUENCY, " Hz"), default=50.0, show_default=True,
+              metavar="HZ", help="Engine tick rate (finite, > 0, at most 1e6).")
 @click.option("--trace", "trace_path", type=click.Path(dir_okay=False), default=None, metavar="FILE.jsonl",
               help="Write every event (start, stop, switch, spawn, despawn, fault, ...) as JSON lines.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed for everything random (sims).")
@@ -87,6 +125,7 @@ def run_command(file, imports, sim, fast, duration, frequency, trace_path, seed,
                 perception, record, viewer, monitor, on_fault, fmt) -> None:
     from playful.cli.run import RunRequest, execute
 
+    _check_timing(fast, duration, frequency)
     options = _sim_options(sim_options)
     if perception:
         options["perception"] = perception

@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 from click.testing import CliRunner
 
 from playful.cli import playc, playful
@@ -180,3 +181,43 @@ def test_monitor_option_runs(tmp_path):
     assert result.exit_code == 0, result.output
     # the final frame of the live tree: the end time, and the leaves by name
     assert "t = 1.50 s" in result.output and "chatting" in result.output and "count" in result.output
+
+
+@pytest.mark.parametrize("option, value, says", [
+    ("--frequency", "inf", "is not a finite number"),
+    ("--frequency", "-inf", "is not a finite number"),
+    ("--frequency", "nan", "is not a finite number"),
+    ("--frequency", "0", "is not a positive number"),
+    ("--frequency", "-50", "is not a positive number"),
+    ("--frequency", "1e308", "k/F could not advance"),
+    ("--frequency", "2e6", "k/F could not advance"),
+    ("--frequency", "fifty", "is not a number"),
+    ("--duration", "nan", "is not a finite number"),
+    ("--duration", "inf", "is not a finite number"),
+    ("--duration", "0", "is not a positive number"),
+    ("--duration", "-1", "is not a positive number"),
+    ("--duration", "1e300", "ticks, more than 1e+12"),
+])
+def test_a_bad_frequency_or_duration_is_a_usage_error(option, value, says):
+    args = ["run", HELLO, "--fast", option, value] + (["--duration", "1"] if option == "--frequency" else [])
+    result = run(*args)
+    assert result.exit_code == 2, result.output
+    assert f"Invalid value for '{'--duration' if 'ticks' in says else option}'" in result.output
+    assert says in result.output and "Hello" not in result.output
+
+
+def test_a_duration_and_frequency_needing_too_many_ticks_is_a_usage_error():
+    result = run("run", HELLO, "--fast", "--frequency", "1e6", "--duration", "2e6")
+    assert result.exit_code == 2 and "Invalid value for '--duration'" in result.output
+    assert run("run", HELLO, "--fast", "--frequency", "1000", "--duration", "0.01").exit_code == 0
+
+
+def test_fast_without_duration_says_it_runs_until_ctrl_c(monkeypatch):
+    import playful.cli.run as run_module
+
+    requests = []
+    monkeypatch.setattr(run_module, "execute", lambda request: requests.append(request) or 0)
+    result = run("run", HELLO, "--fast")
+    assert result.exit_code == 0 and requests and requests[0].duration is None
+    assert result.output.count("playful: --fast without --duration runs until Ctrl-C") == 1
+    assert "Ctrl-C" not in run("run", HELLO, "--fast", "--duration", "0.1").output
