@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -28,12 +29,20 @@ def parse_bool(text: str) -> bool:
     raise ValueError("expected true or false")
 
 
+def finite(text: str) -> float:
+    """A float that is neither NaN nor an infinity (nothing reaches the physics as either)."""
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"{text.strip()!r} is not a finite number")
+    return value
+
+
 def parse_floats(count: tuple[int, ...]) -> Callable[[str], tuple[float, ...]]:
     def parse(text: str) -> tuple[float, ...]:
         parts = [p for p in text.replace(";", ",").split(",") if p.strip()]
         if len(parts) not in count:
             raise ValueError(f"expected {' or '.join(str(c) for c in count)} comma-separated numbers")
-        return tuple(float(p) for p in parts)
+        return tuple(finite(p) for p in parts)
     return parse
 
 
@@ -56,11 +65,13 @@ def choice(*names: str) -> Callable[[str], str]:
 
 
 def bounded(kind: type, low: float | None = None, high: float | None = None) -> Callable[[str], Any]:
+    """A number of ``kind`` (finite) from ``low`` to ``high`` (inclusive; None: unbounded)."""
     def parse(text: str):
-        value = kind(text)
+        value = finite(text) if kind is float else kind(text)
         if low is not None and value < low or high is not None and value > high:
-            raise ValueError(f"expected a value from {low} to {high}" if high is not None
-                             else f"expected a value >= {low}")
+            raise ValueError(f"expected a value from {low:g} to {high:g}" if high is not None and low is not None
+                             else f"expected a value <= {high:g}" if high is not None
+                             else f"expected a value >= {low:g}")
         return value
     return parse
 

@@ -21,6 +21,9 @@ from .driver import NaoDriver
 from .perception import GeometricPerception, RenderPerception
 from .robot import Battery, MujocoNao
 
+ROBOT_RADIUS = 0.15   # m: the robot's footprint (torso, feet), kept clear of the walls, obstacles and balls
+MAX_NOISE = 100.0     # px: geometric perception's pixel noise sigma (the head camera is 160 px wide)
+
 OPTIONS = (
     Option("balls", bounded(int, 0, len(scene.BALL_COLORS)), 1, "number of balls (colours red, green, blue, "
            "yellow in that order), placed 0.8-2.0 m from the robot, >= 0.5 m apart, on clear straight paths", "int"),
@@ -28,13 +31,17 @@ OPTIONS = (
            "geometric (field of view + occlusion rays + noise, no OpenGL) or render (head camera images, "
            "colour segmentation)", "geometric|render"),
     Option("battery", bounded(float, 0.0, 1.0), 1.0, "initial state of charge (0..1)", "float"),
-    Option("battery_drain", bounded(float, 0.0), 1 / 5400, "minimum drain per second while not sitting "
-           "(walking at full speed doubles it); 1/5400 = a 90 min autonomy", "float"),
-    Option("battery_charge", bounded(float, 0.0), 1 / 3600, "charge per second while sitting", "float"),
-    *(Option(color, parse_floats((2,)), None, f"X,Y: put the {color} ball there (world metres; adds it)", "x,y")
+    Option("battery_drain", bounded(float, 0.0, 1.0), 1 / 5400, "minimum drain per second while not sitting "
+           "(0..1; walking at full speed doubles it); 1/5400 = a 90 min autonomy", "float"),
+    Option("battery_charge", bounded(float, 0.0, 1.0), 1 / 3600, "charge per second while sitting (0..1)", "float"),
+    *(Option(color, parse_floats((2,)), None, f"X,Y: put the {color} ball there (world metres, inside the "
+             f"walls at +-{scene.ARENA_HALF:g} m, not in an obstacle or on the robot; adds it)", "x,y")
       for color in scene.BALL_COLORS),
-    Option("robot", parse_floats((2, 3)), (0.0, 0.0, 0.0), "X,Y[,YAW]: the robot's start pose", "x,y[,yaw]"),
-    Option("noise", bounded(float, 0.0), 1.0, "geometric perception: pixel noise sigma (px)", "float"),
+    Option("robot", parse_floats((2, 3)), (0.0, 0.0, 0.0), "X,Y[,YAW]: the robot's start pose (metres, inside "
+           f"the walls at +-{scene.ARENA_HALF:g} m and {ROBOT_RADIUS:g} m clear of them and of the obstacles; "
+           "YAW in radians, -2pi..2pi)", "x,y[,yaw]"),
+    Option("noise", bounded(float, 0.0, MAX_NOISE), 1.0, f"geometric perception: pixel noise sigma "
+           f"(px, 0..{MAX_NOISE:g})", "float"),
     Option("dropout", bounded(float, 0.0, 1.0), 0.05, "geometric perception: probability of missing a ball "
            "up to 2.5 m (rising to 0.5 at 4 m)", "float"),
     Option("cameras", choice("switch", "both", "top"), "switch", "which head camera looks: switch (one image "
@@ -64,6 +71,59 @@ def _segment_distance(p, a, b) -> float:
     length2 = dx * dx + dy * dy
     t = 0.0 if length2 == 0 else max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / length2))
     return math.hypot(p[0] - (ax + t * dx), p[1] - (ay + t * dy))
+
+
+def _obstacle_distance(x: float, y: float, obstacle) -> float:
+    """Metres from (x, y) to an obstacle's footprint (0 inside it)."""
+    _, kind, ox, oy, size, yaw = obstacle
+    dx, dy = x - ox, y - oy
+    if kind != "box":
+        return max(0.0, math.hypot(dx, dy) - size[0])
+    c, s = math.cos(yaw), math.sin(yaw)
+    lx, ly = c * dx + s * dy, -s * dx + c * dy
+    return math.hypot(max(0.0, abs(lx) - size[0]), max(0.0, abs(ly) - size[1]))
+
+
+def _check_position(key: str, text: str, x: float, y: float, clearance: float, what: str,
+                    obstacles: bool) -> None:
+    """A clear :class:`SimError` for a position outside the walls or inside (or touching) an obstacle."""
+    limit = scene.ARENA_HALF - clearance
+    if not (abs(x) <= limit and abs(y) <= limit):
+        raise SimError(f"--sim-option {key}={text}: the {what} must be inside the walls: x and y from "
+                       f"{-limit:g} to {limit:g} m")
+    for obstacle in scene.OBSTACLES if obstacles else ():
+        if _obstacle_distance(x, y, obstacle) < clearance:
+            name, _, ox, oy, _, _ = obstacle
+            raise SimError(f"--sim-option {key}={text}: the {what} would be inside the obstacle {name} at "
+                           f"{ox:g},{oy:g}; keep it {clearance:g} m clear of it (or obstacles=false)")
+
+
+def settings(options: dict[str, str] | None = None) -> dict[str, Any]:
+    """Parsed and checked ``--sim-option`` values: every number finite and in range, the robot and the
+    balls inside the walls, clear of the obstacles and of each other (a :class:`SimError` otherwise)."""
+    given = dict(options or {})
+    values = parse_options(OPTIONS, given, "nao")
+    robot = values["robot"]
+    if len(robot) == 3 and not -math.tau <= robot[2] <= math.tau:
+        raise SimError(f"--sim-option robot={given['robot']}: YAW is in radians, from -2pi to 2pi")
+    if "robot" in given:
+        _check_position("robot", given["robot"], robot[0], robot[1], ROBOT_RADIUS, "robot", values["obstacles"])
+    placed: dict[str, tuple[float, float]] = {}
+    for color in scene.BALL_COLORS:
+        if values[color] is None:
+            continue
+        x, y = values[color]
+        text = given[color]
+        _check_position(color, text, x, y, scene.BALL_RADIUS, f"{color} ball", values["obstacles"])
+        if math.hypot(x - robot[0], y - robot[1]) < ROBOT_RADIUS + scene.BALL_RADIUS:
+            raise SimError(f"--sim-option {color}={text}: the {color} ball would be on the robot; keep it "
+                           f"{ROBOT_RADIUS + scene.BALL_RADIUS:g} m from the robot's start position")
+        for other, (ox, oy) in placed.items():
+            if math.hypot(x - ox, y - oy) < 2 * scene.BALL_RADIUS:
+                raise SimError(f"--sim-option {color}={text}: the {color} ball would be inside the {other} "
+                               f"ball; keep their centres {2 * scene.BALL_RADIUS:g} m apart")
+        placed[color] = (x, y)
+    return values
 
 
 def place_balls(rng: np.random.Generator, start: tuple[float, float, float], colors: tuple[str, ...],
@@ -111,7 +171,7 @@ class NaoBackend(Backend):
     name = "nao"
 
     def __init__(self, seed: int = 0, options: dict[str, str] | None = None) -> None:
-        values = parse_options(OPTIONS, dict(options or {}), "nao")
+        values = settings(options)
         self.settings = values
         self.seed = seed
         placement_seq, perception_seq = np.random.SeedSequence(seed).spawn(2)
