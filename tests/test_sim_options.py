@@ -164,3 +164,27 @@ def test_hostile_values_through_the_command_line_end_cleanly(tmp_path):
         assert proc.returncode == 1, (case, err)
         assert f"\nplayful: --sim-option {case}: " in "\n" + err and "Traceback" not in err, err
     assert good.returncode == 0, good.stderr
+
+
+def test_non_finite_commands_from_leaves_never_reach_mujoco():
+    """A scheme pushed from outside (``playful memory``, a test) may carry NaN: the driver holds or
+    stops instead of handing it to the physics."""
+    from playful.sim.nao import NaoBackend
+
+    sim = NaoBackend(options={"balls": "0"})
+    try:
+        sim.check_period(50)
+        robot = sim.robot
+        robot.set_walk(float("nan"), float("inf"), float("-inf"))
+        robot.set_head(float("nan"), float("inf"), speed=float("nan"))
+        robot.look_towards((float("nan"), 1.0, 0.0))
+        for _ in range(25):
+            sim.step(0.02)
+        robot.kick("left", distance=float("nan"))
+        for _ in range(25):
+            sim.step(0.02)
+        assert np.all(np.isfinite(sim.driver.data.qpos)) and np.all(np.isfinite(sim.driver.data.ctrl))
+        assert all(math.isfinite(v) for v in robot.pose() + robot.head_angles() + robot.walk_velocity())
+        assert robot.walk_velocity()[0] == 0.0  # NaN forward: no walk
+    finally:
+        sim.close()

@@ -30,6 +30,12 @@ WZ_MAX = 0.5
 ACCEL = 0.3        # m/s^2
 ACCEL_YAW = 1.5    # rad/s^2
 
+def clamp(value: float, low: float, high: float, fallback: float) -> float:
+    """``value`` clipped to [low, high]; ``fallback`` when it is NaN (nothing reaches MuJoCo as NaN)."""
+    value = float(value)
+    return fallback if value != value else min(max(value, low), high)
+
+
 # HeadPitch limits (deg) as a function of |HeadYaw| (deg): keeps the head off the shell.
 _PITCH_TABLE = np.array([
     (0.0, -38.5, 29.5), (27.9, -38.5, 24.2), (43.3, -31.4, 21.2), (51.7, -27.5, 18.9),
@@ -193,17 +199,17 @@ class NaoDriver:
         """NAOqi ``setAngles``: targets clipped to the limits, reached at ``fraction`` of max speed."""
         for name, value in zip(names, values):
             i = self.index[name]
-            self.target[i] = min(max(value, self.lower[i]), self.upper[i])
-            self.fraction[i] = min(max(fraction, 0.01), 1.0)
+            self.target[i] = clamp(value, self.lower[i], self.upper[i], self.target[i])
+            self.fraction[i] = clamp(fraction, 0.01, 1.0, self.fraction[i])
 
     def set_head(self, yaw: float, pitch: float, fraction: float = 0.3) -> None:
-        yaw = min(max(yaw, self.lower[0]), self.upper[0])
+        yaw = clamp(yaw, self.lower[0], self.upper[0], self.target[0])
         lo, hi = pitch_limits(yaw)
-        self.set_joints(("HeadYaw", "HeadPitch"), (yaw, min(max(pitch, lo), hi)), fraction)
+        self.set_joints(("HeadYaw", "HeadPitch"), (yaw, clamp(pitch, lo, hi, self.target[1])), fraction)
 
     def set_walk(self, vx: float, vy: float, wz: float) -> None:
-        self.walk.command[:] = (min(max(vx, VX_RANGE[0]), VX_RANGE[1]), min(max(vy, -VY_MAX), VY_MAX),
-                                min(max(wz, -WZ_MAX), WZ_MAX))
+        self.walk.command[:] = (clamp(vx, *VX_RANGE, 0.0), clamp(vy, -VY_MAX, VY_MAX, 0.0),
+                                clamp(wz, -WZ_MAX, WZ_MAX, 0.0))
 
     def go_posture(self, name: str, fraction: float = 0.3) -> None:
         if name == self.posture and self.posture_settled:
@@ -229,7 +235,7 @@ class NaoDriver:
         if not self.can_walk or self.kick_state is not None or foot not in KICK_SPOT:
             return False
         side = "L" if foot == "left" else "R"
-        fraction = min(max(fraction, 0.05), 1.0)
+        fraction = clamp(fraction, 0.05, 1.0, 0.5)
         self.kick_state = {"side": side, "fraction": fraction, "phase": 0, "t": 0.0}
         self.walk.command[:] = 0
         self._emit("kick", foot=foot, strength=round(fraction, 3))
