@@ -90,3 +90,16 @@ def test_algorithm2_with_rendered_perception_reaches_the_ball():
     geometric = run_sim(EXAMPLES / "algorithm2.play", 30.0, seed=1)
     reached, reference = run.reached("red"), geometric.reached("red")
     assert reached is not None and reference is not None and abs(reached - reference) < 2.0
+
+
+def test_importing_the_nao_sim_chooses_headless_gl_before_mujoco_loads():
+    """MuJoCo picks its GL backend once, when first imported: importing the sim directly (not
+    through ``playful.sim.create``) must still give EGL, or a later renderer crashes headless."""
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
+    code = "import os, playful.sim.nao, mujoco; print(os.environ.get('MUJOCO_GL'))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
+    assert out.stdout.strip() == "egl"

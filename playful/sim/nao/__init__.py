@@ -14,12 +14,16 @@ from typing import Any
 
 import numpy as np
 
-from ..backend import Backend
+from .. import configure_gl
+
+configure_gl()  # before the driver imports mujoco, which picks its GL backend once, at import
+
+from ..backend import Backend  # noqa: E402 - after configure_gl, on purpose
 from ..options import Option, SimError, bounded, choice, parse_bool, parse_floats, parse_options, parse_size
-from . import scene
-from .driver import NaoDriver
-from .perception import GeometricPerception, RenderPerception
-from .robot import Battery, MujocoNao
+from . import scene  # noqa: E402
+from .driver import NaoDriver  # noqa: E402
+from .perception import GeometricPerception, RenderPerception  # noqa: E402
+from .robot import Battery, MujocoNao  # noqa: E402
 
 ROBOT_RADIUS = 0.15   # m: the robot's footprint (torso, feet), kept clear of the walls, obstacles and balls
 MAX_NOISE = 100.0     # px: geometric perception's pixel noise sigma (the head camera is 160 px wide)
