@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .common import EXIT_FAILED, EXIT_FAULT_STOP, EXIT_OK, EXIT_USAGE
+from .stopping import Signalled, StopOnSignal
 
 SIMS = ("nao", "none")
 
@@ -44,12 +45,16 @@ def execute(request: RunRequest) -> int:
     diagnostics = DiagnosticStream(request.diagnostics_format, sys.stderr, color=request.color,
                                    tool="playful")
     try:
-        return _execute(request, diagnostics)
+        with StopOnSignal() as signals:
+            return _execute(request, diagnostics, signals)
+    except Signalled as exc:  # before the run began: nothing to stop
+        print("playful: interrupted", file=sys.stderr)
+        return exc.exit_code
     finally:
         diagnostics.close()
 
 
-def _execute(request: RunRequest, diagnostics) -> int:
+def _execute(request: RunRequest, diagnostics, signals: StopOnSignal) -> int:
     from playful.engine import BindError
     from playful.engine.bind import bind
     from playful.pipeline import LoadError, load
@@ -79,13 +84,21 @@ def _execute(request: RunRequest, diagnostics) -> int:
     if sim is None and (request.record or request.viewer or request.sim_options):
         what = "--record" if request.record else "--viewer" if request.viewer else "--sim-option"
         return _fail(f"{what} needs a simulation: add --sim nao", EXIT_FAILED)
+    if request.record:
+        from playful.sim.recording import suffix_problem
+
+        problem = suffix_problem(request.record)
+        if problem is not None:
+            return _fail(problem, EXIT_USAGE)
     if sim is None:
-        return _run(request, loaded, bindings, diagnostics, None)
-    return _run_sim(request, loaded, bindings, diagnostics, sim)
+        return _run(request, loaded, bindings, diagnostics, signals, None)
+    return _run_sim(request, loaded, bindings, diagnostics, signals, sim)
 
 
-def _run(request: RunRequest, loaded, bindings, diagnostics, robot, session=None, summary=None) -> int:
+def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSignal, robot, session=None,
+         summary=None) -> int:
     from playful.engine import Engine, RunOptions
+    from playful.engine.trace import TraceFile
 
     trace_file = None
     reason = "duration"
@@ -94,7 +107,7 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, robot, session=None
         if request.trace_path:
             try:
                 Path(request.trace_path).parent.mkdir(parents=True, exist_ok=True)
-                trace_file = open(request.trace_path, "w", encoding="utf-8")
+                trace_file = TraceFile(request.trace_path)
             except OSError as exc:
                 if session is not None:
                     session.close_unused()
@@ -111,6 +124,7 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, robot, session=None
             if summary is not None:
                 summary.listen(engine.trace)
             session.attach(engine)
+        signals.attach(engine)
         if request.monitor:
             from playful.engine.monitor import attach_monitor
 
@@ -123,10 +137,13 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, robot, session=None
             session.finish(engine)
         if trace_file is not None:
             trace_file.close()
+    trace_error = engine.trace.error if engine is not None else None
     if session is not None and summary is not None and engine is not None:
         print(summary.text(sim=request.sim, seed=request.seed, engine_seconds=engine.clock.now,
                            wall_seconds=session.wall_seconds, outputs=session.outputs(request)),
               file=sys.stderr)
+    if trace_error is not None:
+        return _fail(f"cannot write {request.trace_path}: {trace_error.strerror or trace_error}", EXIT_FAILED)
     if reason == "fault":
         return _fail("a fault ended the run (--on-fault stop)", EXIT_FAULT_STOP)
     if reason == "interrupt":
@@ -174,12 +191,12 @@ class _CliSession:
         out = []
         if request.trace_path:
             out.append(request.trace_path)
-        if self.recorder is not None:
+        if self.recorder is not None and not self.recorder.failed:
             out.append(f"{self.recorder.path} ({self.recorder.seconds:.1f} s of video)")
         return out
 
 
-def _run_sim(request: RunRequest, loaded, bindings, diagnostics, name: str) -> int:
+def _run_sim(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSignal, name: str) -> int:
     from playful.sim import SimError, configure_gl, create
     from playful.sim.summary import RunSummary
 
@@ -226,5 +243,5 @@ def _run_sim(request: RunRequest, loaded, bindings, diagnostics, name: str) -> i
         _CliSession(request, backend, recorder, viewer).close_unused()
         return _fail(str(exc), EXIT_FAILED)
     session = _CliSession(request, backend, recorder, viewer)
-    return _run(request, loaded, bindings, diagnostics, backend.robot, session=session,
+    return _run(request, loaded, bindings, diagnostics, signals, backend.robot, session=session,
                 summary=RunSummary())

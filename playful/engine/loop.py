@@ -87,6 +87,7 @@ class Engine:
         self.before_tick: list[Callable[["Engine"], None]] = []
         self.after_tick: list[Callable[["Engine"], None]] = []
         self.stop_requested = False
+        self.stop_reason: str | None = None
         self.faulted = False
         options, clock, trace = self.options, self.clock, self.trace
         self.diagnose = Diagnose(program, options.report or self._report_text)
@@ -190,24 +191,44 @@ class Engine:
 
     # ------------------------------------------------------------------ running
 
+    def request_stop(self, reason: str = "interrupt") -> None:
+        """Ask the run to end at the end of the current tick (or at once, while it waits for
+        the wall clock); ``run()`` then stops every leaf and returns ``reason``. Safe to call
+        from a signal handler or another thread; the first reason asked for is kept."""
+        if not self.stop_requested:  # a fault's stop (on_fault=stop) stays a fault
+            self.stop_reason = reason
+        self.stop_requested = True
+
     def run(self) -> str:
-        """Run until ``duration`` (or Ctrl-C, or a fault with on_fault=stop). Returns why it ended."""
+        """Run until ``duration`` (or Ctrl-C, or a fault with on_fault=stop, or
+        :meth:`request_stop`). Returns why it ended: ``"duration"``, ``"interrupt"``,
+        ``"fault"``, ``"trace-error"`` (the trace could not be written: ``trace.error``) or the
+        reason given to :meth:`request_stop`."""
         options = self.options
         duration = options.duration
         frequency = self.frequency
+        fast = options.fast
+        trace = self.trace
         reason = "duration"
         k = 0
+        trace.on_error = lambda exc: self.request_stop("trace-error")
+        trace.start_autoflush()
+        flush_at = frequency  # lock-step: the trace is flushed at the end of every engine second
         start_wall = time.perf_counter()
         self.health.start_watchdog()
         try:
-            while duration is None or k / frequency < duration - 1e-12:
-                if not options.fast:
+            while not self.stop_requested and (duration is None or k / frequency < duration - 1e-12):
+                if not fast:
+                    if _sleep_until(start_wall + k / frequency, self):
+                        break
                     self.health.pace(start_wall, k)
                 self.step(k)
-                if self.stop_requested:
-                    reason = "fault"
-                    break
                 k += 1
+                if fast and k >= flush_at:
+                    flush_at += frequency
+                    trace.flush()
+            if self.stop_requested:
+                reason = self.stop_reason or "fault"
             end = duration if reason == "duration" else self.clock.now
         except KeyboardInterrupt:
             reason = "interrupt"
@@ -218,15 +239,30 @@ class Engine:
         return reason
 
     def shutdown(self, end: float) -> None:
-        """Stop every running leaf (t = end), close workers, flush the trace."""
+        """Stop every running leaf (t = end), close workers, flush the trace (also when a
+        ``stop()`` is interrupted)."""
         self.clock.now = self.trace.now = end
-        for leaf in list(self.running_order):
-            self.lifecycle.stop(leaf)
-        for leaf in list(self.running):
-            self.lifecycle.stop(leaf)
-        for inst in _all_leaves(self.root):
-            self.lifecycle.close(inst)
-        self.trace.flush()
+        try:
+            for leaf in list(self.running_order):
+                self.lifecycle.stop(leaf)
+            for leaf in list(self.running):
+                self.lifecycle.stop(leaf)
+            for inst in _all_leaves(self.root):
+                self.lifecycle.close(inst)
+        finally:
+            self.trace.stop_autoflush()
+            self.trace.flush()
+
+
+def _sleep_until(target: float, engine: Engine) -> bool:
+    """Wait for the wall clock to reach ``target``, in slices of at most 50 ms so that a stop
+    asked for meanwhile (a signal) ends the wait promptly. True when a stop was asked for."""
+    while not engine.stop_requested:
+        left = target - time.perf_counter()
+        if left <= 0:
+            return False
+        time.sleep(min(left, 0.05))
+    return True
 
 
 def _user_traceback(exc: BaseException) -> str | None:

@@ -14,6 +14,17 @@ from typing import Any
 
 import numpy as np
 
+SUFFIXES = (".mp4", ".gif")  # what --record writes: MP4 (H.264), or a GIF
+
+
+def suffix_problem(path: str | Path) -> str | None:
+    """Why ``path`` cannot name a video (known before anything runs), or None."""
+    suffix = Path(path).suffix
+    if suffix.lower() in SUFFIXES:
+        return None
+    named = f"its suffix {suffix!r} is" if suffix else "it has no suffix, which is"
+    return f"--record {path}: {named} not a video format; name a .mp4 (or .gif) file"
+
 
 def mp4_encoder() -> str | None:
     """The ffmpeg executable to encode MP4 with, or None."""
@@ -36,6 +47,7 @@ class Recorder:
         self.caption = caption
         self.stderr = stderr or sys.stderr
         self.frames = 0
+        self.failed = False  # writing failed: no more frames (the run goes on)
         self._writer = None
         self._gif: list[Any] = []
         self._font = None
@@ -61,6 +73,8 @@ class Recorder:
             self.gif_every = max(1, round(self.fps / 10))  # GIFs at about 10 frames per second
 
     def add(self, backend, engine, t: float, final: bool = False) -> None:
+        if self.failed:
+            return
         frame = backend.frame(self.width, self.height)
         if frame is None:
             return
@@ -71,9 +85,12 @@ class Recorder:
             try:
                 self._writer.send(np.ascontiguousarray(frame).tobytes())
             except (StopIteration, OSError) as exc:  # the encoder died (disk full, killed): keep running
-                self._writer = None
-                print(f"playful: recording to {self.path} stopped: the video encoder failed "
-                      f"({type(exc).__name__} {exc})".rstrip(), file=self.stderr)
+                writer, self._writer = self._writer, None
+                self._fail("stopped: the video encoder failed", exc)
+                try:
+                    writer.close()
+                except Exception:  # noqa: BLE001 - it is dead already
+                    pass
         elif (self.frames - 1) % self.gif_every == 0:
             from PIL import Image
 
@@ -110,15 +127,27 @@ class Recorder:
         draw.text((8, size + 9), state, fill=(255, 235, 160, 255), font=self._font)
         return np.asarray(image)
 
+    def _fail(self, what: str, exc: BaseException) -> None:
+        self.failed = True
+        reason = getattr(exc, "strerror", None) or f"{type(exc).__name__} {exc}".strip().splitlines()[0]
+        print(f"playful: recording to {self.path} {what} ({reason})", file=self.stderr)
+
     def close(self) -> None:
+        """Finish the file. A failure is reported (one line on ``stderr``), never raised."""
         if self._writer is not None:
             writer, self._writer = self._writer, None
-            writer.close()
+            try:
+                writer.close()
+            except Exception as exc:  # noqa: BLE001 - ffmpeg failed at the end (disk full)
+                self._fail("failed: the video encoder failed", exc)
         elif self._gif:
             frames, self._gif = self._gif, []
             duration = int(round(1000 * self.gif_every / self.fps))
-            frames[0].save(self.path, save_all=True, append_images=frames[1:], duration=duration, loop=0,
-                           optimize=False)
+            try:
+                frames[0].save(self.path, save_all=True, append_images=frames[1:], duration=duration,
+                               loop=0, optimize=False)
+            except OSError as exc:
+                self._fail("failed", exc)
 
     @property
     def seconds(self) -> float:
