@@ -15,10 +15,12 @@ from .common import (EXIT_FAILED, EXIT_FAULT_STOP, EXIT_OK, EXIT_USAGE, FORMATS,
 RUN_HELP = """Run a behavior: a .play script (checked and compiled in-process) or a .json IR.
 
 Without --sim there is no robot: pure logic, with vocabularies such as `console`.
-Without --duration the run goes on until Ctrl-C, which stops every leaf and
-flushes the trace. Exit codes: 0 at the end of --duration or on Ctrl-C (also
-after isolated faults), 1 when the script has errors or cannot be loaded, 3 when
---on-fault stop ended the run.
+Without --duration the run goes on until Ctrl-C. Ctrl-C, SIGTERM and SIGHUP
+stop every leaf (the robot sits, its safe posture) and complete the trace; a
+second one exits at once. The trace is written as it goes (tail -f follows it).
+Exit codes: 0 at the end of --duration or on Ctrl-C or a signal (also after
+isolated faults), 1 when the script has errors or cannot be loaded, or when the
+trace cannot be written, 3 when --on-fault stop ended the run.
 
 Diagnostics go to stderr in the --format given: the script's check warnings,
 then what the run reports: PF901 a fault (the statement backs off and is
@@ -74,7 +76,7 @@ def _sim_options(values) -> dict[str, str]:
               help="A simulation setting, e.g. balls=2 (repeatable).")
 @click.option("--perception", default=None, metavar="MODE", help="Alias of --sim-option perception=MODE.")
 @click.option("--record", type=click.Path(dir_okay=False), default=None, metavar="FILE.mp4",
-              help="Record a video of the simulation.")
+              help="Record a video of the simulation (.mp4, or .gif).")
 @click.option("--viewer", is_flag=True, help="Open the simulation's interactive viewer.")
 @click.option("--monitor", is_flag=True, help="Show a live tree of the running behavior.")
 @click.option("--on-fault", type=click.Choice(("isolate", "stop")), default="isolate", show_default=True,

@@ -161,3 +161,15 @@ def test_a_trace_on_a_full_device_stops_the_run_with_a_clear_message(tmp_path):
         assert result.returncode == 1, result.stderr
         assert "playful: cannot write /dev/full: No space left on device" in result.stderr
         assert "internal error" not in result.stderr and "Traceback" not in result.stderr
+
+
+def test_a_signal_before_the_run_began_ends_the_command_at_once():
+    from playful.cli.stopping import Signalled, StopOnSignal
+
+    before = signal.getsignal(signal.SIGTERM)
+    with pytest.raises(Signalled) as info:
+        with StopOnSignal():
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(5)  # the handler raises first
+    assert info.value.exit_code == 143
+    assert signal.getsignal(signal.SIGTERM) is before
