@@ -140,7 +140,7 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
     trace_error = engine.trace.error if engine is not None else None
     if session is not None and summary is not None and engine is not None:
         print(summary.text(sim=request.sim, seed=request.seed, engine_seconds=engine.clock.now,
-                           wall_seconds=session.wall_seconds, outputs=session.outputs(request)),
+                           wall_seconds=session.wall_seconds, outputs=session.outputs(request, trace_error is None)),
               file=sys.stderr)
     if trace_error is not None:
         return _fail(f"cannot write {request.trace_path}: {trace_error.strerror or trace_error}", EXIT_FAILED)
@@ -187,9 +187,9 @@ class _CliSession:
     def wall_seconds(self) -> float:
         return self.session.wall_seconds if self.session is not None else 0.0
 
-    def outputs(self, request: RunRequest) -> list[str]:
+    def outputs(self, request: RunRequest, trace_written: bool = True) -> list[str]:
         out = []
-        if request.trace_path:
+        if request.trace_path and trace_written:
             out.append(request.trace_path)
         if self.recorder is not None and not self.recorder.failed:
             out.append(f"{self.recorder.path} ({self.recorder.seconds:.1f} s of video)")

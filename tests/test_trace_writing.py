@@ -110,6 +110,19 @@ def test_a_failed_write_never_raises_and_stops_the_run():
     assert not engine.running
 
 
+def test_a_disk_that_fills_mid_run_stops_it_cleanly():
+    class FillsUp(Writes):
+        def write(self, text: str) -> int:
+            if len(self.writes) >= 3:
+                raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+            return super().write(text)
+
+    engine = hello_engine(fast=True, duration=30.0, trace=FillsUp(), keep_trace=True)
+    assert engine.run() == "trace-error"
+    assert 2.0 <= engine.clock.now <= 4.0 and not engine.running
+    assert engine.trace.events[-1]["ev"] == "stop"
+
+
 def test_trace_file_writes_whole_lines_at_once(tmp_path):
     path = tmp_path / "t.jsonl"
     with TraceFile(path) as out:
