@@ -56,9 +56,24 @@ def finish(proc: subprocess.Popen, timeout: float = 30) -> int:
     try:
         return proc.wait(timeout=timeout)
     finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
+        killed(proc)
+
+
+def killed(proc: subprocess.Popen) -> None:
+    """Never leave a run behind, whatever failed."""
+    if proc.poll() is None:
+        proc.kill()
+        proc.wait()
+
+
+def stop_when(proc: subprocess.Popen, trace: Path, found, within: float, signum=signal.SIGTERM) -> int:
+    """Wait for ``found`` in the live trace, send ``signum``, return the exit status."""
+    try:
+        wait_for(proc, trace, found, within)
+        proc.send_signal(signum)
+        return finish(proc)
+    finally:
+        killed(proc)
 
 
 def started(path: str):
@@ -68,18 +83,18 @@ def started(path: str):
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP, signal.SIGINT])
 def test_a_signal_stops_every_leaf_and_the_trace_follows_the_run(tmp_path, signum):
     proc, trace, _, err = start(tmp_path, HELLO)
-    try:
-        # written as it goes: the first leaf's start is in the file while the run is alive,
-        # and so is a leaf started a wall-clock second later
-        wait_for(proc, trace, started("greeting/say"), within=15)
-        seen = time.monotonic()
-        wait_for(proc, trace, started("chatting/count"), within=2.5)
-        assert time.monotonic() - seen < 2.5
-        proc.send_signal(signum)
-        code = finish(proc)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
+    seen: dict[str, float] = {}
+
+    def under_way(events: list[dict]) -> bool:
+        for path in ("greeting/say", "chatting/count"):
+            if path not in seen and started(path)(events):
+                seen[path] = time.monotonic()
+        return "chatting/count" in seen
+
+    # written as it goes: the first leaf's start is in the file while the run is alive,
+    # and so, within about a second, is a leaf started a wall-clock second later
+    code = stop_when(proc, trace, under_way, within=20, signum=signum)
+    assert seen["chatting/count"] - seen["greeting/say"] < 2.5
     assert code == 0, err.read_text()
     assert "interrupted; every leaf was stopped" in err.read_text()
     events = whole_lines(trace)
@@ -125,8 +140,7 @@ def test_a_second_signal_during_a_blocking_stop_exits_at_once(tmp_path, signum, 
         assert finish(proc, timeout=10) == code, err.read_text()
         assert time.monotonic() - sent < 5
     finally:
-        if proc.poll() is None:
-            proc.kill()
+        killed(proc)
     assert "interrupted again" in err.read_text()
     events = whole_lines(trace)
     # count was stopped before stubborn's stop() blocked; that stop is in the file
@@ -137,14 +151,8 @@ def test_a_second_signal_during_a_blocking_stop_exits_at_once(tmp_path, signum, 
 
 def test_sigterm_leaves_the_simulated_robot_in_its_safe_posture(tmp_path):
     proc, trace, _, err = start(tmp_path, ALG2, "--sim", "nao", "--duration", "60")
-    try:
-        wait_for(proc, trace, lambda events: any(e["ev"] == "sample" and e["t"] >= 0.3 for e in events),
-                 within=30)
-        proc.send_signal(signal.SIGTERM)
-        code = finish(proc)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
+    code = stop_when(proc, trace, lambda events: any(e["ev"] == "sample" and e["t"] >= 0.3 for e in events),
+                     within=30)
     assert code == 0, err.read_text()
     assert "every leaf was stopped; the robot is in its safe posture" in err.read_text()
     events = whole_lines(trace)
