@@ -659,17 +659,29 @@ dawdler     # tick() sleeps 30 ms at 50 Hz: warning: 12 engine ticks overran the
 
 PF903 = _code(
     "PF903", "blocked-hook", _W,
-    "{hook} of {path} has blocked the engine for more than {limit:g} s; "
+    "tick() of {path} has blocked the engine for more than {limit:g} s; "
     "a leaf doing blocking I/O should set `threaded = True`",
     """
-A hook has not returned for longer than the watchdog's limit (2 s of wall time):
-while it runs, no other leaf ticks and no evaluation is called. Reported once per
-hook and leaf instance. A leaf that waits for a device or the network should set
-`threaded = True`, so that its `tick()` runs in a worker thread.
+A hook — a leaf's `start()`, `tick()` or `stop()`, or an evaluation — has not
+returned for longer than the watchdog's limit (2 s of wall time): while it runs,
+no other leaf ticks and no evaluation is called. A threaded leaf's `tick()` runs
+in a worker thread and does not block the engine (except under `--fast`, where
+the engine waits for it), but it is named too when it runs that long. Reported
+once per hook and statement instance. A leaf that waits for a device or the
+network should set `threaded = True`, so that its `tick()` runs in a worker
+thread; `start()`, `stop()` and evaluations always run on the engine's thread,
+so they should return quickly.
 """,
     """
 camera_grab     # tick() waits 3 s: warning: tick() of camera_grab has blocked the engine for more than 2 s; ...
-""", one_line="warning: {message}")
+steady, whenever sleepy   # warning: evaluation sleepy of steady has blocked the engine for more than 2 s
+""", one_line="warning: {message}", variants={
+        "start": "start() of {path} has blocked the engine for more than {limit:g} s",
+        "stop": "stop() of {path} has blocked the engine for more than {limit:g} s",
+        "evaluation": "evaluation {name} of {path} has blocked the engine for more than {limit:g} s",
+        # a threaded tick blocks the engine only under --fast, which waits for it
+        "threaded": "threaded tick() of {path} has not returned for more than {limit:g} s",
+    })
 
 PF904 = _code(
     "PF904", "starved-leaf", _W, "{path} has waited {seconds:.0f} s for resource '{resource}', held by {holder}",

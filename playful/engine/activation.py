@@ -32,7 +32,8 @@ def priority_of(inst: StatementInstance) -> float:
 
 class Activation:
     """Runs the activation walk: switches and (in)activations go to ``trace``, an
-    evaluation that raises or returns the wrong type to ``fault``."""
+    evaluation that raises anything (any ``BaseException``: user code cannot end the
+    run) or returns the wrong type to ``fault``."""
 
     def __init__(self, trace: "Trace", fault: Fault) -> None:
         self.trace = trace
@@ -90,7 +91,7 @@ class Activation:
             if statement.whenever is not None and not statement.whenever(inst):
                 return None
             priority = priority_of(inst)
-        except Exception as exc:  # an evaluation raised or returned the wrong type
+        except BaseException as exc:  # an evaluation raised anything, or returned the wrong type
             self.fault(inst, exc)
             return None
         return None if priority < 0 else priority
@@ -113,7 +114,7 @@ class Activation:
                         "from": slot.statement.segment, "to": comp.slots[target].statement.segment})
                     comp.current = target
                     break
-        except Exception as exc:
+        except BaseException as exc:  # user code: anything it raises is a fault
             self.fault(inst, exc)
         return comp.current
 

@@ -96,10 +96,13 @@ class Diagnose:
                          variant=None if slowest else "unmeasured", count=count,
                          period_ms=period * 1000.0, seconds=seconds, slowest=ticks))
 
-    def blocked_hook(self, leaf: LeafInstance, hook: str, limit: float) -> None:
-        """PF903: ``hook`` (e.g. ``tick()``) of ``leaf`` has not returned for ``limit`` s."""
-        self.report(self._make("PF903", self.span(leaf.statement), hook=hook, path=leaf.path,
-                         limit=limit))
+    def blocked_hook(self, kind: str, inst: StatementInstance, name: str | None, limit: float) -> None:
+        """PF903: a hook of ``inst`` has not returned for ``limit`` s. ``kind``: ``tick``,
+        ``start``, ``stop``, ``threaded`` (a threaded tick) or ``evaluation`` (``name``)."""
+        variant = {"tick": None, "start": "start", "stop": "stop", "threaded": "threaded",
+                   "evaluation": "evaluation"}[kind]
+        self.report(self._make("PF903", self.span(inst), variant=variant, path=inst.path or "<root>",
+                               name=name, limit=limit))
 
     def starved_leaf(self, leaf: LeafInstance, resource: str, holder: LeafInstance,
                      seconds: float) -> None:

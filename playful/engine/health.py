@@ -10,48 +10,41 @@ import time
 from typing import Callable
 
 from .diagnose import Diagnose
-from .instances import LeafInstance
+from .instances import THREADED, LeafInstance, StatementInstance, Watch
 
 
 class Health:
     """Times leaf ticks and paces a wall-clock run; reports what goes wrong through ``diagnose``.
 
-    ``tick(leaf, now)`` ticks a leaf (the lifecycle's); the rest are the run's settings
+    ``tick(leaf, now)`` ticks a leaf (the lifecycle's); ``watch`` is where the engine's
+    hooks mark themselves (the lifecycle's and the tree's); the rest are the run's settings
     (``RunOptions``): the engine frequency, lock-step or not, the watchdog's limit in wall
     seconds (None or 0: no watchdog), the wall seconds between overrun warnings, and the
     engine seconds a leaf waits for a resource before a note (wall-clock runs only).
     """
 
-    def __init__(self, tick: Callable[[LeafInstance, float], None], diagnose: Diagnose, *,
-                 frequency: float, fast: bool, watchdog: float | None,
+    def __init__(self, tick: Callable[[LeafInstance, float], None], diagnose: Diagnose, watch: Watch,
+                 *, frequency: float, fast: bool, watchdog: float | None,
                  overrun_report_every: float, starvation_note: float) -> None:
         self.tick = tick
         self.diagnose = diagnose
+        self.watch = watch
         self.frequency = frequency
         self.fast = fast
         self.watchdog = watchdog
         self.overrun_report_every = overrun_report_every
         self.starvation_note = starvation_note
-        self.in_call: LeafInstance | None = None  # the leaf whose tick() runs now
-        self.calls = 0                             # ticks begun, for the watchdog's sampling
         self.overruns = 0
         self.last_report = time.perf_counter()
         self.slowest: dict[LeafInstance, float] = {}
         self._watchdog: threading.Thread | None = None
         self._stop = threading.Event()
-        self._warned_calls: set[str] = set()
+        self._warned: set[tuple] = set()
 
-    # -- ticking a leaf (the watchdog reads in_call); timed in wall-clock mode only
+    # -- ticking a leaf, timed (wall-clock runs; a lock-step run calls ``tick`` itself)
     def timed_tick(self, leaf: LeafInstance, now: float) -> None:
-        self.calls += 1
-        self.in_call = leaf
-        if self.fast:
-            self.tick(leaf, now)
-            self.in_call = None
-            return
         start = time.perf_counter()
         self.tick(leaf, now)
-        self.in_call = None
         spent = time.perf_counter() - start
         if spent > self.slowest.get(leaf, 0.0):
             self.slowest[leaf] = spent
@@ -98,17 +91,32 @@ class Health:
         self._stop.set()
 
     def _watch(self, limit: float) -> None:
-        seen = None          # (call number, leaf) of the tick in progress at the last look
+        """Every quarter second (or half the limit): is the engine's thread still in the very
+        call it was in at the last look, for longer than ``limit``? Is a worker's tick?"""
+        watch = self.watch
+        seen = None          # (engine tick, hooks begun, mark) of the call in progress at the last look
         since = 0.0
         while not self._stop.wait(min(0.25, limit / 2)):
-            leaf, number = self.in_call, self.calls
-            if leaf is None:
+            now = time.perf_counter()
+            mark = watch.call
+            if mark is None:
                 seen = None
-                continue
-            if seen != (number, leaf):
-                seen, since = (number, leaf), time.perf_counter()
-                continue
-            path = leaf.path
-            if time.perf_counter() - since > limit and path not in self._warned_calls:
-                self._warned_calls.add(path)
-                self.diagnose.blocked_hook(leaf, "tick()", limit)
+            else:
+                current = (watch.clock.tick, watch.calls, mark)
+                if seen != current:
+                    seen, since = current, now
+                elif now - since > limit:
+                    self._blocked(mark, limit)
+            for worker in list(watch.workers):
+                began = worker.began
+                if began is not None and now - began > limit:
+                    self._blocked((THREADED, worker.leaf, None), limit)
+
+    def _blocked(self, mark: tuple, limit: float) -> None:
+        """PF903, once per hook (and evaluation) and instance."""
+        if mark in self._warned:
+            return
+        self._warned.add(mark)
+        kind, where, name = mark
+        inst = where if type(where) is StatementInstance else where.statement
+        self.diagnose.blocked_hook(kind, inst, name, limit)

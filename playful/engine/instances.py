@@ -14,6 +14,28 @@ from ..api import Key
 from ..ir import paths
 from .compile import CDefinition, CStatement, EvalSlot, checker, config_value
 
+# The kinds of user hook the watchdog names (SPEC §14); a mark is (kind, instance, name).
+TICK, START, STOP, EVALUATION, THREADED = "tick", "start", "stop", "evaluation", "threaded"
+
+
+class Watch:
+    """Which user hook the engine's thread is in, for the watchdog (``Health``) to read.
+
+    ``call`` is the mark ``(kind, instance, evaluation name or None)`` of the hook under
+    way (None: none); ``calls`` counts the leaf hooks begun, so that with ``clock.tick``
+    it tells one call from the next of the same hook. ``workers``: the live worker threads
+    of threaded leaves, which the watchdog times on their own.
+    """
+
+    __slots__ = ("clock", "call", "calls", "workers")
+
+    def __init__(self, clock) -> None:
+        self.clock = clock
+        self.call: tuple | None = None
+        self.calls = 0
+        self.workers: set = set()
+
+
 def key_text(key: Key) -> str:
     """``type:id`` as traces write it (SPEC §8)."""
     return paths.key_text(key.type, key.id)
@@ -23,7 +45,7 @@ class LeafInstance:
     """One leaf object and its run state."""
 
     __slots__ = ("bound", "obj", "statement", "path", "resources", "params", "running",
-                 "next_due", "period", "worker", "blocked_since", "starved_noted")
+                 "next_due", "period", "worker", "blocked_since", "starved_noted", "tick_mark")
 
     def __init__(self, bound, statement: "StatementInstance", params: dict[str, Any],
                  engine_frequency: float) -> None:
@@ -40,6 +62,7 @@ class LeafInstance:
         self.blocked_since: float | None = None
         self.starved_noted = False
         self.obj = None
+        self.tick_mark = (TICK, self, None)  # what Watch.call is while its tick() runs
 
 
 class StatementInstance:
@@ -95,11 +118,13 @@ class TreeBuilder:
     """Creates and removes instances; keeps the index of targeting slots by scheme type.
 
     Evaluations are bound to ``memory``, ``robot`` and ``clock`` (``clock.tick``,
-    ``clock.now``); spawns and despawns go to ``trace``; ``frequency`` (the engine's,
-    in Hz) sets each leaf's tick period.
+    ``clock.now``), and mark ``watch`` while they run; spawns and despawns go to
+    ``trace``; ``frequency`` (the engine's, in Hz) sets each leaf's tick period.
     """
 
-    def __init__(self, memory, robot: Any, clock, trace, frequency: float) -> None:
+    def __init__(self, memory, robot: Any, clock, trace, frequency: float,
+                 watch: Watch | None = None) -> None:
+        self.watch = watch if watch is not None else Watch(clock)
         self.memory = memory
         self.robot = robot
         self.clock = clock
@@ -151,12 +176,15 @@ class TreeBuilder:
         check = checker(slot.expected, evaluation.name)
         fn = evaluation.fn
         clock = self.clock
+        watch = self.watch
+        mark = (EVALUATION, inst, evaluation.name)
         cache = [-1, None]
 
         def call():
             tick = clock.tick
             if cache[0] == tick:
                 return cache[1]
+            watch.call = mark
             value = check(fn(now=clock.now, **kwargs) if wants_now else fn(**kwargs))
             cache[0], cache[1] = tick, value
             return value

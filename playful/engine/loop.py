@@ -23,7 +23,7 @@ from .bind import Bindings, bind
 from .compile import compile_program
 from .diagnose import Diagnose, Report
 from .health import Health
-from .instances import LeafInstance, StatementInstance, TreeBuilder
+from .instances import LeafInstance, StatementInstance, TreeBuilder, Watch
 from .memory import CREATED, Memory
 from .scheduler import Lifecycle
 from .trace import Trace
@@ -91,16 +91,20 @@ class Engine:
         self.faulted = False
         options, clock, trace = self.options, self.clock, self.trace
         self.diagnose = Diagnose(program, options.report or self._report_text)
+        self.watch = watch = Watch(clock)  # which user hook runs now, for the watchdog
         self.activation = Activation(trace, self.fault)
-        self.lifecycle = Lifecycle(clock, self.memory, robot, trace, self.fault, options.stop_grace)
-        self.health = Health(self.lifecycle.tick, self.diagnose, frequency=self.frequency,
+        self.lifecycle = Lifecycle(clock, self.memory, robot, trace, self.fault, options.stop_grace,
+                                   watch)
+        self.health = Health(self.lifecycle.tick, self.diagnose, watch, frequency=self.frequency,
                              fast=options.fast, watchdog=options.watchdog,
                              overrun_report_every=options.overrun_report_every,
                              starvation_note=options.starvation_note)
         self._starvation_note = None if options.fast else options.starvation_note
         self.trace.event("run", playful_trace=TRACE_VERSION, frequency=self.frequency,
                          duration=self.options.duration, **self.options.metadata)
-        self.tree = TreeBuilder(self.memory, robot, clock, trace, self.frequency)
+        self.tree = TreeBuilder(self.memory, robot, clock, trace, self.frequency, watch)
+        # a lock-step run ticks a leaf directly; a wall-clock run times each tick (PF902)
+        self._tick = self.lifecycle.tick if options.fast else self.health.timed_tick
         self.root = self.tree.root(compile_program(program, self.bindings))
 
     @property
@@ -125,6 +129,7 @@ class Engine:
         for kind, key in self.memory.take_events():
             (self.tree.key_created if kind == CREATED else self.tree.key_deleted)(key)
         order = self.activation.active_leaves(self.root, clock.now)
+        self.watch.call = None  # the last evaluation has returned
         running, blocked = arbitrate(order)
         self.note_blocked(blocked)
         lifecycle = self.lifecycle
@@ -136,9 +141,10 @@ class Engine:
             if not leaf.running:
                 lifecycle.start(leaf)
         now = clock.now
+        tick = self._tick
         for leaf in running:
             if leaf.running and leaf.next_due <= now + 1e-9:
-                self.health.timed_tick(leaf, now)
+                tick(leaf, now)
         if self.options.fast:
             lifecycle.wait_for_threads(running)
         else:
@@ -170,10 +176,14 @@ class Engine:
     # ------------------------------------------------------------------ faults
 
     def fault(self, inst: StatementInstance, exc: BaseException) -> None:
-        """Isolate a fault: the statement instance backs off; traced; reported once per type."""
+        """Isolate a fault: the statement instance backs off; traced; reported once per type.
+
+        ``exc`` is whatever user code raised: any ``BaseException`` (``SystemExit``,
+        ``KeyboardInterrupt``, ``GeneratorExit``...) is a fault of its statement, never the
+        end of the run (but with ``on_fault="stop"``)."""
         now = self.clock.now
         inst.fault_until = now + self.options.fault_backoff
-        error = f"{type(exc).__name__}: {exc}"
+        error = _error_text(exc)
         self.trace.event("fault", path=inst.path, error=error)
         self.faulted = True
         kind = type(exc).__name__
@@ -217,25 +227,28 @@ class Engine:
         start_wall = time.perf_counter()
         self.health.start_watchdog()
         try:
-            while not self.stop_requested and (duration is None or k / frequency < duration - 1e-12):
-                if not fast:
-                    if _sleep_until(start_wall + k / frequency, self):
-                        break
-                    self.health.pace(start_wall, k)
-                self.step(k)
-                k += 1
-                if fast and k >= flush_at:
-                    flush_at += frequency
-                    trace.flush()
-            if self.stop_requested:
-                reason = self.stop_reason or "fault"
-            end = duration if reason == "duration" else self.clock.now
-        except KeyboardInterrupt:
-            reason = "interrupt"
-            end = self.clock.now
+            try:
+                while not self.stop_requested and (duration is None or k / frequency < duration - 1e-12):
+                    if not fast:
+                        if _sleep_until(start_wall + k / frequency, self):
+                            break
+                        self.health.pace(start_wall, k)
+                    self.step(k)
+                    k += 1
+                    if fast and k >= flush_at:
+                        flush_at += frequency
+                        trace.flush()
+                if self.stop_requested:
+                    reason = self.stop_reason or "fault"
+                end = duration if reason == "duration" else self.clock.now
+            except KeyboardInterrupt:  # raised outside user code (in it, it is a fault): Ctrl-C
+                reason = "interrupt"
+                end = self.clock.now
+            self.shutdown(end if end is not None else self.clock.now)  # its stop()s are watched too
         finally:
             self.health.stop_watchdog()
-        self.shutdown(end if end is not None else self.clock.now)
+        if reason == "duration" and self.faulted and options.on_fault == "stop":
+            reason = "fault"  # a final stop() faulted
         return reason
 
     def shutdown(self, end: float) -> None:
@@ -263,6 +276,17 @@ def _sleep_until(target: float, engine: Engine) -> bool:
             return False
         time.sleep(min(left, 0.05))
     return True
+
+
+def _error_text(exc: BaseException) -> str:
+    """``Type: message`` (``Type`` alone when the message is empty) — without trusting the
+    exception's ``__str__``, which is user code too."""
+    kind = type(exc).__name__
+    try:
+        message = str(exc)
+    except BaseException:  # noqa: B036 — user code, whatever it raises
+        message = "<the exception's str() failed>"
+    return f"{kind}: {message}" if message else kind
 
 
 def _user_traceback(exc: BaseException) -> str | None:

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import math
 import threading
+import time
 from typing import TYPE_CHECKING, Any, Callable
 
-from .instances import LeafInstance, StatementInstance
+from .instances import START, STOP, LeafInstance, StatementInstance, Watch
 
 if TYPE_CHECKING:
     from .loop import Clock
@@ -26,36 +27,64 @@ Fault = Callable[[StatementInstance, BaseException], None]
 
 
 class Worker:
-    """A thread that runs one threaded leaf's ``tick()`` on request."""
+    """A thread that runs one threaded leaf's ``tick()`` on request.
 
-    def __init__(self, leaf: LeafInstance, on_error) -> None:
+    Whatever the tick raises (``SystemExit`` included) goes to ``on_error``, and the
+    thread goes on. Should the thread die all the same, ``done`` is set (so the engine
+    never waits for it), the death goes to ``on_error``, and the next request starts a
+    new thread. ``began`` is the wall time the tick under way began (None: idle), which
+    the watchdog reads; ``watch.workers`` holds the worker while it lives.
+    """
+
+    def __init__(self, leaf: LeafInstance, on_error, watch: Watch) -> None:
         self.leaf = leaf
         self.on_error = on_error
+        self.watch = watch
         self.go = threading.Event()
         self.done = threading.Event()
         self.done.set()
         self.alive = True
-        self.thread = threading.Thread(target=self._loop, name=f"playful:{leaf.path}", daemon=True)
+        self.began: float | None = None
+        self.ticks = 0
+        watch.workers.add(self)
+        self._spawn()
+
+    def _spawn(self) -> None:
+        self.thread = threading.Thread(target=self._loop, name=f"playful:{self.leaf.path}", daemon=True)
         self.thread.start()
 
     def _loop(self) -> None:
-        while True:
-            self.go.wait()
-            self.go.clear()
-            if not self.alive:
-                return
-            try:
-                self.leaf.obj.tick()
-            except Exception as exc:  # reported by the engine thread
-                self.on_error(self.leaf, exc)
-            finally:
+        try:
+            while True:
+                self.go.wait()
+                self.go.clear()
+                if not self.alive:
+                    return
+                self.began = time.perf_counter()
+                try:
+                    self.leaf.obj.tick()
+                except BaseException as exc:  # user code: anything is a fault, reported by the engine thread
+                    self.on_error(self.leaf, exc)
+                self.began = None
+                self.ticks += 1
                 self.done.set()
+        except BaseException as exc:  # the thread itself dies: the engine must not wait for it
+            try:
+                self.on_error(self.leaf, exc)
+            except BaseException:  # noqa: B036 — dying anyway; done is set below
+                pass
+        finally:
+            self.began = None
+            self.thread = None  # the next request starts a new one
+            self.done.set()
 
     @property
     def busy(self) -> bool:
         return not self.done.is_set()
 
     def request(self) -> None:
+        if self.thread is None:  # died: replaced
+            self._spawn()
         self.done.clear()
         self.go.set()
 
@@ -64,19 +93,23 @@ class Worker:
 
     def close(self) -> None:
         self.alive = False
+        self.watch.workers.discard(self)
         self.go.set()
 
 
 class Lifecycle:
     """Starts, ticks and stops leaf objects; owns the set of running leaves.
 
-    A leaf object gets ``memory``, ``robot`` and the engine's clock; a hook that
-    raises goes to ``fault(statement instance, exception)``. ``stop_grace``: wall
-    seconds ``stop()`` waits for a threaded tick still under way.
+    A leaf object gets ``memory``, ``robot`` and the engine's clock; a hook (or the
+    leaf's class) that raises anything — any ``BaseException``: user code cannot end
+    the run — goes to ``fault(statement instance, exception)``. Each hook marks
+    ``watch`` while it runs. ``stop_grace``: wall seconds ``stop()`` waits for a
+    threaded tick still under way.
     """
 
     def __init__(self, clock: "Clock", memory: "Memory", robot: Any, trace: "Trace", fault: Fault,
-                 stop_grace: float) -> None:
+                 stop_grace: float, watch: Watch | None = None) -> None:
+        self.watch = watch if watch is not None else Watch(clock)
         self.clock = clock
         self.memory = memory
         self.robot = robot
@@ -92,16 +125,20 @@ class Lifecycle:
         """Create the leaf object on first start; False (and a fault) if its class fails."""
         if leaf.obj is not None:
             return True
+        clock, watch = self.clock, self.watch
+        watch.calls += 1
+        watch.call = (START, leaf, None)
         try:
             obj = leaf.bound.cls()
-        except Exception as exc:
+            obj.memory = self.memory  # attributes: a user __setattr__ runs here too
+            obj.robot = self.robot
+            obj.target = leaf.statement.key
+            obj._clock = lambda: clock.now
+        except BaseException as exc:
             self.fault(leaf.statement, exc)
             return False
-        obj.memory = self.memory
-        obj.robot = self.robot
-        obj.target = leaf.statement.key
-        clock = self.clock
-        obj._clock = lambda: clock.now
+        finally:
+            watch.call = None
         leaf.obj = obj
         return True
 
@@ -109,20 +146,25 @@ class Lifecycle:
         if not self.materialize(leaf):
             return False
         obj = leaf.obj
-        for name, default in leaf.bound.params.items():
-            setattr(obj, name, leaf.params.get(name, getattr(type(obj), name, default)))
         leaf.running = True
         self.running.add(leaf)
         self.trace.event("start", path=leaf.path)
         leaf.next_due = self.clock.now
+        watch = self.watch
+        watch.calls += 1
+        watch.call = (START, leaf, None)
         try:
+            for name, default in leaf.bound.params.items():
+                setattr(obj, name, leaf.params.get(name, getattr(type(obj), name, default)))
             obj.start()
-        except Exception as exc:
+        except BaseException as exc:
+            watch.call = None
             self.fault(leaf.statement, exc)
             self.stop(leaf)
             return False
+        watch.call = None
         if leaf.bound.threaded and leaf.worker is None:
-            leaf.worker = Worker(leaf, self._thread_error)
+            leaf.worker = Worker(leaf, self._thread_error, watch)
         return True
 
     def stop(self, leaf: LeafInstance) -> None:
@@ -132,10 +174,15 @@ class Lifecycle:
         self.running.discard(leaf)
         if leaf.worker is not None:
             leaf.worker.wait(self.stop_grace)
+        watch = self.watch
+        watch.calls += 1
+        watch.call = (STOP, leaf, None)
         try:
             leaf.obj.stop()
-        except Exception as exc:
+        except BaseException as exc:
+            watch.call = None
             self.fault(leaf.statement, exc)
+        watch.call = None
         self.trace.event("stop", path=leaf.path)
 
     # -- ticking
@@ -146,11 +193,16 @@ class Lifecycle:
             if not leaf.worker.busy:
                 leaf.worker.request()
             return
+        watch = self.watch
+        watch.calls += 1
+        watch.call = leaf.tick_mark
         try:
             leaf.obj.tick()
-        except Exception as exc:
+        except BaseException as exc:
+            watch.call = None
             self.fault(leaf.statement, exc)
             self.stop(leaf)
+        watch.call = None
 
     def wait_for_threads(self, leaves) -> None:
         """Lock-step: every threaded tick requested this tick has returned."""
