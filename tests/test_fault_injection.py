@@ -288,3 +288,24 @@ def test_the_cli_reports_the_fault_and_exits_by_the_option(tmp_path, body, args,
     events = [json.loads(line) for line in trace.read_text().splitlines()]
     assert_complete(events)
     assert any(e["ev"] == "fault" for e in events)
+
+
+@pytest.mark.parametrize("raised, error", [
+    ("KeyboardInterrupt", "KeyboardInterrupt"), ("SystemExit(0)", "SystemExit: 0"),
+    ("GeneratorExit", "GeneratorExit"), ("Custom('at import')", "Custom: at import"),
+])
+def test_a_vocabulary_whose_import_raises_anything_is_a_clear_error(tmp_path, raised, error):
+    from playful.engine import BindError
+    from playful.engine.bind import bind
+
+    (tmp_path / "moody.py").write_text(
+        "from playful import Leaf\n\n\nclass Custom(BaseException):\n    pass\n\n\n"
+        f"class Moody(Leaf):\n    pass\n\n\nraise {raised}\n")
+    script = tmp_path / "main.play"
+    script.write_text('import "moody.py"\nmoody\n')
+    loaded = load(script, "main.play")
+    with pytest.raises(BindError, match=f"cannot import vocabulary .*: {error}$"):
+        bind(loaded.ir)
+    result = playful_run(script, "--fast", "--duration", "0.1", timeout=30)
+    assert result.returncode == 1 and f": {error}\n" in result.stderr, result.stderr
+    assert "Traceback" not in result.stderr

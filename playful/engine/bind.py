@@ -166,14 +166,25 @@ def _import(verified: _Verified):
         module = importlib.import_module(verified.static.module)
     except BindError:
         raise
-    except (Exception, SystemExit, GeneratorExit) as exc:  # the user's module failed to import
+    except BaseException as exc:  # the user's module failed to import, whatever it raised
         raise BindError(f"cannot import vocabulary {ref.name!r} ({verified.static.module}): "
-                        f"{type(exc).__name__}: {exc}") from exc
+                        f"{error_text(exc)}") from exc
     loaded = getattr(module, "__file__", None)
     if verified.file is not None and (loaded is None or not _same_file(Path(loaded), verified.file)):
         raise BindError(f"vocabulary {ref.name!r}: importing {verified.static.module} gives {loaded}, not the "
                         f"file that was checked ({verified.file})")
     return module
+
+
+def error_text(exc: BaseException) -> str:
+    """``Type: message`` of what user code raised (``Type`` alone when the message is empty),
+    without trusting the exception's ``__str__``, which is user code too."""
+    kind = type(exc).__name__
+    try:
+        message = str(exc)
+    except BaseException:  # noqa: B036 — user code, whatever it raises
+        message = "<the exception's str() failed>"
+    return f"{kind}: {message}" if message else kind
 
 
 def _same_file(a: Path, b: Path) -> bool:

@@ -19,7 +19,7 @@ from ..ir.serialize import read as read_ir
 from ..source import SourceMap
 from .activation import Activation
 from .arbiter import arbitrate
-from .bind import Bindings, bind
+from .bind import Bindings, bind, error_text
 from .compile import compile_program
 from .diagnose import Diagnose, Report
 from .health import Health
@@ -183,7 +183,7 @@ class Engine:
         end of the run (but with ``on_fault="stop"``)."""
         now = self.clock.now
         inst.fault_until = now + self.options.fault_backoff
-        error = _error_text(exc)
+        error = error_text(exc)
         self.trace.event("fault", path=inst.path, error=error)
         self.faulted = True
         kind = type(exc).__name__
@@ -276,17 +276,6 @@ def _sleep_until(target: float, engine: Engine) -> bool:
             return False
         time.sleep(min(left, 0.05))
     return True
-
-
-def _error_text(exc: BaseException) -> str:
-    """``Type: message`` (``Type`` alone when the message is empty) — without trusting the
-    exception's ``__str__``, which is user code too."""
-    kind = type(exc).__name__
-    try:
-        message = str(exc)
-    except BaseException:  # noqa: B036 — user code, whatever it raises
-        message = "<the exception's str() failed>"
-    return f"{kind}: {message}" if message else kind
 
 
 def _user_traceback(exc: BaseException) -> str | None:
