@@ -181,6 +181,19 @@ def test_a_threaded_tick_that_exits_never_hangs_a_lock_step_run(tmp_path):
     assert engine.clock.now == 3.0
 
 
+@pytest.mark.parametrize("on_fault", ["isolate", "stop"])
+def test_a_threaded_tick_that_exits_while_the_run_ends_is_still_a_fault(tmp_path, on_fault):
+    # wall clock: the run ends while the tick sleeps; stop() waits for it (stop_grace) and
+    # reports what it raised
+    reason, events, reported, engine = run_engine(
+        tmp_path, 'threaded_misbehave | how="slow-exit", pause=0.1', duration=0.02, fast=False,
+        on_fault=on_fault)
+    assert reason == ("duration" if on_fault == "isolate" else "fault")
+    assert_complete(events)
+    assert [e["ev"] for e in events][-2:] == ["fault", "stop"]
+    assert_fault_reported(engine, reported, "threaded_misbehave", "SystemExit: 7")
+
+
 def _worker_for(on_error):
     class Ticking:
         ticks = 0

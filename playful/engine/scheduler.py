@@ -174,6 +174,7 @@ class Lifecycle:
         self.running.discard(leaf)
         if leaf.worker is not None:
             leaf.worker.wait(self.stop_grace)
+            self._report_thread_errors_of(leaf)  # a tick that ended meanwhile (at shutdown too)
         watch = self.watch
         watch.calls += 1
         watch.call = (STOP, leaf, None)
@@ -221,6 +222,14 @@ class Lifecycle:
         for leaf, exc in errors:
             self.fault(leaf.statement, exc)
             self.stop(leaf)
+
+    def _report_thread_errors_of(self, leaf: LeafInstance) -> None:
+        with self._errors_lock:
+            mine = [exc for errant, exc in self.thread_errors if errant is leaf]
+            if mine:
+                self.thread_errors = [entry for entry in self.thread_errors if entry[0] is not leaf]
+        for exc in mine:
+            self.fault(leaf.statement, exc)
 
     def close(self, leaf: LeafInstance) -> None:
         if leaf.worker is not None:

@@ -43,6 +43,9 @@ def misbehave(how: str, pause: float) -> None:
         raise BadStr()
     if how == "block":
         time.sleep(pause)
+    if how == "slow-exit":  # blocks, then exits
+        time.sleep(pause)
+        sys.exit(7)
 
 
 class Misbehave(Leaf):
