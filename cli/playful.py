@@ -54,13 +54,15 @@ MAX_TICKS = 1e12      # ticks of one --duration at --frequency
 
 
 class PositiveSeconds(click.ParamType):
-    """A finite number > 0 (and at most ``high``): NaN, infinities, zero and negatives are usage errors."""
+    """A finite number > 0 (>= 0 with ``zero=True``; at most ``high``): NaN, infinities and
+    negatives are usage errors."""
 
     name = "float"
 
-    def __init__(self, high: float | None = None, unit: str = "") -> None:
+    def __init__(self, high: float | None = None, unit: str = "", zero: bool = False) -> None:
         self.high = high
         self.unit = unit
+        self.zero = zero
 
     def convert(self, value, param, ctx):
         try:
@@ -69,8 +71,8 @@ class PositiveSeconds(click.ParamType):
             self.fail(f"{value!r} is not a number.", param, ctx)
         if number != number or number in (float("inf"), float("-inf")):
             self.fail(f"{value!r} is not a finite number.", param, ctx)
-        if number <= 0:
-            self.fail(f"{value!r} is not a positive number.", param, ctx)
+        if number < 0 or (number == 0 and not self.zero):
+            self.fail(f"{value!r} is not a {'non-negative' if self.zero else 'positive'} number.", param, ctx)
         if self.high is not None and number > self.high:
             self.fail(f"{value!r} is more than {self.high:g}{self.unit} (engine time k/F could not advance).",
                       param, ctx)
@@ -168,11 +170,11 @@ Examples:
 @click.option("--sim", metavar="NAME", default=None, help="As for `playful run`: implies --import NAME.")
 @click.option("--trace", "trace_path", type=click.Path(dir_okay=False), default=None,
               metavar="T.jsonl", help="A trace written by `playful run --trace`.")
-@click.option("--at", "times", type=float, multiple=True, metavar="SECONDS",
+@click.option("--at", "times", type=PositiveSeconds(zero=True), multiple=True, metavar="SECONDS",
               help="Engine time of a snapshot (needs --trace; repeatable).")
 @click.option("--frames", type=click.Path(file_okay=False), default=None, metavar="DIR",
               help="Write a snapshot every --every seconds over the whole trace into DIR.")
-@click.option("--every", type=click.FloatRange(min=0, min_open=True), default=1.0, show_default=True,
+@click.option("--every", type=PositiveSeconds(), default=1.0, show_default=True,
               metavar="SECONDS", help="Spacing of --frames.")
 @click.option("--format", "frame_format", type=click.Choice(("svg", "png", "pdf", "dot")), default="svg",
               show_default=True, help="Format of --frames.")

@@ -214,3 +214,35 @@ def test_a_state_named_only_as_a_target_is_a_state_everywhere(tmp_path):
     assert graph.nodes["say"]["state"] and graph.nodes["count"]["state"]
     run = Scenario(script).run(duration=0.1)
     assert run.state_at("", 0.0) == "say" and run.state_at("", 0.05) == "count"
+
+
+@pytest.mark.parametrize("args, code, says", [
+    (["--at", "nan"], 2, "not a finite number"),
+    (["--at", "-1"], 2, "not a non-negative number"),
+    (["--frames", "F", "--every", "inf"], 2, "not a finite number"),
+    (["--frames", "F", "--every", "1e-9"], 1, "frames, more than 10,000"),
+])
+def test_snapshot_times_from_the_command_line_are_checked(tmp_path, args, code, says):
+    hello = str(Path(__file__).parent.parent / "examples" / "hello.play")
+    trace = tmp_path / "t.jsonl"
+    trace.write_text('{"t": 0.0, "ev": "run"}\n{"t": 3.0, "ev": "stop", "path": "greeting/say"}\n')
+    args = [str(tmp_path / "frames") if a == "F" else a for a in args]
+    result = CliRunner().invoke(playful.main, ["graph", hello, "--trace", str(trace), *args,
+                                               "-o", str(tmp_path / "x.dot")])
+    assert result.exit_code == code and says in result.output, result.output
+    assert "Traceback" not in result.output and "internal error" not in result.output
+
+
+@pytest.mark.parametrize("line, says", [
+    ('{"t": "soon", "ev": "start", "path": "a"}', "'t' is not a finite number"),
+    ('{"t": 1, "ev": "blocked", "path": "a", "by": "b"}', "needs the text field 'resource'"),
+    ('{"t": 1, "ev": "spawn", "path": "a[ball:x]", "key": 7}', "needs the text field 'key'"),
+    ("[" * 100_000, "not JSON"),
+])
+def test_a_hand_edited_trace_is_a_clear_error_at_its_line(tmp_path, line, says):
+    hello = str(Path(__file__).parent.parent / "examples" / "hello.play")
+    trace = tmp_path / "t.jsonl"
+    trace.write_text('{"t": 0.0, "ev": "run"}\n' + line + "\n")
+    result = CliRunner().invoke(playful.main, ["graph", hello, "--trace", str(trace), "--at", "1",
+                                               "-o", str(tmp_path / "x.dot")])
+    assert result.exit_code == 1 and f"t.jsonl:2: " in result.output and says in result.output, result.output

@@ -13,7 +13,30 @@ class TraceError(Exception):
     """A trace file that cannot be read (the message says where)."""
 
 
+# The fields a snapshot reads, by event (SPEC §8); other events need only ``t`` and ``ev``.
+_FIELDS = {
+    "start": ("path",), "stop": ("path",), "active": ("path",), "inactive": ("path",),
+    "unblocked": ("path",), "fault": ("path",), "blocked": ("path", "resource", "by"),
+    "spawn": ("path", "key"), "despawn": ("path", "key"), "initial": ("path", "state"),
+    "switch": ("path", "to"),
+}
+MAX_FRAMES = 10_000
+
+
+def _event_problem(event: Any) -> str | None:
+    if not isinstance(event, dict) or "t" not in event or "ev" not in event:
+        return "not a trace event (needs 't' and 'ev')"
+    t = event["t"]
+    if type(t) not in (int, float) or t != t or t in (float("inf"), float("-inf")):
+        return "'t' is not a finite number"
+    missing = [f for f in _FIELDS.get(event["ev"], ()) if not isinstance(event.get(f), str)]
+    if missing:
+        return f"a {event['ev']!r} event needs the text field {missing[0]!r}"
+    return None
+
+
 def read_trace(path: Path) -> list[dict[str, Any]]:
+    """The events of a trace file; a :class:`TraceError` names the first line that is not one."""
     events = []
     try:
         lines = path.read_text("utf-8").splitlines()
@@ -26,8 +49,11 @@ def read_trace(path: Path) -> list[dict[str, Any]]:
             event = json.loads(line)
         except json.JSONDecodeError as exc:
             raise TraceError(f"{path}:{number}: not JSON: {exc.msg}") from exc
-        if not isinstance(event, dict) or "t" not in event or "ev" not in event:
-            raise TraceError(f"{path}:{number}: not a trace event (needs 't' and 'ev')")
+        except (RecursionError, ValueError) as exc:
+            raise TraceError(f"{path}:{number}: not JSON this tool reads: {type(exc).__name__}") from exc
+        problem = _event_problem(event)
+        if problem is not None:
+            raise TraceError(f"{path}:{number}: {problem}")
         events.append(event)
     return events
 
@@ -77,7 +103,10 @@ def snapshot_at(events: Iterable[dict[str, Any]], t: float) -> Snapshot:
 
 
 def snapshot_times(events: list[dict[str, Any]], every: float) -> list[float]:
-    """Evenly spaced times over a trace, for ``--frames``."""
+    """Evenly spaced times over a trace, for ``--frames`` (at most :data:`MAX_FRAMES`)."""
     end = max((e["t"] for e in events), default=0.0)
     count = int(end / every + 1e-9)
+    if count + 1 > MAX_FRAMES:
+        raise TraceError(f"--every {every:g} over {end:g} s of trace would be {count + 1:,} frames, more "
+                         f"than {MAX_FRAMES:,}; use a larger --every")
     return [round(i * every, 9) for i in range(count + 1)]
