@@ -51,20 +51,22 @@ def output_target(path: Path) -> tuple[Path, os.stat_result | None]:
     return target, info
 
 
-def write_output(path: Path, data: bytes) -> Path:
+def write_output(path: Path, data: bytes, durable: bool = True) -> Path:
     """Write ``data`` to ``path`` as the module docstring says; returns the file written.
 
-    Missing parent folders are created. Raises :class:`OutputError`, with nothing
-    written, when the target is not a regular file or the write fails.
+    Missing parent folders are created. ``durable`` flushes the file to the disk before
+    it replaces the old one (an IR; a sequence of pictures may skip it). Raises
+    :class:`OutputError`, with nothing written, when the target is not a regular file or
+    the write fails.
     """
     target, existing = output_target(path)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
         if existing is None:
-            write_atomically(target, data, create_mode=0o666, durable=True)
+            write_atomically(target, data, create_mode=0o666, durable=durable)
         else:
             write_atomically(target, data, mode=stat.S_IMODE(existing.st_mode),
-                             owner=(existing.st_uid, existing.st_gid), durable=True)
+                             owner=(existing.st_uid, existing.st_gid), durable=durable)
     except OSError as exc:
         raise OutputError(exc.strerror or str(exc)) from exc
     return target

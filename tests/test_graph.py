@@ -246,3 +246,27 @@ def test_a_hand_edited_trace_is_a_clear_error_at_its_line(tmp_path, line, says):
     result = CliRunner().invoke(playful.main, ["graph", hello, "--trace", str(trace), "--at", "1",
                                                "-o", str(tmp_path / "x.dot")])
     assert result.exit_code == 1 and f"t.jsonl:2: " in result.output and says in result.output, result.output
+
+
+def test_graph_output_is_written_like_playc_compile_output(tmp_path):
+    """Through a link to its target, an existing file's mode kept, a FIFO or folder refused (exit 2)."""
+    import os
+
+    hello = str(Path(__file__).parent.parent / "examples" / "hello.play")
+    target = tmp_path / "real.dot"
+    target.write_text("old")
+    target.chmod(0o640)
+    link = tmp_path / "link.dot"
+    link.symlink_to(target)
+    result = CliRunner().invoke(playful.main, ["graph", hello, "-o", str(link)])
+    assert result.exit_code == 0, result.output
+    assert link.is_symlink() and "digraph" in target.read_text() and target.stat().st_mode & 0o777 == 0o640
+    fifo = tmp_path / "pipe.dot"
+    os.mkfifo(fifo)
+    folder = tmp_path / "folder.dot"
+    folder.mkdir()
+    for bad in (fifo, folder):
+        result = CliRunner().invoke(playful.main, ["graph", hello, "-o", str(bad)])
+        assert result.exit_code == 2 and str(bad) in result.output, result.output
+        assert "Traceback" not in result.output and "internal error" not in result.output
+    assert fifo.is_fifo() and folder.is_dir()

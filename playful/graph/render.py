@@ -30,18 +30,28 @@ def check_output(path: Path) -> str:
 
 
 def write(dot_source: str, path: Path) -> None:
-    """Write DOT text, or its layout in the format the suffix names."""
+    """Write DOT text, or its layout in the format the suffix names, as ``playc compile -o``
+    writes (:mod:`playful.output`: through links, modes kept, never over a device or FIFO)."""
+    from ..output import OutputError, output_target, write_output
+
     suffix = check_output(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if suffix == ".dot":
-        path.write_text(dot_source, "utf-8")
-        return
+    try:
+        output_target(path)  # refuse a device, FIFO or folder before any layout work
+    except OutputError as exc:
+        raise RenderError(f"cannot write {path}: {exc}") from exc
+    data = dot_source.encode("utf-8") if suffix == ".dot" else _layout(dot_source, suffix)
+    try:
+        write_output(path, data, durable=False)  # a picture: no fsync per frame
+    except OutputError as exc:
+        raise RenderError(f"cannot write {path}: {exc}") from exc
+
+
+def _layout(dot_source: str, suffix: str) -> bytes:
     import graphviz
 
     try:
-        data = graphviz.Source(dot_source).pipe(format=suffix[1:], engine="dot")
+        return graphviz.Source(dot_source).pipe(format=suffix[1:], engine="dot")
     except graphviz.ExecutableNotFound as exc:
         raise RenderError(INSTALL_HINT) from exc
     except graphviz.CalledProcessError as exc:
         raise RenderError(f"Graphviz failed to lay out the graph: {exc}", usage=False) from exc
-    path.write_bytes(data)
