@@ -49,10 +49,11 @@ def test_check_never_imports_vocabulary_modules(tmp_path):
         "class Wave(Leaf):\n    resources = ('arm',)\n")
     script = tmp_path / "s.play"
     script.write_text('import "nodes.py"\nwave\n')
+    before = set(sys.modules)
     result = check_file(script)
     assert result.diagnostics == []
     assert not marker.exists()
-    assert not any("nodes" in name for name in sys.modules if name.startswith("playful_vocab"))
+    assert not [name for name in set(sys.modules) - before if "nodes" in name]
 
 
 def test_check_does_not_import_mujoco_or_the_nao_module():

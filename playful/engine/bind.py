@@ -28,7 +28,7 @@ from ..api import Leaf
 from ..ir import model as ir
 from ..vocab import builtins
 from ..vocab.loader import SearchPath, VocabularyError, load_vocabulary, stdlib_vocabularies
-from ..vocab.model import EvaluationInfo, LeafInfo, Vocabulary
+from ..vocab.model import Vocabulary
 
 
 class BindError(Exception):
@@ -115,40 +115,20 @@ def _read_statically(ref: ir.VocabularyRef) -> _Verified:
     return _Verified(ref, static, Path(static.path) if static.path else None, root)
 
 
-def _params(info: LeafInfo | EvaluationInfo) -> tuple[ir.Param, ...]:
-    return tuple(ir.Param(p.name, p.type, ir.json_default(p.default)) for p in info.params)
-
-
-def _check_leaf(name: str, symbol: ir.LeafSymbol, verified: _Verified) -> None:
+def _check_symbol(what: str, name: str, symbol: ir.LeafSymbol | ir.EvaluationSymbol,
+                  verified: _Verified) -> None:
+    """The symbol is, in the static reading, a ``what`` (leaf or evaluation) with the IR's signature."""
     vocabulary = verified.ref.name
-    info = verified.static.leaves.get(name)
+    table = verified.static.leaves if what == "leaf" else verified.static.evaluations
+    info = table.get(name)
     if info is None or info.qualname != symbol.qualname:
-        raise BindError(f"vocabulary {vocabulary!r} defines no leaf {name!r} as {symbol.qualname!r}; recompile")
-    differences = [what for what, here, there in (
-        ("resources", tuple(info.resources), symbol.resources),
-        ("parameters", _params(info), symbol.params),
-        ("target", info.target, symbol.target),
-        ("threaded", info.threaded, symbol.threaded),
-        ("frequency", ir.json_frequency(info.frequency), symbol.frequency)) if here != there]
-    if differences:
-        raise BindError(f"leaf {name!r} of vocabulary {vocabulary!r} is not what the program was compiled "
-                        f"against (its {', '.join(differences)} changed); recompile")
-
-
-def _check_evaluation(name: str, symbol: ir.EvaluationSymbol, verified: _Verified) -> None:
-    vocabulary = verified.ref.name
-    info = verified.static.evaluations.get(name)
-    if info is None or info.qualname != symbol.qualname:
-        raise BindError(f"vocabulary {vocabulary!r} defines no evaluation {name!r} as {symbol.qualname!r}; "
+        raise BindError(f"vocabulary {vocabulary!r} defines no {what} {name!r} as {symbol.qualname!r}; "
                         "recompile")
-    differences = [what for what, here, there in (
-        ("parameters", _params(info), symbol.params),
-        ("injected parameters", tuple(info.injected), symbol.injected),
-        ("result type", info.returns, symbol.returns),
-        ("target", info.target, symbol.target)) if here != there]
+    expected = (ir.leaf_symbol if what == "leaf" else ir.evaluation_symbol)(info, symbol.vocabulary)
+    differences = ir.signature_differences(expected, symbol)
     if differences:
-        raise BindError(f"evaluation {name!r} of vocabulary {vocabulary!r} is not what the program was "
-                        f"compiled against (its {', '.join(differences)} changed); recompile")
+        raise BindError(f"{what} {name!r} of vocabulary {vocabulary!r} is not what the program was compiled "
+                        f"against (its {', '.join(differences)} changed); recompile")
 
 
 # ----------------------------------------------------------------------------- import
@@ -258,9 +238,9 @@ def bind(program: ir.Program) -> Bindings:
     """Verify every vocabulary statically against the program, then import them and bind."""
     verified = [_read_statically(ref) for ref in program.vocabularies]
     for name, symbol in program.leaves.items():
-        _check_leaf(name, symbol, verified[symbol.vocabulary])
+        _check_symbol("leaf", name, symbol, verified[symbol.vocabulary])
     for name, symbol in program.evaluations.items():
-        _check_evaluation(name, symbol, verified[symbol.vocabulary])
+        _check_symbol("evaluation", name, symbol, verified[symbol.vocabulary])
     modules = [_import(v) for v in verified]  # the first vocabulary code that runs
     leaves = {name: bind_leaf(name, s, modules[s.vocabulary], program.vocabularies[s.vocabulary].name)
               for name, s in program.leaves.items()}

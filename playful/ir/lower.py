@@ -17,7 +17,6 @@ from .. import __version__
 from ..check.names import DEFINITION as DEFINITION_SYMBOL, INCLUDED
 from ..source import Span as SourceSpan
 from ..syntax import ast
-from ..vocab.model import EvaluationInfo, LeafInfo
 from . import model as ir
 
 if TYPE_CHECKING:
@@ -60,8 +59,8 @@ class _Lowering:
         vocabularies = tuple(ir.VocabularyRef(v.name, v.kind, v.module, v.path, v.sha256, v.sys_path)
                              for v in ctx.vocabularies if v.module in used_modules)
         index = {v.module: i for i, v in enumerate(vocabularies)}
-        leaves = {name: _leaf(info, index[info.module]) for name, info in sorted(ctx.used_leaves.items())}
-        evaluations = {name: _evaluation(info, index[info.module])
+        leaves = {name: ir.leaf_symbol(info, index[info.module]) for name, info in sorted(ctx.used_leaves.items())}
+        evaluations = {name: ir.evaluation_symbol(info, index[info.module])
                        for name, info in sorted(ctx.used_evaluations.items())}
         return vocabularies, leaves, evaluations
 
@@ -167,20 +166,6 @@ class _Lowering:
         if name in self.params:
             return ir.ParamRef(name, self.span(node.span))
         return ir.EvaluationRef(name, self.span(node.span))
-
-
-def _params(info: LeafInfo | EvaluationInfo) -> tuple[ir.Param, ...]:
-    return tuple(ir.Param(p.name, p.type, ir.json_default(p.default)) for p in info.params)
-
-
-def _leaf(info: LeafInfo, vocabulary: int) -> ir.LeafSymbol:
-    return ir.LeafSymbol(vocabulary, info.qualname, tuple(info.resources),
-                         ir.json_frequency(info.frequency), info.threaded, _params(info), info.target)
-
-
-def _evaluation(info: EvaluationInfo, vocabulary: int) -> ir.EvaluationSymbol:
-    return ir.EvaluationSymbol(vocabulary, info.qualname, _params(info), tuple(info.injected),
-                               info.returns, info.target)
 
 
 def lower(result: "CheckResult") -> ir.Program:

@@ -290,6 +290,35 @@ def json_frequency(value: Any) -> float | None:
     return None
 
 
+def leaf_symbol(info: Any, vocabulary: int) -> LeafSymbol:
+    """The IR's symbol of a leaf class as the checker read it (a ``vocab.model.LeafInfo``)."""
+    return LeafSymbol(vocabulary, info.qualname, tuple(info.resources), json_frequency(info.frequency),
+                      info.threaded, _symbol_params(info), info.target)
+
+
+def evaluation_symbol(info: Any, vocabulary: int) -> EvaluationSymbol:
+    """The IR's symbol of an evaluation as the checker read it (a ``vocab.model.EvaluationInfo``)."""
+    return EvaluationSymbol(vocabulary, info.qualname, _symbol_params(info), tuple(info.injected),
+                            info.returns, info.target)
+
+
+def _symbol_params(info: Any) -> tuple[Param, ...]:
+    return tuple(Param(p.name, p.type, json_default(p.default)) for p in info.params)
+
+
+# What a symbol's fields are called in a message ("its resources changed").
+_SIGNATURE_WORDS = {"resources": "resources", "frequency": "frequency", "threaded": "threaded",
+                    "params": "parameters", "injected": "injected parameters",
+                    "returns": "result type", "target": "target"}
+
+
+def signature_differences(expected: LeafSymbol | EvaluationSymbol,
+                          given: LeafSymbol | EvaluationSymbol) -> list[str]:
+    """The parts of two symbols' signatures that differ, in words (vocabulary and qualname aside)."""
+    return [word for field, word in _SIGNATURE_WORDS.items()
+            if field in type(given)._fields and getattr(expected, field) != getattr(given, field)]
+
+
 def segments(statements: tuple[Statement, ...] | list[Statement]) -> list[str]:
     """Path segments of sibling statements (SPEC §8): a later sibling with the same node gets ``#N``."""
     seen: dict[str, int] = {}

@@ -18,7 +18,7 @@ from ..expansion import chain_text, expanded_size
 from .model import (
     ARITHMETIC, BOOLEAN_OPS, DEFINITION, LEAF, Body, Bool, Definition,
     EvaluationRef, Expr, IRError, Number, Operation, Program, Span, Statement,
-    statement_expressions,
+    statement_expressions, walk_expr,
 )
 
 
@@ -335,13 +335,7 @@ def _expect(validator: _Validator, where: str, got: str, expected: str, span: Sp
 
 
 def _evaluations(expr: Expr) -> Iterator[str]:
-    stack = [expr]
-    while stack:
-        node = stack.pop()
-        if type(node) is Operation:
-            stack.extend(node.args)
-        elif type(node) is EvaluationRef:
-            yield node.name
+    return (node.name for node in walk_expr(expr) if type(node) is EvaluationRef)
 
 
 def _children(definition: Definition) -> Iterator[str]:
