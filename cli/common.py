@@ -11,14 +11,13 @@ import traceback
 
 import click
 
+from playful.diagnostics.render import FORMATS  # noqa: F401 - re-exported; renderers load on use
+
 EXIT_OK = 0
 EXIT_FAILED = 1
 EXIT_USAGE = 2
 EXIT_FAULT_STOP = 3
 
-# The diagnostics formats (playful.diagnostics.render.FORMATS), named here so that the
-# commands' start-up does not load the registry to list them.
-FORMATS = ("text", "json", "github", "sarif")
 
 
 def fail_internal(exc: BaseException) -> "NoReturn":  # noqa: F821 - typing only

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 
@@ -69,7 +70,7 @@ class PositiveSeconds(click.ParamType):
             number = float(value)
         except (TypeError, ValueError):
             self.fail(f"{value!r} is not a number.", param, ctx)
-        if number != number or number in (float("inf"), float("-inf")):
+        if not math.isfinite(number):
             self.fail(f"{value!r} is not a finite number.", param, ctx)
         if number < 0 or (number == 0 and not self.zero):
             self.fail(f"{value!r} is not a {'non-negative' if self.zero else 'positive'} number.", param, ctx)

@@ -13,8 +13,6 @@ from .context import Context
 
 
 def check_expansion(ctx: Context) -> None:
-    if any(d.code == codes.PF104.code for d in ctx.diagnostics):
-        return  # a recursive composite has no finite tree to count
     bodies = {scope.name: [child.name if (child := ctx.child_scope(s)) is not None else None
                            for s in scope.statements]
               for scope in ctx.scopes}

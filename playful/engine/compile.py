@@ -72,16 +72,6 @@ class EvalSlot:
 
 
 @dataclass
-class Location:
-    file: str
-    line: int
-    column: int
-
-    def __str__(self) -> str:
-        return f"{self.file}:{self.line}:{self.column}"
-
-
-@dataclass
 class CStatement:
     """A compiled statement, shared by all its instances."""
 
@@ -96,7 +86,7 @@ class CStatement:
     transitions: list[tuple[int, Fn]] = field(default_factory=list)  # (target slot, condition)
     config: tuple[ir.ConfigItem, ...] = ()
     slots: list[EvalSlot] = field(default_factory=list)
-    location: Location | None = None
+    span: ir.Span | None = None        # the whole statement, for run-time diagnostics
     index: int = 0
 
 
@@ -173,7 +163,7 @@ def _constant_priority(priorities: tuple[ir.Priority, ...]) -> float | None:
 
 
 def compile_statement(s: ir.Statement, index: int, segment: str, bindings: Bindings,
-                      definitions: dict[str, "CDefinition"], sources: tuple[ir.Source, ...]) -> CStatement:
+                      definitions: dict[str, "CDefinition"]) -> CStatement:
     statement = CStatement(
         node=s.node, segment=segment, targeting=s.targeting,
         leaf=bindings.leaves[s.node] if s.is_leaf else None,
@@ -181,8 +171,7 @@ def compile_statement(s: ir.Statement, index: int, segment: str, bindings: Bindi
         whenever=None, priorities=[], constant_priority=_constant_priority(s.priority),
         config=s.config, index=index,
     )
-    span = s.statement_span
-    statement.location = Location(sources[span.source].path, span.line, span.column)
+    statement.span = s.statement_span
     compiler = _ExpressionCompiler(statement, bindings)
     statement.whenever = _conjunction([compiler.compile(e, BOOLEAN) for e in s.whenever])
     statement.priorities = [
@@ -202,7 +191,7 @@ def compile_program(program: ir.Program, bindings: Bindings) -> CDefinition:
     bodies.append((root, program.root.statements))
     for body, statements in bodies:
         for index, (s, segment) in enumerate(zip(statements, ir.segments(statements))):
-            compiled = compile_statement(s, index, segment, bindings, definitions, program.sources)
+            compiled = compile_statement(s, index, segment, bindings, definitions)
             body.statements.append(compiled)
             if compiled.targeting is not None:
                 body.targeted.append(index)

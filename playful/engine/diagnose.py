@@ -34,7 +34,6 @@ class Diagnose:
         self.report = report
         self._program = program
         self._sources: SourceMap | None = None
-        self._ends: dict[tuple[str, int, int], tuple[int, int]] = {}
         self._main = ""
 
     # -- where
@@ -53,11 +52,6 @@ class Diagnose:
         sources = SourceMap()
         for source in files:
             sources.add(SourceFile(source.path, source.text, Path(source.real_path)))
-        for body in program.bodies():  # where each statement ends, by where it starts
-            for statement in body.statements:
-                span = statement.statement_span
-                self._ends[(files[span.source].path, span.line, span.column)] = (span.end_line,
-                                                                                 span.end_column)
         self._main = files[program.root.span.source].path
         self._sources = sources
 
@@ -66,14 +60,13 @@ class Diagnose:
         from ..source import Span
 
         sources = self.sources
-        location = inst.statement.location if inst is not None else None
-        source = sources.get(location.file) if location is not None else None
+        span = inst.statement.span if inst is not None else None
+        files = self._program.sources
+        source = sources.get(files[span.source].path) if span is not None else None
         if source is None:
             return Span(self._main, 0, 0)
-        end_line, end_column = self._ends.get((location.file, location.line, location.column),
-                                              (location.line, location.column))
-        return source.span(source.offset_of(location.line, location.column),
-                           source.offset_of(end_line, end_column))
+        return source.span(source.offset_of(span.line, span.column),
+                           source.offset_of(span.end_line, span.end_column))
 
     # -- what
     def _make(self, code: str, span: Span, **fields) -> Diagnostic:

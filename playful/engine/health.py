@@ -18,22 +18,18 @@ class Health:
 
     ``tick(leaf, now)`` ticks a leaf (the lifecycle's); ``watch`` is where the engine's
     hooks mark themselves (the lifecycle's and the tree's); the rest are the run's settings
-    (``RunOptions``): the engine frequency, lock-step or not, the watchdog's limit in wall
-    seconds (None or 0: no watchdog), the wall seconds between overrun warnings, and the
-    engine seconds a leaf waits for a resource before a note (wall-clock runs only).
+    (``RunOptions``): the engine frequency, the watchdog's limit in wall seconds (None or 0:
+    no watchdog) and the wall seconds between overrun warnings.
     """
 
     def __init__(self, tick: Callable[[LeafInstance, float], None], diagnose: Diagnose, watch: Watch,
-                 *, frequency: float, fast: bool, watchdog: float | None,
-                 overrun_report_every: float, starvation_note: float) -> None:
+                 *, frequency: float, watchdog: float | None, overrun_report_every: float) -> None:
         self.tick = tick
         self.diagnose = diagnose
         self.watch = watch
         self.frequency = frequency
-        self.fast = fast
         self.watchdog = watchdog
         self.overrun_report_every = overrun_report_every
-        self.starvation_note = starvation_note
         self.overruns = 0
         self.last_report = time.perf_counter()
         self.slowest: dict[LeafInstance, float] = {}
@@ -72,10 +68,10 @@ class Health:
 
     # -- starvation
     def starving(self, leaf: LeafInstance, resource: str, holder: LeafInstance, now: float) -> None:
-        since = leaf.blocked_since
-        if since is not None and now - since >= self.starvation_note and not leaf.starved_noted:
+        """PF904, once per leaf (the engine decides when a leaf has waited long enough)."""
+        if not leaf.starved_noted:
             leaf.starved_noted = True
-            self.diagnose.starved_leaf(leaf, resource, holder, now - since)
+            self.diagnose.starved_leaf(leaf, resource, holder, now - leaf.blocked_since)
 
     # -- watchdog for a hook that blocks the engine
     def start_watchdog(self) -> None:

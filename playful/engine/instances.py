@@ -123,8 +123,8 @@ class TreeBuilder:
     """
 
     def __init__(self, memory, robot: Any, clock, trace, frequency: float,
-                 watch: Watch | None = None) -> None:
-        self.watch = watch if watch is not None else Watch(clock)
+                 watch: Watch) -> None:
+        self.watch = watch
         self.memory = memory
         self.robot = robot
         self.clock = clock

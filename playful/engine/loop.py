@@ -96,9 +96,8 @@ class Engine:
         self.lifecycle = Lifecycle(clock, self.memory, robot, trace, self.fault, options.stop_grace,
                                    watch)
         self.health = Health(self.lifecycle.tick, self.diagnose, watch, frequency=self.frequency,
-                             fast=options.fast, watchdog=options.watchdog,
-                             overrun_report_every=options.overrun_report_every,
-                             starvation_note=options.starvation_note)
+                             watchdog=options.watchdog,
+                             overrun_report_every=options.overrun_report_every)
         self._starvation_note = None if options.fast else options.starvation_note
         self.trace.event("run", playful_trace=TRACE_VERSION, frequency=self.frequency,
                          duration=self.options.duration, **self.options.metadata)

@@ -45,7 +45,6 @@ class Worker:
         self.done.set()
         self.alive = True
         self.began: float | None = None
-        self.ticks = 0
         watch.workers.add(self)
         self._spawn()
 
@@ -66,7 +65,6 @@ class Worker:
                 except BaseException as exc:  # user code: anything is a fault, reported by the engine thread
                     self.on_error(self.leaf, exc)
                 self.began = None
-                self.ticks += 1
                 self.done.set()
         except BaseException as exc:  # the thread itself dies: the engine must not wait for it
             try:
@@ -108,8 +106,8 @@ class Lifecycle:
     """
 
     def __init__(self, clock: "Clock", memory: "Memory", robot: Any, trace: "Trace", fault: Fault,
-                 stop_grace: float, watch: Watch | None = None) -> None:
-        self.watch = watch if watch is not None else Watch(clock)
+                 stop_grace: float, watch: Watch) -> None:
+        self.watch = watch
         self.clock = clock
         self.memory = memory
         self.robot = robot

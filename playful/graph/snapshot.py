@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 from typing import Any, Iterable
 
+from ..ir.model import is_finite_number
 from .model import Snapshot
 
 
@@ -27,7 +28,7 @@ def _event_problem(event: Any) -> str | None:
     if not isinstance(event, dict) or "t" not in event or "ev" not in event:
         return "not a trace event (needs 't' and 'ev')"
     t = event["t"]
-    if type(t) not in (int, float) or t != t or t in (float("inf"), float("-inf")):
+    if not is_finite_number(t):
         return "'t' is not a finite number"
     missing = [f for f in _FIELDS.get(event["ev"], ()) if not isinstance(event.get(f), str)]
     if missing:

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from typing import Any, Iterator, Mapping, NamedTuple, Union
 
 from ..limits import MAX_EXPRESSION_DEPTH
+from ..vocab.model import INJECTED
 
 IR_VERSION = 2
 
@@ -32,7 +33,6 @@ VOCABULARY_KINDS = ("stdlib", "module", "file", "builtin")
 TARGET_NEEDS = ("required", "optional", "none")
 RESULT_TYPES = ("bool", "number", None)
 PARAM_TYPES = ("bool", "int", "float", "str", "SchemeType", "Key", "Key?", None)
-INJECTED = ("target", "memory", "robot", "now")
 BOOLEAN_OPS = ("or", "and", "not")
 COMPARISONS = ("<", "<=", ">", ">=", "==", "!=")
 ARITHMETIC = ("+", "-", "*", "/", "neg")
@@ -273,6 +273,11 @@ class Program:
         return to_json(self)
 
 
+def is_finite_number(value: Any) -> bool:
+    """A JSON number (int or float, not a Boolean) that is finite."""
+    return type(value) is int or (type(value) is float and math.isfinite(value))
+
+
 def json_default(value: Any) -> Any:
     """A parameter default as the IR keeps it: a finite number, string or Boolean, else None
     (the default is informational; at run time the class attribute is the default)."""
@@ -487,7 +492,7 @@ class _Shape:
         return data
 
     def number(self, data: Any, where: str) -> int | float:
-        if type(data) not in (int, float) or data != data or data in (float("inf"), float("-inf")):
+        if not is_finite_number(data):
             raise self.fail(where, f"expected a finite number, found {_json_type(data)}")
         return data
 

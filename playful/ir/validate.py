@@ -16,7 +16,7 @@ from typing import Iterator
 
 from ..expansion import chain_text, expanded_size
 from .model import (
-    ARITHMETIC, BOOLEAN_OPS, DEFINITION, LEAF, Body, Bool, Definition,
+    ARITHMETIC, BOOLEAN_OPS, DEFINITION, INJECTED, LEAF, Body, Bool, Definition,
     EvaluationRef, Expr, IRError, Number, Operation, Program, Span, Statement,
     statement_expressions, walk_expr,
 )
@@ -66,9 +66,9 @@ class _Validator:
         self.names()
         for where, body in self.bodies():
             self.body(where, body)
-        self.acyclic()
+        order = self.acyclic()
         self.budget()
-        self.targets()
+        self.targets(order)
 
     def bodies(self) -> Iterator[tuple[str, Body]]:
         for i, definition in enumerate(self.program.definitions):
@@ -110,7 +110,7 @@ class _Validator:
                 if len(set(names)) != len(names):
                     raise self.fail(f"{where}/params", "a parameter is listed twice")
                 for p in symbol.params:
-                    if not _is_name(p.name) or p.name in ("target", "memory", "robot", "now"):
+                    if not _is_name(p.name) or p.name in INJECTED:
                         raise self.fail(f"{where}/params", f"{p.name!r} cannot be a config parameter")
         for name, evaluation in self.program.evaluations.items():
             if len(set(evaluation.injected)) != len(evaluation.injected):
@@ -268,9 +268,11 @@ class _Validator:
                                    f"({len(self.program.sources)} sources)")
 
     # -- the tree as a whole
-    def acyclic(self) -> None:
-        """No definition contains itself (iterative depth-first search)."""
+    def acyclic(self) -> list[Definition]:
+        """No definition contains itself (iterative depth-first search); returns the definitions
+        in dependency order, each after every definition it uses."""
         program = self.program
+        order: list[Definition] = []
         state: dict[str, int] = {}  # 1: on the path, 2: done
         for start in program.definitions:
             if state.get(start.name):
@@ -281,7 +283,9 @@ class _Validator:
             while stack:
                 child = next(stack[-1], None)
                 if child is None:
-                    state[path.pop()] = 2
+                    done = path.pop()
+                    state[done] = 2
+                    order.append(program.definition(done))
                     stack.pop()
                     continue
                 if state.get(child) == 1:
@@ -292,6 +296,7 @@ class _Validator:
                     state[child] = 1
                     path.append(child)
                     stack.append(iter(_children(program.definition(child))))
+        return order
 
     def budget(self) -> None:
         bodies = {d.name: [s.node if s.kind == DEFINITION else None for s in d.statements]
@@ -305,11 +310,11 @@ class _Validator:
                                          limit=overflow.limit, chain=chain_text(overflow.chain[1:] or ("program",)))
             raise self.fail("root", f"{message} [{codes.PF109.code}]")
 
-    def targets(self) -> None:
+    def targets(self, order: list[Definition]) -> None:
         """Leaves and evaluations that need a target are used only under ``targeting``."""
         program = self.program
         needs: dict[str, bool] = {}
-        for definition in _dependency_order(program):
+        for definition in order:
             needs[definition.name] = any(self.needs_target(s, needs) for s in definition.statements)
         for i, s in enumerate(program.root.statements):
             if self.needs_target(s, needs):
@@ -340,28 +345,6 @@ def _evaluations(expr: Expr) -> Iterator[str]:
 
 def _children(definition: Definition) -> Iterator[str]:
     return (s.node for s in definition.statements if s.kind == DEFINITION)
-
-
-def _dependency_order(program: Program) -> list[Definition]:
-    """Definitions, each after every definition it uses (the graph is known to be acyclic)."""
-    order: list[Definition] = []
-    done: set[str] = set()
-    for start in program.definitions:
-        if start.name in done:
-            continue
-        stack = [(start, iter(_children(start)))]
-        done.add(start.name)
-        while stack:
-            definition, children = stack[-1]
-            child = next(children, None)
-            if child is None:
-                order.append(definition)
-                stack.pop()
-            elif child not in done:
-                done.add(child)
-                target = program.definition(child)
-                stack.append((target, iter(_children(target))))
-    return order
 
 
 __all__ = ["validate", "IRError"]
