@@ -125,9 +125,12 @@ def _sim_options(values) -> dict[str, str]:
 @click.option("--format", "fmt", type=click.Choice(FORMATS), default=None,
               help="Diagnostics format on stderr; text and github as each happens, json and sarif "
                    "as one document when the run ends [default: text; github when GITHUB_ACTIONS=true].")
+@click.option("--coverage", "coverage_path", type=click.Path(dir_okay=False), default=None, metavar="OUT",
+              help="Write per statement the engine seconds it was active and running: LCOV for "
+                   "OUT.info or OUT.lcov, JSON records otherwise.")
 @guarded
 def run_command(file, imports, sim, fast, duration, frequency, trace_path, seed, sim_options,
-                perception, record, viewer, monitor, on_fault, fmt) -> None:
+                perception, record, viewer, monitor, on_fault, fmt, coverage_path) -> None:
     from playful.cli.run import RunRequest, execute
 
     _check_timing(fast, duration, frequency)
@@ -138,7 +141,8 @@ def run_command(file, imports, sim, fast, duration, frequency, trace_path, seed,
         file=Path(file), display=file, imports=tuple(imports) + ((sim,) if sim else ()), sim=sim,
         fast=fast, duration=duration, frequency=frequency, trace_path=trace_path, seed=seed,
         sim_options=options, record=record, viewer=viewer, monitor=monitor, on_fault=on_fault,
-        diagnostics_format=fmt or default_format(), color=use_color(sys.stderr))
+        diagnostics_format=fmt or default_format(), color=use_color(sys.stderr),
+        coverage_path=coverage_path)
     sys.exit(execute(request))
 
 

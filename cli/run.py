@@ -30,6 +30,7 @@ class RunRequest:
     on_fault: str = "isolate"
     diagnostics_format: str = "text"
     color: bool = False
+    coverage_path: str | None = None
 
 
 def _fail(message: str, code: int) -> int:
@@ -90,6 +91,13 @@ def _execute(request: RunRequest, diagnostics, signals: StopOnSignal) -> int:
         problem = suffix_problem(request.record)
         if problem is not None:
             return _fail(problem, EXIT_USAGE)
+    if request.coverage_path:
+        from playful.output import OutputError, output_target
+
+        try:
+            output_target(Path(request.coverage_path))
+        except OutputError as exc:
+            return _fail(f"cannot write {request.coverage_path}: {exc}", EXIT_USAGE)
     if sim is None:
         return _run(request, loaded, bindings, diagnostics, signals, None)
     return _run_sim(request, loaded, bindings, diagnostics, signals, sim)
@@ -102,6 +110,7 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
 
     trace_file = None
     reason = "duration"
+    coverage = None
     engine = None
     try:
         if request.trace_path:
@@ -119,6 +128,7 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
                              on_fault=request.on_fault, trace=trace_file, report=diagnostics,
                              metadata=metadata)
         engine = Engine(loaded.ir, options, bindings=bindings, robot=robot)
+        coverage = _coverage(request, engine)
         diagnostics.include_later(lambda: engine.sources)
         if session is not None:
             if summary is not None:
@@ -144,12 +154,30 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
               file=sys.stderr)
     if trace_error is not None:
         return _fail(f"cannot write {request.trace_path}: {trace_error.strerror or trace_error}", EXIT_FAILED)
+    if coverage is not None:
+        from playful.output import OutputError
+
+        try:
+            coverage.write(Path(request.coverage_path))
+        except OutputError as exc:
+            return _fail(f"cannot write {request.coverage_path}: {exc}", EXIT_FAILED)
     if reason == "fault":
         return _fail("a fault ended the run (--on-fault stop)", EXIT_FAULT_STOP)
     if reason == "interrupt":
         print("playful: interrupted; every leaf was stopped" +
               ("; the robot is in its safe posture" if session is not None else ""), file=sys.stderr)
     return EXIT_OK
+
+
+def _coverage(request: RunRequest, engine):
+    """``--coverage``: a collector counting the engine's ticks (None without the option)."""
+    if not request.coverage_path:
+        return None
+    from playful.coverage import Coverage
+
+    coverage = Coverage()
+    coverage.attach(engine)
+    return coverage
 
 
 class _CliSession:

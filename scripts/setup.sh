@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Set up everything Playful needs on a fresh Debian/Ubuntu machine (idempotent):
-# system packages (python3-venv, graphviz, groff-base, man-db) when missing, a virtual environment in
+# system packages (python3-venv, graphviz, groff-base, man-db, lcov) when missing, a virtual environment in
 # .venv, and the project installed into it in editable mode with its dev extras.
 # While another package manager holds the dpkg or apt lists lock, apt-get waits (up to
 # PLAYFUL_APT_LOCK_WAIT seconds, default 300, polling every PLAYFUL_APT_LOCK_POLL seconds, default 5).
@@ -51,6 +51,7 @@ main() {
   command -v dot >/dev/null 2>&1 || apt_packages+=(graphviz)
   command -v groff >/dev/null 2>&1 || apt_packages+=(groff-base)   # man pages: render and test them
   command -v man >/dev/null 2>&1 || apt_packages+=(man-db)
+  command -v genhtml >/dev/null 2>&1 || apt_packages+=(lcov)       # --coverage: read back by lcov/genhtml
   "$PYTHON" -c 'import ensurepip, venv' >/dev/null 2>&1 || apt_packages+=(python3-venv)
 
   if [ ${#apt_packages[@]} -gt 0 ]; then

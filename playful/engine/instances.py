@@ -120,7 +120,11 @@ class TreeBuilder:
     Evaluations are bound to ``memory``, ``robot`` and ``clock`` (``clock.tick``,
     ``clock.now``), and mark ``watch`` while they run; spawns and despawns go to
     ``trace``; ``frequency`` (the engine's, in Hz) sets each leaf's tick period.
+    ``substitute(path, bound leaf) -> bound leaf``, when set, chooses the class each new leaf
+    instance runs (``playful.testing``'s mocks).
     """
+
+    substitute: Callable[[str, Any], Any] | None = None
 
     def __init__(self, memory, robot: Any, clock, trace, frequency: float,
                  watch: Watch) -> None:
@@ -153,7 +157,8 @@ class TreeBuilder:
         if statement.leaf is not None:
             params = {c.key: config_value(c.value, comp.env) for c in statement.config
                       if c.key in statement.leaf.params}
-            inst.leaf = LeafInstance(statement.leaf, inst, params, self.frequency)
+            bound = statement.leaf if self.substitute is None else self.substitute(inst.path, statement.leaf)
+            inst.leaf = LeafInstance(bound, inst, params, self.frequency)
         elif statement.definition is not None:
             body = statement.definition
             env = dict(body.params)

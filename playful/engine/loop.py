@@ -67,10 +67,12 @@ class RunOptions:
 
 
 class Engine:
-    """Runs one compiled program. Hooks ``before_tick``/``after_tick`` let sims and tests join in."""
+    """Runs one compiled program. Hooks ``before_tick``/``after_tick`` let sims and tests join in;
+    ``substitute(path, bound leaf)`` may give a leaf instance another class (tests' mocks)."""
 
     def __init__(self, program: Program | dict[str, Any], options: RunOptions | None = None, *,
-                 bindings: Bindings | None = None, robot: Any = None) -> None:
+                 bindings: Bindings | None = None, robot: Any = None,
+                 substitute: Callable[[str, Any], Any] | None = None) -> None:
         if not isinstance(program, Program):  # IR data: shape and consistency checked first
             program = read_ir(program)
         self.program = program
@@ -102,6 +104,7 @@ class Engine:
         self.trace.event("run", playful_trace=TRACE_VERSION, frequency=self.frequency,
                          duration=self.options.duration, **self.options.metadata)
         self.tree = TreeBuilder(self.memory, robot, clock, trace, self.frequency, watch)
+        self.tree.substitute = substitute  # which class a leaf instance runs (tests' mocks)
         # a lock-step run ticks a leaf directly; a wall-clock run times each tick (PF902)
         self._tick = self.lifecycle.tick if options.fast else self.health.timed_tick
         self.root = self.tree.root(compile_program(program, self.bindings))

@@ -15,12 +15,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterable
 
 from playful.testing import RunResult, Scenario
 
 from . import create
-from .session import SimSession
 
 
 @dataclass
@@ -58,19 +57,27 @@ class SimResult(RunResult):
 
 def run_sim(script: str | Path, duration: float, *, seed: int = 0, options: dict[str, Any] | None = None,
             sim: str = "nao", imports: tuple[str, ...] = ("nao",), frequency: float = 50.0,
-            text: str | None = None) -> SimResult:
-    """Run ``script`` lock-step on ``sim`` for ``duration`` seconds of engine time."""
-    import time
+            text: str | None = None, fake: bool = False, memory: Iterable[tuple] = (),
+            deletes: Iterable[tuple] = (), mocks: dict[str, type] | None = None,
+            evaluations: dict[str, Any] | None = None) -> SimResult:
+    """Run ``script`` lock-step on ``sim`` for ``duration`` seconds of engine time.
 
-    backend = create(sim, seed=seed, options={k: str(v) for k, v in (options or {}).items()})
-    scenario = Scenario(script, text=text, imports=imports, robot=backend.robot, frequency=frequency)
-    engine = scenario.engine(duration)
-    session = SimSession(engine, backend)
-    start = time.perf_counter()
-    try:
-        reason = engine.run()
-    finally:
-        wall = time.perf_counter() - start
-        backend.set_event_sink(None)
-        session.finish()
-    return SimResult(engine.trace.events, engine, reason, wall_seconds=wall)
+    ``fake=True`` runs on the sim's fake robot (:func:`playful.testing.fake`: kinematic, no
+    MuJoCo) instead. ``memory``: pushes injected into the run's memory, each ``(at, type,
+    scheme)`` or ``(at, type, scheme, id)``; ``deletes``: ``(at, key)``. ``mocks`` and
+    ``evaluations`` as :class:`playful.testing.Scenario` takes them.
+    """
+    texts = {k: str(v) for k, v in (options or {}).items()}
+    if fake:
+        from playful.testing.fakes import fake as make_fake
+
+        backend = make_fake(sim, seed=seed, **texts)
+    else:
+        backend = create(sim, seed=seed, options=texts)
+    scenario = Scenario(script, text=text, imports=imports, robot=backend, frequency=frequency,
+                        mocks=mocks, evaluations=evaluations)
+    for push in memory:
+        scenario.push(*push)
+    for at, key in deletes:
+        scenario.delete(at, key)
+    return scenario.run(duration)
