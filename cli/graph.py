@@ -43,7 +43,7 @@ def _targets(request: GraphRequest) -> list[tuple[float | None, Path]]:
 def draw(request: GraphRequest) -> int:
     from playful.graph import RenderError, TraceError, build_graph, read_trace, snapshot_at, to_dot, write
     from playful.graph.dot import choose_rankdir
-    from playful.graph.snapshot import snapshot_times
+    from playful.graph.snapshot import check_trace, snapshot_times
     from playful.pipeline import LoadError, load
 
     if (request.times or request.frames) and request.trace is None:
@@ -60,6 +60,8 @@ def draw(request: GraphRequest) -> int:
         return _fail(f"{request.display} has errors; no graph was drawn", EXIT_FAILED)
     try:
         events = read_trace(request.trace) if request.trace else []
+        if request.trace:
+            check_trace(events, loaded.ir, str(request.trace), request.times)
         jobs = _targets(request)
         if request.frames is not None:
             jobs = [(t, request.frames / f"frame_{i:04d}.{request.frame_format}")

@@ -128,9 +128,17 @@ def _sim_options(values) -> dict[str, str]:
 @click.option("--coverage", "coverage_path", type=click.Path(dir_okay=False), default=None, metavar="OUT",
               help="Write per statement the engine seconds it was active and running: LCOV for "
                    "OUT.info or OUT.lcov, JSON records otherwise.")
+@click.option("--trace-values", is_flag=True,
+              help="Also trace clause values (eval) and memory changes (push, delete) for snapshots and the web view.")
+@click.option("--web", "web", default=None, metavar="[HOST:]PORT",
+              help="Serve a live web view of the run (127.0.0.1 unless a host is named; prints its URL).")
+@click.option("--commands", "commands_path", type=click.Path(dir_okay=False), default=None,
+              metavar="TRACE.jsonl", help="Re-apply the web view's commands (pause, step, resume, push, delete) "
+                                          "recorded in a trace, at the ticks they applied.")
 @guarded
 def run_command(file, imports, sim, fast, duration, frequency, trace_path, seed, sim_options,
-                perception, record, viewer, monitor, on_fault, fmt, coverage_path) -> None:
+                perception, record, viewer, monitor, on_fault, fmt, coverage_path, trace_values, web,
+                commands_path) -> None:
     from playful.cli.run import RunRequest, execute
 
     _check_timing(fast, duration, frequency)
@@ -142,7 +150,7 @@ def run_command(file, imports, sim, fast, duration, frequency, trace_path, seed,
         fast=fast, duration=duration, frequency=frequency, trace_path=trace_path, seed=seed,
         sim_options=options, record=record, viewer=viewer, monitor=monitor, on_fault=on_fault,
         diagnostics_format=fmt or default_format(), color=use_color(sys.stderr),
-        coverage_path=coverage_path)
+        coverage_path=coverage_path, trace_values=trace_values, web=web, commands_path=commands_path)
     sys.exit(execute(request))
 
 

@@ -31,6 +31,9 @@ class RunRequest:
     diagnostics_format: str = "text"
     color: bool = False
     coverage_path: str | None = None
+    trace_values: bool = False
+    web: str | None = None              # [HOST:]PORT of a live web view
+    commands_path: str | None = None    # a trace whose commands are re-applied
 
 
 def _fail(message: str, code: int) -> int:
@@ -121,12 +124,12 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
                 if session is not None:
                     session.close_unused()
                 return _fail(f"cannot write {request.trace_path}: {exc.strerror or exc}", EXIT_USAGE)
-        metadata = {"seed": request.seed, "fast": request.fast}
+        metadata = {"script": request.display, "seed": request.seed, "fast": request.fast}
         if request.sim is not None:
             metadata.update(sim=request.sim, sim_options=dict(sorted(request.sim_options.items())))
         options = RunOptions(frequency=request.frequency, duration=request.duration, fast=request.fast,
                              on_fault=request.on_fault, trace=trace_file, report=diagnostics,
-                             metadata=metadata)
+                             metadata=metadata, trace_values=request.trace_values)
         engine = Engine(loaded.ir, options, bindings=bindings, robot=robot)
         coverage = _coverage(request, engine)
         diagnostics.include_later(lambda: engine.sources)

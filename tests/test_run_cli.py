@@ -61,7 +61,12 @@ def test_script_and_ir_behave_identically_even_from_another_folder(tmp_path, mon
     assert run("run", script, "--fast", "--duration", "2", "--trace", from_script).exit_code == 0
     monkeypatch.chdir(tmp_path / "build")
     assert run("run", ir_path, "--fast", "--duration", "2", "--trace", from_ir).exit_code == 0
-    assert from_script.read_bytes() == from_ir.read_bytes()
+    (head_script, rest_script), (head_ir, rest_ir) = (
+        f.read_bytes().split(b"\n", 1) for f in (from_script, from_ir))
+    assert rest_script == rest_ir  # every event but the run event's script, byte for byte
+    head_script, head_ir = json.loads(head_script), json.loads(head_ir)
+    assert (head_script.pop("script"), head_ir.pop("script")) == (str(script), str(ir_path))
+    assert head_script == head_ir and len(head_ir["ir_sha256"]) == 64
     assert b"spawn" in from_ir.read_bytes()
 
 

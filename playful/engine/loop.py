@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any, Callable
 
+from ..ir.identity import ir_sha256
 from ..ir.model import Program
 from ..ir.serialize import read as read_ir
 from ..source import SourceMap
@@ -64,6 +65,8 @@ class RunOptions:
     stderr: IO[str] | None = None
     report: Report | None = None
     metadata: dict[str, Any] = field(default_factory=dict)
+    trace_values: bool = False         # write eval/push/delete events (SPEC §12)
+    observers: tuple[Callable[[dict[str, Any]], None], ...] = ()  # get every event, values too
 
 
 class Engine:
@@ -101,13 +104,24 @@ class Engine:
                              watchdog=options.watchdog,
                              overrun_report_every=options.overrun_report_every)
         self._starvation_note = None if options.fast else options.starvation_note
-        self.trace.event("run", playful_trace=TRACE_VERSION, frequency=self.frequency,
-                         duration=self.options.duration, **self.options.metadata)
+        for observer in options.observers:
+            trace.listen(observer)
+        identity = {"script": program.sources[0].path if program.sources else "",
+                    "ir_sha256": ir_sha256(program), **options.metadata}
+        trace.event("run", playful_trace=TRACE_VERSION, frequency=self.frequency,
+                    duration=options.duration, **identity)
         self.tree = TreeBuilder(self.memory, robot, clock, trace, self.frequency, watch)
         self.tree.substitute = substitute  # which class a leaf instance runs (tests' mocks)
         # a lock-step run ticks a leaf directly; a wall-clock run times each tick (PF902)
         self._tick = self.lifecycle.tick if options.fast else self.health.timed_tick
         self.root = self.tree.root(compile_program(program, self.bindings))
+        # Before tick k: returns the wall seconds it waited (a live view's pause), or None.
+        self.gate: Callable[["Engine", int], float] | None = None
+        self.values = None
+        if options.trace_values or options.observers:
+            from .values import record_values
+
+            self.values = record_values(self, trace.event if options.trace_values else trace.note)
 
     @property
     def running(self) -> set[LeafInstance]:
@@ -231,6 +245,10 @@ class Engine:
         try:
             try:
                 while not self.stop_requested and (duration is None or k / frequency < duration - 1e-12):
+                    if self.gate is not None:
+                        start_wall += self.gate(self, k) or 0.0  # engine time stands still meanwhile
+                        if self.stop_requested:
+                            break
                     if not fast:
                         if _sleep_until(start_wall + k / frequency, self):
                             break

@@ -46,6 +46,7 @@ class Trace:
         self._lock = threading.RLock()   # between flushers only; appending needs none
         self._flusher: threading.Thread | None = None
         self._stop_flusher = threading.Event()
+        self.listeners: list[Callable[[dict[str, Any]], None]] = []
 
     def event(self, ev: str, **fields: Any) -> None:
         record = {"t": self.now, "ev": ev, **fields}
@@ -60,6 +61,30 @@ class Trace:
             pending.append(line)
             if len(pending) >= FLUSH_LINES:
                 self.flush()
+
+    # -- listeners (a live view): nothing on the event path until the first one listens
+
+    def listen(self, listener: Callable[[dict[str, Any]], None]) -> None:
+        """Call ``listener(record)`` with every event from now on, and with every
+        :meth:`note`. The first listener wraps :meth:`event`; without one it is untouched."""
+        self.listeners.append(listener)
+        if len(self.listeners) > 1:
+            return
+        write = self.event
+
+        def event(ev: str, **fields: Any) -> None:
+            write(ev, **fields)
+            self.note(ev, **fields)
+
+        self.event = event
+
+    def note(self, ev: str, **fields: Any) -> None:
+        """An event for the listeners only (values a live view shows that the trace does
+        not record)."""
+        if self.listeners:
+            record = {"t": self.now, "ev": ev, **fields}
+            for listener in self.listeners:
+                listener(record)
 
     def flush(self, timeout: float = -1) -> None:
         """Write the waiting lines (whole lines, in order). ``timeout``: at most that many

@@ -48,15 +48,29 @@ def _node_style(graph, node: str, data: dict[str, Any]) -> dict[str, str]:
     if data.get("state"):
         style["peripheries"] = "2"
     if snapshot is not None:
-        style.update(_snapshot_style(snapshot, node, data, style["label"]))
+        style.update(_snapshot_style(graph, snapshot, node, data, style["label"]))
     elif data.get("key"):
         style["style"] += ",dashed"
     return style
 
 
-def _snapshot_style(snapshot, node: str, data: dict[str, Any], label: str) -> dict[str, str]:
+def _snapshot_style(graph, snapshot, node: str, data: dict[str, Any], label: str) -> dict[str, str]:
+    from .why import inactive_reason, is_on, priority
+
+    reason = inactive_reason(graph, snapshot, node)
+    value = priority(snapshot, node) if is_on(graph, snapshot, node) else None
+    if value is not None:
+        label += _escape(f"\npriority = {value:g}")
+    if reason is not None and node not in snapshot.faulted:
+        label += _escape(f"\ninactive: {reason}")
+    style = _state_style(snapshot, node, data, label)
+    style.setdefault("label", label)
+    return style
+
+
+def _state_style(snapshot, node: str, data: dict[str, Any], label: str) -> dict[str, str]:
     if node in snapshot.faulted:
-        return {"color": RED, "fontcolor": RED, "penwidth": "2"}
+        return {"color": RED, "fontcolor": RED, "penwidth": "2", "label": label + _escape("\nfaulted")}
     if data["kind"] == "leaf":
         if node in snapshot.running:
             return {"fillcolor": BLUE, "fontcolor": "white", "color": DARK_BLUE, "penwidth": "2"}

@@ -29,12 +29,25 @@ class Snapshot:
     keys: dict[str, list[str]] = field(default_factory=dict)           # scheme type -> live keys
     states: dict[str, str] = field(default_factory=dict)               # machine path -> state
     faulted: set[str] = field(default_factory=set)
+    values: dict[str, dict] = field(default_factory=dict)              # path -> clause -> value
+    memory: dict[str, dict] = field(default_factory=dict)              # key -> scheme, created, stamp
+    since: dict[str, float] = field(default_factory=dict)              # running leaf -> start time
 
 
 def _edge_label(statement: ir.Statement) -> str:
     parts = [f"whenever {expr_text(e)}" for e in statement.whenever]
     parts += [clause_text(p) for p in statement.priority]
     return "\n".join(parts)
+
+
+def _constant(statement: ir.Statement) -> float | None:
+    """A priority that needs no evaluation (the default 1, or one unconditional number)."""
+    if not statement.priority:
+        return 1.0
+    first = statement.priority[0]
+    if first.condition is None and type(first.value) is ir.Number:
+        return float(first.value.value)
+    return None
 
 
 class _Builder:
@@ -82,7 +95,8 @@ class _Builder:
             resources=leaf.resources if leaf is not None else (), cluster=cluster,
             state=is_state or None)
         self.graph.add_edge(parent, path, label=_edge_label(statement),
-                            targeting=statement.targeting, template=key is not None and self.snapshot is None)
+                            targeting=statement.targeting, template=key is not None and self.snapshot is None,
+                            priority=_constant(statement))
         if leaf is not None or name in trail:
             return
         definition = self.program.definition(name)
@@ -107,7 +121,7 @@ def build_graph(program: ir.Program, snapshot: Snapshot | None = None, max_depth
     Node attributes: ``kind`` (root/composite/leaf), ``label``, ``key``,
     ``resources``, ``cluster`` (the included file it comes from), ``state``
     (a state of its parent's machine, as the IR records it).
-    Edge attributes: ``label`` (clauses), ``targeting``, ``template``,
-    ``transition`` (a state machine's ``switch to`` arrow).
+    Edge attributes: ``label`` (clauses), ``targeting``, ``template``, ``priority`` (the
+    child's constant priority, else None), ``transition`` (a state machine's ``switch to`` arrow).
     """
     return _Builder(program, snapshot, max_depth).build()

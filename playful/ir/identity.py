@@ -1,0 +1,33 @@
+"""A program's identity: the sha256 of its IR without where it came from (SPEC §12).
+
+The canonical JSON (sorted keys, no whitespace) of the IR less its ``sources``,
+``generator``, every span and the vocabularies' locations on disk, so the same script
+gives the same hash from any folder; a trace's ``run`` event carries it, and tools that
+read a trace with a script refuse one whose hash differs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from typing import Any
+
+from .model import Program, to_json
+
+_DROPPED = frozenset(("sources", "generator", "span", "statement_span", "path", "sys_path", "real_path"))
+
+
+def _strip(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _strip(v) for k, v in value.items() if k not in _DROPPED}
+    if isinstance(value, list):
+        return [_strip(v) for v in value]
+    return value
+
+
+def ir_sha256(program: Program) -> str:
+    """Hex sha256 of the program's canonical, location-free IR JSON."""
+    data = to_json(program)
+    data = {key: value for key, value in data.items() if key not in ("sources", "generator")}
+    text = json.dumps(_strip(data), sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
