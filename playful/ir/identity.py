@@ -17,12 +17,18 @@ from .model import Program, to_json
 _DROPPED = frozenset(("sources", "generator", "span", "statement_span", "path", "sys_path", "real_path"))
 
 
-def _strip(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {k: _strip(v) for k, v in value.items() if k not in _DROPPED}
-    if isinstance(value, list):
-        return [_strip(v) for v in value]
-    return value
+def _strip(data: Any) -> Any:
+    """Drop the location keys everywhere, in place (iteratively: expressions nest deep)."""
+    stack = [data]
+    while stack:
+        value = stack.pop()
+        if isinstance(value, dict):
+            for key in [k for k in value if k in _DROPPED]:
+                del value[key]
+            stack.extend(value.values())
+        elif isinstance(value, list):
+            stack.extend(value)
+    return data
 
 
 def ir_sha256(program: Program) -> str:
