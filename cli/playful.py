@@ -47,6 +47,7 @@ def main() -> None:
     \b
     playful run FILE      execute a .play script or a compiled .json IR
     playful graph FILE    draw the behavior tree, or a snapshot of it from a trace
+    playful view TRACE    serve the web view of a trace (live runs: playful run --web)
     """
 
 
@@ -205,6 +206,10 @@ def graph_command(file, output, imports, sim, trace_path, times, frames, every, 
                            rankdir, default_format(), use_color(sys.stderr))
     sys.exit(draw(request))
 
+
+from .view import view_command  # noqa: E402 - its own module; registered here
+
+main.add_command(view_command)
 
 __all__ = ["main", "EXIT_OK", "EXIT_FAILED", "EXIT_USAGE", "EXIT_FAULT_STOP"]
 

@@ -115,6 +115,16 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
     reason = "duration"
     coverage = None
     engine = None
+    web = None
+    if request.web is not None or request.commands_path:
+        from .web import LiveWeb, WebSetupError
+
+        try:
+            web = LiveWeb(request)
+        except WebSetupError as exc:
+            if session is not None:
+                session.close_unused()
+            return _fail(str(exc), exc.code)
     try:
         if request.trace_path:
             try:
@@ -129,9 +139,16 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
             metadata.update(sim=request.sim, sim_options=dict(sorted(request.sim_options.items())))
         options = RunOptions(frequency=request.frequency, duration=request.duration, fast=request.fast,
                              on_fault=request.on_fault, trace=trace_file, report=diagnostics,
-                             metadata=metadata, trace_values=request.trace_values)
+                             metadata=metadata, trace_values=request.trace_values,
+                             observers=web.observers if web is not None else ())
         engine = Engine(loaded.ir, options, bindings=bindings, robot=robot)
         coverage = _coverage(request, engine)
+        if web is not None:
+            try:
+                web.attach(engine, loaded, session.backend if session is not None else None)
+            except WebSetupError as exc:
+                web = None
+                return _fail(str(exc), exc.code)
         diagnostics.include_later(lambda: engine.sources)
         if session is not None:
             if summary is not None:
@@ -150,6 +167,14 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
             session.finish(engine)
         if trace_file is not None:
             trace_file.close()
+    code = _outcome(request, engine, reason, session, summary)
+    if web is not None:
+        web.finish(signals, reason)
+    return code
+
+
+def _outcome(request: RunRequest, engine, reason: str, session, summary) -> int:
+    """What the run reports when it ends, and its exit code."""
     trace_error = engine.trace.error if engine is not None else None
     if session is not None and summary is not None and engine is not None:
         print(summary.text(sim=request.sim, seed=request.seed, engine_seconds=engine.clock.now,

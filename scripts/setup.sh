@@ -52,6 +52,8 @@ main() {
   command -v groff >/dev/null 2>&1 || apt_packages+=(groff-base)   # man pages: render and test them
   command -v man >/dev/null 2>&1 || apt_packages+=(man-db)
   command -v genhtml >/dev/null 2>&1 || apt_packages+=(lcov)       # --coverage: read back by lcov/genhtml
+  command -v chromium >/dev/null 2>&1 || apt_packages+=(chromium)               # browser tests of the web view
+  command -v chromedriver >/dev/null 2>&1 || apt_packages+=(chromium-driver)
   "$PYTHON" -c 'import ensurepip, venv' >/dev/null 2>&1 || apt_packages+=(python3-venv)
 
   if [ ${#apt_packages[@]} -gt 0 ]; then

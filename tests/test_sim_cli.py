@@ -64,7 +64,10 @@ def test_same_seed_same_trace_bytes_and_the_ir_runs_alike(tmp_path):
     result = run("run", ir, "--sim", "nao", "--fast", "--duration", "6", "--seed", "4",
                  "--sim-option", "balls=2", "--trace", traces[2])
     assert result.exit_code == 0, result.output
-    assert traces[2].read_bytes() == traces[0].read_bytes()
+    (head_ir, rest_ir), (head, rest) = (t.read_bytes().split(b"\n", 1) for t in (traces[2], traces[0]))
+    assert rest_ir == rest  # every event but the run event's script (the path as given)
+    head_ir, head = json.loads(head_ir), json.loads(head)
+    assert head_ir.pop("script") == str(ir) and head.pop("script") == str(ALG2) and head_ir == head
 
 
 @pytest.mark.parametrize("args, message", [

@@ -285,6 +285,20 @@ class NaoBackend(Backend):
         renderer.update_scene(d, camera=camera)
         return renderer.render()
 
+    def head_camera(self, width: int, height: int):
+        """The top head camera's RGB image (H x W x 3 uint8) now (the web view's picture)."""
+        import mujoco
+
+        m, d = self.driver.model, self.driver.data
+        renderer = getattr(self, "_head_renderer", None)
+        if renderer is None or renderer.width != width or renderer.height != height:
+            if renderer is not None:
+                renderer.close()
+            m.vis.quality.offsamples = 0
+            renderer = self._head_renderer = mujoco.Renderer(m, height, width)
+        renderer.update_scene(d, camera=self.driver.cam_top)
+        return renderer.render()
+
     def _framing(self) -> tuple[tuple[float, float, float], float]:
         """Look-at point and distance that frame the robot and the balls within 3 m of it."""
         x, y, _ = self.driver.pose()
@@ -304,6 +318,10 @@ class NaoBackend(Backend):
 
     def close(self) -> None:
         self.perception.close()
+        renderer = getattr(self, "_head_renderer", None)
+        if renderer is not None:
+            renderer.close()
+            self._head_renderer = None
         if self._frame is not None:
             self._frame[0].close()
             self._frame = None

@@ -1,0 +1,212 @@
+"""Events indexed by engine time, for the page's "now" and any time scrubbed to.
+
+A :class:`History` applies events one after another to a :class:`~playful.graph.snapshot.Replay`
+(the state now) and keeps, every :data:`CHECKPOINT_EVERY` events, a copy of that state
+with the position of the next event. The state at any time t is the last checkpoint at or
+before t, with the events after it re-read up to t: from memory for a live run
+(:class:`MemoryEvents`), or from the trace file at a byte offset (:class:`FileEvents`), so
+a long trace is never held whole. It also keeps the timeline: one lane per leaf with its
+running and blocked intervals, the machines' switches, faults and commands.
+"""
+
+from __future__ import annotations
+
+import bisect
+import json
+import threading
+from pathlib import Path
+from typing import Any, Iterator
+
+from ..graph.snapshot import Replay, TraceError, _event_problem
+
+CHECKPOINT_EVERY = 2048
+MAX_MARKS = 20_000  # switches/faults/commands kept for the timeline
+
+
+class MemoryEvents:
+    """A live run's events, kept in memory; a position is an index."""
+
+    def __init__(self) -> None:
+        self.events: list[dict[str, Any]] = []
+
+    def add(self, event: dict[str, Any]) -> int:
+        self.events.append(event)
+        return len(self.events) - 1
+
+    def read_from(self, position: int) -> Iterator[dict[str, Any]]:
+        events = self.events
+        for i in range(position, len(events)):
+            yield events[i]
+
+
+class FileEvents:
+    """A trace file's events, read where they are; a position is a byte offset."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+
+    def read_from(self, position: int) -> Iterator[dict[str, Any]]:
+        with open(self.path, "rb") as f:
+            f.seek(position)
+            for line in f:
+                if not line.endswith(b"\n"):
+                    return  # a line still being written
+                if line.strip():
+                    yield json.loads(line)
+
+
+class Lane:
+    """One leaf's running and blocked intervals ([start, end]; end None while it lasts)."""
+
+    __slots__ = ("running", "blocked")
+
+    def __init__(self) -> None:
+        self.running: list[list] = []
+        self.blocked: list[list] = []
+
+
+class History:
+    """Every event of one run, applied in order (thread-safe: one writer, many readers)."""
+
+    def __init__(self, source=None) -> None:
+        self.source = source if source is not None else MemoryEvents()
+        self.head = Replay()
+        self.lock = threading.RLock()
+        self.checkpoints: list[tuple[float, int, Replay]] = [(0.0, 0, Replay())]
+        self.count = 0
+        self.version = 0          # changes whenever an event is added
+        self.lanes: dict[str, Lane] = {}
+        self.marks: list[dict[str, Any]] = []   # switch, fault, command events
+        self.end = 0.0
+        self.finished = False     # the run has ended (or the trace is complete)
+        self.error: str | None = None
+
+    # -- writing
+    def add(self, event: dict[str, Any], position: int | None = None, next_position: int | None = None) -> None:
+        """Apply one event; ``position`` is where it is in a file source (a live run's
+        events are kept by :class:`MemoryEvents`)."""
+        with self.lock:
+            if position is None:
+                position = self.source.add(event)
+                next_position = position + 1
+            if self.count and self.count % CHECKPOINT_EVERY == 0:
+                self.checkpoints.append((self.head.t, position, self.head.copy()))
+            self.head.apply(event)
+            self._lanes(event)
+            self.count += 1
+            self.version += 1
+            if event["t"] > self.end:
+                self.end = event["t"]
+
+    def _lanes(self, e: dict[str, Any]) -> None:
+        ev = e["ev"]
+        if ev in ("start", "stop", "blocked", "unblocked"):
+            lane = self.lanes.get(e["path"])
+            if lane is None:
+                lane = self.lanes[e["path"]] = Lane()
+            t = e["t"]
+            if ev == "start":
+                _close(lane.blocked, t)
+                lane.running.append([t, None])
+            elif ev == "stop":
+                _close(lane.running, t)
+            elif ev == "blocked":
+                if not lane.blocked or lane.blocked[-1][1] is not None:
+                    lane.blocked.append([t, None])
+            else:
+                _close(lane.blocked, t)
+        elif ev in ("switch", "fault", "command", "initial") and len(self.marks) < MAX_MARKS:
+            self.marks.append(e)
+
+    # -- reading
+    def state_at(self, t: float | None = None) -> Replay:
+        """The state at engine time ``t`` (None: now, the last event's)."""
+        with self.lock:
+            if t is None or t >= self.end:
+                return self.head.copy()
+            times = [c[0] for c in self.checkpoints]
+            index = max(0, bisect.bisect_right(times, t - 1e-9) - 1)
+            _, position, state = self.checkpoints[index]
+            state = state.copy()
+            limit = self.count
+            seen = (index * CHECKPOINT_EVERY) if index else 0
+        for event in self.source.read_from(position):
+            if event["t"] > t + 1e-9 or seen >= limit:
+                break
+            state.apply(event)
+            seen += 1
+        state.t = t
+        return state
+
+    def timeline(self, t0: float, t1: float, width: int = 1000) -> dict[str, Any]:
+        """The lanes between ``t0`` and ``t1``, intervals shorter than a pixel merged."""
+        step = max((t1 - t0) / max(width, 1), 1e-9)
+        with self.lock:
+            end = self.end
+            lanes = {path: (list(lane.running), list(lane.blocked)) for path, lane in self.lanes.items()}
+            marks = [m for m in self.marks if t0 - 1e-9 <= m["t"] <= t1 + 1e-9]
+        return {"t0": t0, "t1": t1, "end": end,
+                "lanes": [{"path": path, "running": _window(running, t0, t1, step, end),
+                           "blocked": _window(blocked, t0, t1, step, end)}
+                          for path, (running, blocked) in sorted(lanes.items())],
+                "marks": marks[:2000]}
+
+
+def _close(intervals: list[list], t: float) -> None:
+    if intervals and intervals[-1][1] is None:
+        intervals[-1][1] = t
+
+
+def _window(intervals: list[list], t0: float, t1: float, step: float, end: float) -> list[list[float]]:
+    """Intervals overlapping [t0, t1], clipped, and merged where a gap is under ``step``."""
+    starts = [iv[0] for iv in intervals]
+    first = max(0, bisect.bisect_right(starts, t0) - 1)
+    out: list[list[float]] = []
+    for start, stop in intervals[first:]:
+        if start > t1:
+            break
+        stop = end if stop is None else stop
+        if stop < t0:
+            continue
+        a, b = max(start, t0), min(stop, t1)
+        if out and a - out[-1][1] < step:
+            out[-1][1] = max(out[-1][1], b)
+        else:
+            out.append([a, b])
+    return out
+
+
+def index_file(path: Path, history: History, follow: threading.Event | None = None,
+               poll: float = 0.25) -> None:
+    """Read a trace file into ``history`` by byte offset (no copy of its events is kept);
+    with ``follow`` (an Event that ends it when set), go on reading what is appended."""
+    position = 0
+    number = 0
+    pending = b""
+    with open(path, "rb") as f:
+        while True:
+            chunk = f.readline()
+            if chunk:
+                pending += chunk
+                if not pending.endswith(b"\n"):
+                    continue  # a line still being written
+                line, start = pending, position
+                position += len(pending)
+                pending = b""
+                number += 1
+                if not line.strip():
+                    continue
+                try:
+                    event = json.loads(line)
+                except (ValueError, RecursionError) as exc:
+                    raise TraceError(f"{path}:{number}: not JSON: {exc}") from exc
+                problem = _event_problem(event)
+                if problem is not None:
+                    raise TraceError(f"{path}:{number}: {problem}")
+                history.add(event, start, position)
+                continue
+            if follow is None or follow.wait(poll):
+                break
+    with history.lock:
+        history.finished = True
+        history.version += 1

@@ -1,0 +1,357 @@
+"""The web view's server (aiohttp, in a thread of its own): one page and a WebSocket feed.
+
+Every request needs the token printed with the URL (``?token=``), else 403. The feed
+sends the page a ``hello``, the tree (``tree``: an SVG per shape of the tree, as
+``playful graph`` draws it) and the ``state`` at the time the page follows — now, or a
+time scrubbed to — at most :data:`UPDATES_PER_SECOND` times a second, and the
+``timeline`` it asks for. From a live run's page come ``command`` messages (pause, step,
+resume, push, delete); a replay has none.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import ipaddress
+import json
+import secrets
+import threading
+import time
+from importlib import resources
+from typing import Any, Callable
+
+from ..engine.trace import _finite
+from .history import History
+from .tree import PALETTE, TreeDrawer
+from .view import state_message
+
+UPDATES_PER_SECOND = 10
+TIMELINE_EVERY = 1.0  # seconds between timeline refreshes while events come
+
+
+class AddressError(ValueError):
+    """A ``[HOST:]PORT`` that is not one."""
+
+
+def parse_address(text: str | None, default_host: str = "127.0.0.1") -> tuple[str, int]:
+    """``PORT``, ``HOST:PORT`` or ``[IPv6]:PORT`` (port 0: any free port)."""
+    if text is None or text == "":
+        return default_host, 0
+    host, port = default_host, text
+    if text.startswith("["):
+        inside, _, rest = text[1:].partition("]")
+        host, port = inside, rest.lstrip(":")
+    elif ":" in text:
+        host, port = text.rsplit(":", 1)
+    if not port.isdigit() or not 0 <= int(port) <= 65535 or not host:
+        raise AddressError(f"{text!r} is not [HOST:]PORT (a port from 0 to 65535; 0 picks a free one)")
+    return host, int(port)
+
+
+def is_loopback(host: str) -> bool:
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def url_of(host: str, port: int, token: str) -> str:
+    shown = f"[{host}]" if ":" in host else host
+    return f"http://{shown}:{port}/?token={token}"
+
+
+def _dumps(message: dict[str, Any]) -> str:
+    try:
+        return json.dumps(message, separators=(",", ":"), allow_nan=False)
+    except ValueError:
+        return json.dumps(_finite(dict(message)), separators=(",", ":"), allow_nan=False)
+
+
+def page_html() -> str:
+    """The one page: HTML with its script and style inlined (no build step)."""
+    static = resources.files("playful.web") / "static"
+    html = (static / "index.html").read_text("utf-8")
+    return (html.replace("/*STYLE*/", (static / "style.css").read_text("utf-8"))
+                .replace("/*SCRIPT*/", (static / "app.js").read_text("utf-8")))
+
+
+class WebServer:
+    """Serves one run: ``history`` (its events), ``now()`` (the engine time the page follows
+    live), ``control`` (a live run's commands, or None), ``camera`` (or None)."""
+
+    def __init__(self, program, history: History, *, frequency: float, script: str,
+                 duration: float | None = None, now: Callable[[], float] | None = None,
+                 tick: Callable[[], int] | None = None, control=None, camera=None,
+                 live: bool = False) -> None:
+        self.history = history
+        self.frequency = frequency
+        self.script = script
+        self.duration = duration
+        self.now = now
+        self.tick = tick
+        self.control = control
+        self.camera = camera
+        self.live = live
+        self.token = secrets.token_urlsafe(16)
+        self.drawer = TreeDrawer(program)
+        self.tree_version = 0
+        self.run_over = False   # a live run that has ended (the page keeps showing it)
+        self._loop: asyncio.AbstractEventLoop | None = None
+        self._thread: threading.Thread | None = None
+        self._runner = None
+        self._ready = threading.Event()
+        self._error: BaseException | None = None
+        self.address: tuple[str, int] | None = None
+
+    # -- the tree may change (a reloaded program): pages redraw it
+    def set_program(self, program) -> None:
+        self.drawer = TreeDrawer(program)
+        self.tree_version += 1
+
+    # -- lifetime
+    def start(self, host: str = "127.0.0.1", port: int = 0) -> str:
+        """Serve in a daemon thread; returns the URL (with the token) once bound."""
+        self._thread = threading.Thread(target=self._serve, args=(host, port), daemon=True,
+                                        name="playful-web")
+        self._thread.start()
+        self._ready.wait(30)
+        if self._error is not None:
+            raise self._error
+        if self.address is None:
+            raise OSError("the web server did not start")
+        return url_of(self.address[0], self.address[1], self.token)
+
+    def stop(self) -> None:
+        loop = self._loop
+        if loop is not None and self._runner is not None:
+            future = asyncio.run_coroutine_threadsafe(self._runner.cleanup(), loop)
+            try:
+                future.result(5)
+            except Exception:  # noqa: BLE001 - closing anyway
+                pass
+            loop.call_soon_threadsafe(loop.stop)
+        if self._thread is not None:
+            self._thread.join(5)
+
+    def _serve(self, host: str, port: int) -> None:
+        from aiohttp import web
+
+        loop = self._loop = asyncio.new_event_loop()
+        asyncio.set_event_loop(loop)
+        try:
+            app = web.Application(middlewares=[self._guard])
+            app.router.add_get("/", self._page)
+            app.router.add_get("/ws", self._ws)
+            app.router.add_get("/camera.jpg", self._camera)
+            app.router.add_get("/state", self._state)
+            runner = self._runner = web.AppRunner(app, access_log=None, handle_signals=False)
+            loop.run_until_complete(runner.setup())
+            site = web.TCPSite(runner, host, port)
+            loop.run_until_complete(site.start())
+            sockets = site._server.sockets if site._server is not None else []  # noqa: SLF001
+            bound = sockets[0].getsockname() if sockets else (host, port)
+            self.address = (host, bound[1])
+        except BaseException as exc:  # noqa: BLE001 - reported by start()
+            self._error = exc if isinstance(exc, OSError) else OSError(str(exc))
+            self._ready.set()
+            return
+        self._ready.set()
+        try:
+            loop.run_forever()
+        finally:
+            loop.close()
+
+    # -- HTTP
+    @property
+    def _web(self):
+        from aiohttp import web
+
+        return web
+
+    def _authorized(self, request) -> bool:
+        return secrets.compare_digest(request.query.get("token", ""), self.token)
+
+    async def _guard_impl(self, request, handler):
+        if request.path == "/favicon.ico":
+            return self._web.Response(status=404)
+        if not self._authorized(request):
+            return self._web.Response(status=403, text="403 Forbidden: open the URL printed with its token\n")
+        return await handler(request)
+
+    @property
+    def _guard(self):
+        from aiohttp import web
+
+        @web.middleware
+        async def guard(request, handler):
+            return await self._guard_impl(request, handler)
+        return guard
+
+    async def _page(self, request):
+        return self._web.Response(text=page_html(), content_type="text/html", charset="utf-8",
+                                  headers={"Cache-Control": "no-store"})
+
+    async def _camera(self, request):
+        jpeg = self.camera.jpeg if self.camera is not None else None
+        if jpeg is None:
+            return self._web.Response(status=404, text="no camera picture\n")
+        return self._web.Response(body=jpeg, content_type="image/jpeg", headers={"Cache-Control": "no-store"})
+
+    async def _state(self, request):
+        """The state as JSON (``?t=SECONDS``; none: now) — what the page gets, for scripts."""
+        t = request.query.get("t")
+        try:
+            t = float(t) if t not in (None, "") else None
+        except ValueError:
+            return self._web.Response(status=400, text="t is a number of seconds\n")
+        loop = asyncio.get_running_loop()
+        tree, state = await loop.run_in_executor(None, self.compose, t, (), None)
+        return self._web.Response(text=_dumps(state), content_type="application/json")
+
+    # -- what the page shows
+    def hello(self) -> dict[str, Any]:
+        return {"type": "hello", "live": self.live, "script": self.script, "frequency": self.frequency,
+                "duration": self.duration, "palette": PALETTE, "camera": self.camera is not None,
+                "commands": self.control is not None}
+
+    def current_time(self) -> float:
+        if self.now is not None:
+            return self.now()
+        return self.history.end
+
+    def compose(self, t: float | None, collapsed, shape: str | None):
+        """(the tree message if its shape is not ``shape``, the state message) at ``t``."""
+        now = self.current_time()
+        at = now if t is None or t >= now else max(0.0, t)
+        replay = self.history.state_at(None if t is None or t >= now else at)
+        keys = replay.snapshot(at).keys
+        drawn = self.drawer.draw(keys, collapsed)
+        tree = None
+        if drawn["shape"] != shape:
+            tree = {"type": "tree", "svg": drawn["svg"], "ids": drawn["ids"], "nodes": drawn["nodes"],
+                    "hidden": drawn["hidden"], "shape": drawn["shape"]}
+        paused = bool(self.control is not None and self.control.paused and not self.run_over)
+        tick = self.tick() if self.tick is not None and t is None else None
+        state = state_message(replay, at, drawn, frequency=self.frequency, end=max(now, self.history.end),
+                              live=self.live and not self.run_over, paused=paused, tick=tick)
+        state["follow"] = t is None
+        state["shape"] = drawn["shape"]
+        state["camera"] = self.camera.version if self.camera is not None and self.camera.jpeg else None
+        state["finished"] = self.run_over or (not self.live and self.history.finished)
+        return tree, state
+
+    async def _ws(self, request):
+        web = self._web
+        ws = web.WebSocketResponse(heartbeat=30, max_msg_size=1 << 20)
+        await ws.prepare(request)
+        client = _Client(self, ws)
+        await ws.send_str(_dumps(self.hello()))
+        writer = asyncio.ensure_future(client.write_loop())
+        try:
+            async for message in ws:
+                if message.type != web.WSMsgType.TEXT:
+                    continue
+                await client.receive(message.data)
+        finally:
+            writer.cancel()
+        return ws
+
+
+class _Client:
+    """One page: the time it follows (None: now), what it collapsed, what it was sent."""
+
+    def __init__(self, server: WebServer, ws) -> None:
+        self.server = server
+        self.ws = ws
+        self.seek: float | None = None
+        self.collapsed: set[str] = set()
+        self.shape: str | None = None
+        self.window: tuple[float, float] | None = None
+        self.width = 1000
+        self.dirty = True
+        self.sent_version = -1
+        self.tree_version = server.tree_version
+        self.timeline_version = -1
+        self.timeline_at = 0.0
+        self.timeline_wanted = True
+
+    async def receive(self, text: str) -> None:
+        try:
+            message = json.loads(text)
+        except ValueError:
+            return
+        if not isinstance(message, dict):
+            return
+        kind = message.get("type")
+        if kind == "seek":
+            t = message.get("t")
+            self.seek = float(t) if isinstance(t, (int, float)) else None
+        elif kind == "collapse":
+            paths = message.get("paths")
+            if isinstance(paths, list):
+                self.collapsed = {p for p in paths if isinstance(p, str)}
+        elif kind == "timeline":
+            t0, t1 = message.get("t0"), message.get("t1")
+            if isinstance(t0, (int, float)) and isinstance(t1, (int, float)) and t1 > t0:
+                self.window = (float(t0), float(t1))
+            else:
+                self.window = None
+            width = message.get("width")
+            self.width = int(width) if isinstance(width, (int, float)) and 10 <= width <= 10000 else 1000
+            self.timeline_wanted = True
+        elif kind == "command":
+            await self.command(message)
+        self.dirty = True
+
+    async def command(self, message: dict[str, Any]) -> None:
+        from .live import CommandError
+
+        control = self.server.control
+        if control is None or self.server.run_over:
+            await self.ws.send_str(_dumps({"type": "error", "message": "commands need a live run"}))
+            return
+        try:
+            fields = control.submit(message)
+        except CommandError as exc:
+            await self.ws.send_str(_dumps({"type": "error", "message": str(exc)}))
+            return
+        await self.ws.send_str(_dumps({"type": "ack", **fields}))
+
+    async def write_loop(self) -> None:
+        loop = asyncio.get_running_loop()
+        server = self.server
+        period = 1.0 / UPDATES_PER_SECOND
+        try:
+            while not self.ws.closed:
+                began = time.perf_counter()
+                version = (server.history.version, server.tick() if server.tick else 0, server.run_over,
+                           server.control.paused if server.control else False,
+                           server.camera.version if server.camera else 0)
+                if server.tree_version != self.tree_version:
+                    self.tree_version, self.shape = server.tree_version, None
+                    self.dirty = True
+                if self.dirty or (self.seek is None and version != self.sent_version):
+                    self.dirty = False
+                    self.sent_version = version
+                    tree, state = await loop.run_in_executor(None, server.compose, self.seek,
+                                                             tuple(self.collapsed), self.shape)
+                    if tree is not None:
+                        self.shape = tree["shape"]
+                        await self.ws.send_str(_dumps(tree))
+                    await self.ws.send_str(_dumps(state))
+                now = time.perf_counter()
+                if self.timeline_wanted or (server.history.version != self.timeline_version
+                                            and now - self.timeline_at >= TIMELINE_EVERY):
+                    self.timeline_wanted = False
+                    self.timeline_version = server.history.version
+                    self.timeline_at = now
+                    end = max(server.current_time(), server.history.end)
+                    t0, t1 = self.window if self.window is not None else (0.0, max(end, 1e-3))
+                    timeline = await loop.run_in_executor(None, server.history.timeline, t0, t1, self.width)
+                    timeline["type"] = "timeline"
+                    timeline["follow"] = self.window is None
+                    await self.ws.send_str(_dumps(timeline))
+                await asyncio.sleep(max(0.0, period - (time.perf_counter() - began)))
+        except (ConnectionError, RuntimeError, asyncio.CancelledError):
+            return
