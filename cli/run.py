@@ -167,13 +167,13 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
             session.finish(engine)
         if trace_file is not None:
             trace_file.close()
-    code = _outcome(request, engine, reason, session, summary)
+    code = _outcome(request, engine, reason, session, summary, coverage)
     if web is not None:
         web.finish(signals, reason)
     return code
 
 
-def _outcome(request: RunRequest, engine, reason: str, session, summary) -> int:
+def _outcome(request: RunRequest, engine, reason: str, session, summary, coverage) -> int:
     """What the run reports when it ends, and its exit code."""
     trace_error = engine.trace.error if engine is not None else None
     if session is not None and summary is not None and engine is not None:
