@@ -207,13 +207,16 @@ def vocab_command(name, fmt) -> None:
 @click.argument("code")
 @guarded
 def explain_command(code) -> None:
-    """Explain a diagnostic CODE (e.g. PF301): what it means, why, and an example."""
-    from playful.diagnostics.codes import REGISTRY, lookup
+    """Explain a diagnostic CODE (e.g. PF301, or its rule name resource-conflict): what it
+    means, why, and an example."""
+    from playful.diagnostics.codes import REGISTRY, did_you_mean, lookup
 
     entry = lookup(code)
     if entry is None:
+        suggestion = did_you_mean(code)
+        maybe = f"did you mean {suggestion!r}? " if suggestion else ""
         known = ", ".join(REGISTRY)
-        click.echo(f"playc: unknown code {code!r}; known codes: {known}", err=True)
+        click.echo(f"playc: unknown code {code!r}; {maybe}known codes: {known}", err=True)
         sys.exit(EXIT_USAGE)
     click.echo(f"{entry.code} {entry.name} ({entry.severity.value})\n")
     click.echo(click.wrap_text(entry.explanation, 79, preserve_paragraphs=True))

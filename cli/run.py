@@ -58,6 +58,14 @@ def execute(request: RunRequest) -> int:
         diagnostics.close()
 
 
+def _unknown_sim(name: str) -> str:
+    from playful.suggest import closest
+
+    suggestion = closest(name, SIMS)
+    maybe = f"did you mean {suggestion!r}? " if suggestion else ""
+    return f"unknown simulation {name!r}; {maybe}available: {', '.join(SIMS)}"
+
+
 def _execute(request: RunRequest, diagnostics, signals: StopOnSignal) -> int:
     from playful.engine import BindError
     from playful.engine.bind import bind
@@ -74,7 +82,7 @@ def _execute(request: RunRequest, diagnostics, signals: StopOnSignal) -> int:
     if loaded.ir is None:
         return _fail(f"{request.display} has errors; nothing was run", EXIT_FAILED)
     if request.sim is not None and request.sim not in SIMS + ("null",):
-        return _fail(f"unknown simulation {request.sim!r}; available: {', '.join(SIMS)}", EXIT_USAGE)
+        return _fail(_unknown_sim(request.sim), EXIT_USAGE)
     try:
         bindings = bind(loaded.ir)
     except BindError as exc:

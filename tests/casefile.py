@@ -12,9 +12,12 @@ Format (``tests/cases/*.cases``)::
 ``--- NAME`` starts a case; ``=== PATH`` starts another file of that case (the
 first file is ``main.play``, the one checked). ``#! CODE[:COLUMN] ...`` at the
 end of a line expects those diagnostics with their span starting on that line
-(and column, if given). The ``#!`` part is removed before the file is written,
+(and column, if given); ``CODE[:COLUMN] "words"`` also expects ``words`` in its message,
+hint or notes (the words hold no double quote). The ``#!`` part is removed before the file is written,
 so the checked text is exactly the rest. ``%% imports: a b`` inside a case
-passes vocabularies as ``-I`` would. Lines before the first case are comments,
+passes vocabularies as ``-I`` would; ``%% line-endings: cr`` writes the case's files with
+CR-only line breaks; ``%% unescape: FILE`` writes that file with backslash escapes
+(``\\x00``) decoded, for bytes a case file cannot hold. Lines before the first case are comments,
 except ``%% codes: PF001 PF002`` which limits the whole file to those codes
 (for files that test one stage, e.g. syntax, on scripts with unknown names).
 """
@@ -25,7 +28,9 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-_EXPECT = re.compile(r"\s*#!\s*(?P<items>(?:PF\d{3}(?::\d+)?\s*)+)$")
+_ITEM = r'PF\d{3}(?::\d+)?(?:\s+"[^"]*")?'
+_EXPECT = re.compile(rf"\s*#!\s*(?P<items>(?:{_ITEM}\s*)+)$")
+_ITEMS = re.compile(r'(?P<code>PF\d{3})(?::(?P<col>\d+))?(?:\s+"(?P<words>[^"]*)")?')
 
 
 @dataclass
@@ -34,8 +39,11 @@ class Case:
     source: str  # case file and line, for messages
     files: dict[str, str] = field(default_factory=dict)
     expected: list[tuple[str, int, str, int | None]] = field(default_factory=list)
+    words: dict[int, str] = field(default_factory=dict)  # index in ``expected`` -> words expected
     imports: tuple[str, ...] = ()
     codes: frozenset[str] | None = None  # only these codes are compared (None: all)
+    line_ending: str = "\n"
+    unescape: tuple[str, ...] = ()
 
 
 def parse_cases(path: Path) -> list[Case]:
@@ -67,13 +75,22 @@ def parse_cases(path: Path) -> list[Case]:
         if raw.startswith("%% imports:"):
             current.imports = tuple(raw.split(":", 1)[1].split())
             continue
+        if raw.startswith("%% line-endings: cr"):
+            current.line_ending = "\r"
+            continue
+        if raw.startswith("%% unescape:"):
+            current.unescape += tuple(raw.split(":", 1)[1].split())
+            continue
         text = raw.rstrip("\n")
         match = _EXPECT.search(text)
         if match:
             line_no = len(lines) + 1
-            for item in match.group("items").split():
-                code, _, col = item.partition(":")
-                current.expected.append((file_name, line_no, code, int(col) if col else None))
+            for item in _ITEMS.finditer(match.group("items")):
+                col = item.group("col")
+                if item.group("words") is not None:
+                    current.words[len(current.expected)] = item.group("words")
+                current.expected.append((file_name, line_no, item.group("code"),
+                                         int(col) if col else None))
             text = text[: match.start()]
         lines.append(text + "\n")
     flush_file()
@@ -84,21 +101,32 @@ def write_case(case: Case, folder: Path) -> Path:
     for name, text in case.files.items():
         target = folder / name
         target.parent.mkdir(parents=True, exist_ok=True)
-        target.write_text(text, "utf-8")
+        text = text.replace("\n", case.line_ending)
+        if name in case.unescape:
+            target.write_bytes(text.encode("latin-1", "backslashreplace").decode("unicode_escape")
+                               .encode("latin-1"))
+            continue
+        target.write_bytes(text.encode("utf-8"))
     return folder / "main.play"
 
 
-def compare(case: Case, actual: list[tuple[str, int, str, int]]) -> list[str]:
-    """Differences between expected and actual (file, line, code, column) diagnostics."""
+def compare(case: Case, actual: list[tuple]) -> list[str]:
+    """Differences between expected and actual (file, line, code, column[, text]) diagnostics;
+    ``text`` (a diagnostic's message, hint and notes) is matched against expected words."""
     problems = []
     remaining = [a for a in actual if case.codes is None or a[2] in case.codes]
-    for file, line, code, col in case.expected:
-        match = next((a for a in remaining if a[:3] == (file, line, code)
-                      and (col is None or a[3] == col)), None)
+    for index, (file, line, code, col) in enumerate(case.expected):
+        words = case.words.get(index)
+        match = next((a for a in remaining if tuple(a[:3]) == (file, line, code)
+                      and (col is None or a[3] == col)
+                      and (words is None or words in (a[4] if len(a) > 4 else ""))), None)
         if match is None:
             where = f"{file}:{line}" + (f":{col}" if col else "")
-            problems.append(f"missing {code} at {where}")
+            said = [a[4] for a in remaining if tuple(a[:3]) == (file, line, code) and len(a) > 4]
+            problems.append(f"missing {code} at {where}" + (f' saying "{words}"' if words else "")
+                            + (f" (it says: {said[0]!r})" if said and words else ""))
         else:
             remaining.remove(match)
-    problems += [f"unexpected {code} at {file}:{line}:{col}" for file, line, code, col in remaining]
+    problems += [f"unexpected {a[2]} at {a[0]}:{a[1]}:{a[3]}" + (f": {a[4]}" if len(a) > 4 else "")
+                 for a in remaining]
     return problems

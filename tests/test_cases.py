@@ -22,7 +22,8 @@ def test_case(path, case, tmp_path, monkeypatch):
     actual = []
     for d in result.diagnostics:
         pos = result.sources.position(d.span)
-        actual.append((d.span.file, pos.line, d.code, pos.column))
+        text = "\n".join([d.message, d.hint or "", *(label.message for label in d.labels)])
+        actual.append((d.span.file, pos.line, d.code, pos.column, text))
     problems = compare(case, actual)
     assert not problems, f"{case.source} {case.name}:\n  " + "\n  ".join(problems)
 

@@ -126,6 +126,14 @@ def test_explain():
     assert run("explain", "PF999").exit_code == 2
 
 
+def test_explain_takes_rule_names_and_suggests_for_a_misspelt_one():
+    assert run("explain", "resource-conflict").output == run("explain", "PF301").output
+    result = run("explain", "resouce-conflict")
+    assert result.exit_code == 2
+    assert "did you mean 'resource-conflict'?" in result.output
+    assert "did you mean 'PF301'?" in run("explain", "pf31").output
+
+
 def test_real_process_and_no_heavy_imports_on_the_check_path():
     code = (
         "import sys\n"

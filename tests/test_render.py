@@ -38,8 +38,13 @@ def golden(name: str, text: str) -> None:
 
 def test_broken_input_codes(broken):
     codes = [(d.code, broken.sources.position(d.span).line) for d in broken.diagnostics]
+    # `searching` (its header lost in the unclosed '(' of line 15) may come from the missing
+    # file: named in a note of that PF003, not a PF101 of its own
     assert codes == [("PF103", 1), ("PF003", 4), ("PF001", 6), ("PF401", 7), ("PF107", 8),
-                     ("PF002", 10), ("PF101", 10), ("PF107", 13), ("PF001", 17)]
+                     ("PF002", 10), ("PF107", 13), ("PF001", 17)]
+    [missing] = [d for d in broken.diagnostics if d.code == "PF003"]
+    assert [label.message for label in missing.labels] == [
+        "'searching' is unknown because of the missing file (not reported on its own)"]
     assert broken.diagnostics[0].span.file == "lib.play"
 
 
@@ -82,3 +87,17 @@ def test_github_lines_follow_the_workflow_command_form(broken):
     lines = render(broken.diagnostics, broken.sources, "github").splitlines()
     assert lines[0].startswith("::error file=lib.play,line=1,col=1,title=PF103::")
     assert all(line.startswith(("::error ", "::warning ")) for line in lines)
+
+
+def test_a_very_long_line_is_cut_around_the_caret(tmp_path):
+    from playful.check import check_file
+
+    filler = "la" * 3000
+    path = tmp_path / "long.play"
+    path.write_text(f'import console\nsay | text="{filler}", blah=3   # {filler}\n')
+    result = check_file(path, display="long.play")
+    [d] = result.diagnostics
+    lines = render([d], result.sources, "text").splitlines()
+    source, carets = lines[1], lines[2]
+    assert len(source) < 130 and source.count("…") == 2 and "blah" in source
+    assert carets.strip(" │") == "^^^^" and source.index("blah") == carets.index("^")

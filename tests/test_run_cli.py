@@ -226,3 +226,10 @@ def test_fast_without_duration_says_it_runs_until_ctrl_c(monkeypatch):
     assert result.exit_code == 0 and requests and requests[0].duration is None
     assert result.output.count("playful: --fast without --duration runs until Ctrl-C") == 1
     assert "Ctrl-C" not in run("run", HELLO, "--fast", "--duration", "0.1").output
+
+
+def test_a_misspelt_sim_gets_a_did_you_mean(tmp_path):
+    result = run("run", HELLO, "--sim", "naoo", "--fast", "--duration", "1")
+    assert result.exit_code == 1
+    assert "vocabulary 'naoo' not found" in result.output and "did you mean 'nao'?" in result.output
+    assert "Traceback" not in result.output

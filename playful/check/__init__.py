@@ -16,7 +16,7 @@ from pathlib import Path
 from .. import fs
 from ..diagnostics.model import Diagnostic
 from ..source import SourceFile, SourceMap
-from . import noqa
+from . import noqa, unknown
 from .context import Context, build_scopes
 from .load import Program, SourceReadError, load_program
 from .vocabularies import load_vocabularies, symbol_span, symbols_of, vocabulary_collisions
@@ -103,10 +103,14 @@ def _check(path: Path, display: str | None, imports: tuple[str, ...], cwd: Path 
     diagnostics += (vocab_diagnostics + vocabulary_collisions(program, vocabularies, symbols, cwd)
                     + name_diagnostics)
     ctx = Context(program, names, vocabularies)
+    ctx.missing = [d for d in diagnostics if unknown.is_missing(d)]
     run_passes(ctx)
     from .uses import with_use_labels
 
     diagnostics += with_use_labels(ctx, ctx.diagnostics)
+    if ctx.left_unknown:
+        includes = {i.path_span: i.path for f in program.files for i in f.module.includes}
+        diagnostics = unknown.attach(diagnostics, ctx.left_unknown, includes)
     kept, suppressed = finish(program, diagnostics)
     return CheckResult(program, names, kept, suppressed=suppressed, context=ctx)
 

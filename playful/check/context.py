@@ -75,6 +75,9 @@ class Context:
     used_leaves: dict[str, LeafInfo] = field(default_factory=dict)
     used_evaluations: dict[str, EvaluationInfo] = field(default_factory=dict)
     machines: dict[int, Any] = field(default_factory=dict)  # state statement -> its machines.Machine
+    # PF106 and PF003 of the program: a name they may have defined is not unknown on its own
+    missing: list[Diagnostic] = field(default_factory=list)
+    left_unknown: dict[str, Span] = field(default_factory=dict)  # name -> its first use
 
     def report(self, code: Code, span: Span, /, *, variant: str | None = None,
                hint: str | None = None, labels: tuple[Label, ...] = (), **fields: object) -> None:

@@ -16,6 +16,7 @@ from .. import fs
 from ..config import ProjectConfig, load_config
 from ..diagnostics import codes
 from ..diagnostics.model import Diagnostic, label, make
+from ..suggest import closest
 from ..source import SourceFile, SourceMap, Span, display_path, is_script_name
 from ..syntax import ast, decode, parse_source
 
@@ -135,8 +136,10 @@ class _Loader:
         target = _find(directive.path, candidates)
         if target is None:
             where = ", ".join(self.describe_folder(c) for c in _unique(candidates))
-            self.diagnostics.append(make(codes.PF003, directive.path_span,
-                                         path=directive.path, where=where))
+            suggestion = _closest_script(directive.path, _unique(candidates))
+            self.diagnostics.append(make(codes.PF003, directive.path_span, path=directive.path,
+                                         where=where, suggestion=suggestion,
+                                         hint="did-you-mean" if suggestion else None))
             return
         if not is_script_name(target):  # a .play name linked to some other file
             self.not_a_script(directive)
@@ -189,6 +192,25 @@ def _find(relative: str, folders: list[Path]) -> Path | None:
         if fs.is_file(path):
             return fs.resolve(path)
     return None
+
+
+def _closest_script(relative: str, folders: list[Path]) -> str | None:
+    """The ``.play`` file a misspelt include most likely means, as the include would say it."""
+    import os
+
+    wanted = Path(relative)
+    names: set[str] = set()
+    for folder in ([wanted.parent] if wanted.is_absolute() else
+                   [f / wanted.parent for f in folders]):
+        try:
+            names.update(n for n in os.listdir(folder) if n.endswith(".play"))
+        except OSError:
+            continue
+    stem = closest(wanted.stem, (name[: -len(".play")] for name in names))
+    if stem is None:
+        return None
+    found = stem + ".play"
+    return found if str(wanted.parent) == "." else str(wanted.parent / found)
 
 
 def _unique(paths: list[Path]) -> list[Path]:

@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..diagnostics import codes
+from ..suggest import closest
 from ..syntax import ast
 from .context import Context, Scope
 
@@ -21,6 +22,7 @@ class Machine:
     scope: Scope
     states: list[ast.Statement] = field(default_factory=list)  # declaration order
     edges: dict[int, list[ast.Statement]] = field(default_factory=dict)  # id(state) -> targets
+    complete: bool = True  # every transition names its state
 
     @property
     def initial(self) -> ast.Statement:
@@ -40,7 +42,8 @@ def find_machines(ctx: Context) -> dict[int, Machine]:
             continue
         for state in machine.states:
             membership[id(state)] = machine
-        _unreachable(ctx, machine)
+        if machine.complete:  # a transition that names no state (PF401) may be the way in
+            _unreachable(ctx, machine)
     return membership
 
 
@@ -61,6 +64,8 @@ def _machine(ctx: Context, scope: Scope) -> Machine | None:
             if target is not None:
                 members.add(id(target))
                 targets.append(target)
+            else:
+                machine.complete = False
     if not members:
         return None
     machine.states = [s for s in scope.statements if id(s) in members]
@@ -71,9 +76,12 @@ def _target(ctx: Context, scope: Scope, transition: ast.SwitchTo) -> ast.Stateme
     name = transition.target.text
     candidates = state_target(scope, name)
     if not candidates:
+        siblings = {s.node.text for s in scope.statements if s.targeting is None}
+        suggestion = closest(name, siblings)
         ctx.report(codes.PF401, transition.target.span,
                    variant="no-sibling" if scope.name else "no-sibling-at-root",
-                   name=name, parent=scope.name)
+                   name=name, parent=scope.name, suggestion=suggestion,
+                   hint="did-you-mean" if suggestion else None)
         return None
     if len(candidates) > 1:
         ctx.report(codes.PF401, transition.target.span,

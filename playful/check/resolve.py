@@ -7,10 +7,9 @@ config keys to the parameters of the statement's node and evaluations.
 
 from __future__ import annotations
 
-import difflib
-
 from ..diagnostics import codes
 from ..diagnostics.model import label
+from ..suggest import closest
 from ..syntax import ast
 from ..vocab.model import EvaluationInfo, LeafInfo
 from .context import DEFINITION_SCOPE, Context, Scope
@@ -18,12 +17,6 @@ from .names import BUILTIN, DEFINITION, EVALUATION, INCLUDED, LEAF
 
 NODE_KINDS = (DEFINITION, INCLUDED, LEAF)
 EVALUATION_KINDS = (EVALUATION, BUILTIN)
-
-
-def _closest(name: str, candidates) -> str | None:
-    """The candidate a misspelt ``name`` most likely means, if one is close enough."""
-    close = difflib.get_close_matches(name, sorted(candidates), n=1, cutoff=0.7)
-    return close[0] if close else None
 
 
 def resolve(ctx: Context) -> None:
@@ -50,9 +43,21 @@ def _resolve_node(ctx: Context, statement: ast.Statement, node_names: list[str])
     if symbol is not None:  # an evaluation used as a node
         ctx.report(codes.PF101, statement.node.span, name=name, hint="not-a-node", kind=symbol.kind)
         return
-    suggestion = _closest(name, node_names)
+    suggestion = closest(name, node_names)
+    if suggestion is None and _left_unknown(ctx, name, statement.node.span):
+        return
     hint = "did-you-mean" if suggestion else ("no-vocabulary" if len(ctx.vocabularies) <= 1 else None)
     ctx.report(codes.PF101, statement.node.span, name=name, hint=hint, suggestion=suggestion)
+
+
+def _left_unknown(ctx: Context, name: str, span) -> bool:
+    """A name nothing known comes close to, in a program with a vocabulary or an included
+    file missing (PF106, PF003): it may well be defined there, so it is named in that
+    diagnostic's note (:func:`..check.unknown.attach`) rather than reported on its own."""
+    if not ctx.missing:
+        return False
+    ctx.left_unknown.setdefault(name, span)
+    return True
 
 
 def _resolve_expressions(ctx: Context, scope: Scope, statement: ast.Statement,
@@ -74,7 +79,9 @@ def _resolve_expressions(ctx: Context, scope: Scope, statement: ast.Statement,
                 ctx.report(codes.PF102, node.name.span, name=name, hint="not-an-evaluation",
                            kind=symbol.kind)
                 continue
-            suggestion = _closest(name, [*evaluation_names, *scope.params])
+            suggestion = closest(name, [*evaluation_names, *scope.params])
+            if suggestion is None and _left_unknown(ctx, name, node.name.span):
+                continue
             ctx.report(codes.PF102, node.name.span, name=name,
                        hint="did-you-mean" if suggestion else None, suggestion=suggestion)
 
@@ -120,7 +127,7 @@ def _check_config_keys(ctx: Context, statement: ast.Statement) -> None:
         seen[key] = item
         if receivers(ctx, statement, key):
             continue
-        suggestion = None if key == "target" else _closest(key, _known_keys(ctx, statement))
+        suggestion = None if key == "target" else closest(key, _known_keys(ctx, statement))
         hint = "target" if key == "target" else ("did-you-mean" if suggestion else None)
         ctx.report(codes.PF105, item.key.span, key=key, node=statement.node.text, hint=hint,
                    suggestion=suggestion)

@@ -17,6 +17,7 @@ from ..diagnostics import codes
 from ..diagnostics.model import Role, label
 from ..source import Span
 from ..syntax import ast
+from ..vocab.model import RETURNS_NUMBER
 from .context import Context, Scope
 from .machines import Machine
 
@@ -142,10 +143,32 @@ class _Analysis:
             return
         self.reported.add(key)
         names = ", ".join(f"'{r}'" for r in resources)
+        later_name, first_name = later.node.text, first.node.text
+        if later_name == first_name:  # two leaves of one name: say which, by their paths
+            scope = self.ctx.scope_of_statement[id(later_use)]
+            later_name = self.path(scope, later_use, later)
+            first_name = self.path(scope, first_use, first)
         self.ctx.report(
-            codes.PF301, later.node.span, leaf=later.node.text, other=first.node.text,
+            codes.PF301, later.node.span, leaf=later_name, other=first_name,
             resource=names, hint="distinct",
-            labels=(label("other-leaf", first.node.span, leaf=first.node.text, resources=names),))
+            labels=(label("other-leaf", first.node.span, leaf=first_name, resources=names),))
+
+    def path(self, scope: Scope, child: ast.Statement, leaf: ast.Statement) -> str:
+        """The path of ``leaf`` from ``scope`` through its ``child`` (SPEC §8's form: names
+        joined by '/', a later sibling of the same name with ``#N``)."""
+        parts = [] if scope.kind == "root" else [scope.name]
+        todo = [(scope, child, parts)]
+        seen: set[str] = set()
+        while todo:
+            body, statement, above = todo.pop()
+            here = above + [_segment(body, statement)]
+            if statement is leaf:
+                return "/".join(here)
+            below = self.ctx.child_scope(statement)
+            if below is not None and below.name not in seen:
+                seen.add(below.name)
+                todo += [(below, sub, here) for sub in below.statements]
+        return leaf.node.text
 
     # -- PF302
     def ties(self, statement: ast.Statement) -> None:
@@ -156,9 +179,25 @@ class _Analysis:
             return
         resource, leaf = found
         span = Span(statement.span.file, statement.span.start, statement.targeting.span.end)
+        example = self.target_measure()
         self.ctx.report(
-            codes.PF302, span, statement=statement.node.text, resource=resource, hint="depend",
+            codes.PF302, span, statement=statement.node.text, resource=resource,
+            hint="depend" if example else "depend-generic", example=example,
             labels=(label("claim", leaf.node.span, leaf=leaf.node.text, resource=resource),))
+
+    def target_measure(self) -> str | None:
+        """A priority that depends on the target, from the program's own evaluations: one
+        it uses (else one its vocabularies offer) that takes the target and returns a number."""
+        def measures(evaluations):
+            return sorted({e.name for e in evaluations
+                           if "target" in e.injected and e.returns == RETURNS_NUMBER})
+
+        found = measures(self.ctx.used_evaluations.values()) or measures(
+            e for v in self.ctx.vocabularies for e in v.evaluations.values())
+        if not found:
+            return None
+        name = "distance" if "distance" in found else found[0]
+        return f"2 + 1/{name}" if name == "distance" else f"1 + {name}"
 
     def untied_claim(self, statement: ast.Statement, seen: set[str]) -> tuple[str, ast.Statement] | None:
         """The first resource-claiming leaf below with no target-dependent priority on the way."""
@@ -188,6 +227,12 @@ class _Analysis:
                     if evaluation is not None and "target" in evaluation.injected:
                         return True
         return False
+
+
+def _segment(scope: Scope, statement: ast.Statement) -> str:
+    name = statement.node.text
+    nth = sum(1 for s in scope.statements[:scope.statements.index(statement)] if s.node.text == name)
+    return name if nth == 0 else f"{name}#{nth + 1}"
 
 
 def check_resources(ctx: Context, machines: dict[int, Machine]) -> None:

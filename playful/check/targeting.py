@@ -74,6 +74,8 @@ def _param_values(ctx: Context, scope: Scope, name: str, seen: set | None = None
 
 
 def check_producers(ctx: Context) -> None:
+    if ctx.left_unknown:
+        return  # a leaf left unknown by a missing vocabulary or file may be the producer
     produced = produced_types(ctx)
     for scope in used_scopes(ctx):  # an unused definition is PF107 already
         for statement in scope.statements:

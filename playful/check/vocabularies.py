@@ -53,7 +53,10 @@ def load_vocabularies(program: Program, extra: tuple[str, ...], cwd: Path | None
         try:
             vocabulary, texts = load_vocabulary(spec, is_file, from_dir, search)
         except VocabularyError as exc:
-            diagnostics.append(make(codes.PF106, span, variant=exc.variant, name=spec, **exc.fields))
+            suggestion = _suggest(spec, is_file, from_dir, exc.variant)
+            diagnostics.append(make(codes.PF106, span, variant=exc.variant, name=spec,
+                                    suggestion=suggestion,
+                                    hint="did-you-mean" if suggestion else None, **exc.fields))
             continue
         if vocabulary.path in by_path:
             continue
@@ -62,6 +65,28 @@ def load_vocabularies(program: Program, extra: tuple[str, ...], cwd: Path | None
         vocabularies.append(vocabulary)
         diagnostics += _problems(program, vocabulary, texts, cwd)
     return vocabularies, diagnostics
+
+
+def _suggest(spec: str, is_file: bool, from_dir: Path, variant: str) -> str | None:
+    """What a vocabulary name that is not found most likely means: a stdlib vocabulary's
+    name, or a ``.py`` file beside the importing file."""
+    if variant not in ("no-module", "no-stdlib-module", "no-file"):
+        return None
+    from ..suggest import closest
+    from ..vocab.loader import stdlib_vocabularies
+
+    if not is_file:
+        return closest(spec, stdlib_vocabularies())
+    import os
+
+    folder = from_dir / Path(spec).parent
+    try:
+        names = [n for n in os.listdir(folder) if n.endswith(".py")]
+    except OSError:
+        return None
+    found = closest(Path(spec).name, names)
+    return None if found is None else str(Path(spec).parent / found) if Path(spec).parent != Path(".") \
+        else found
 
 
 def _first_char(program: Program) -> Span:

@@ -43,6 +43,7 @@ class Role(str, Enum):
     DUPLICATE = "duplicate"                # a later definition of a repeated name
     OTHER_LEAF = "other-leaf"              # PF301: the other leaf claiming the resource
     CLAIM = "claim"                        # PF302: the leaf whose claim the instances tie on
+    LEFT_UNKNOWN = "left-unknown"          # PF106, PF003: a use of a name the missing part may define
 
 
 # Closed vocabularies that messages word: a field formatted ``{field:TABLE}`` is a key here.
@@ -191,6 +192,13 @@ ball_chase, switch sit if battery_low     # PF001: expected 'to' after 'switch'
         "nested-definition": "a definition cannot be nested in another; write it at the top level",
         "nested-directive": "'{keyword}' must be written at the top level, not inside a definition",
         "empty-definition": "expected an indented block of statements after '{name}:'",
+        "cr-line-endings": "this file has CR-only line endings (a carriage return that is not "
+                           "part of CRLF ends no line in Playful): save it with LF or CRLF "
+                           "line endings",
+        "chained-comparison": "comparisons don't chain: '{operator}' here compares the result "
+                              "of a comparison; write `a < b and b < c`",
+        "missing-colon": "did you forget ':' after '{name}'? An indented block follows it, "
+                         "so it reads as a definition header",
     })
 
 PF002 = _code(
@@ -228,6 +236,9 @@ files can be included: any other file is never read.
     """
 include "ball_trackin.play"     # PF003: not found
 """,
+    hints={
+        "did-you-mean": "did you mean '{suggestion}'?",
+    },
     variants={
         "unreadable": "included file {path!r} cannot be read ({file}: {reason})",
         "not-a-script": "included file {path!r} is not a .play file: only .play files can be included",
@@ -335,6 +346,7 @@ VOCABULARY_REASONS: Mapping[str, str] = MappingProxyType({
     # `reason` and `error` are the operating system's or Python's own words
     "unreadable": "cannot read {path}: {reason}",
     "not-utf8": "{path} is not UTF-8 text",
+    "not-text": "{path} is not text (it holds binary data): a vocabulary is a Python source file",
     "invalid-python": "invalid Python in {path} at line {line}: {error}",
     "not-static": "cannot read {path} statically: {error}",
 })
@@ -355,6 +367,9 @@ import naoo     # PF106
         "config-unreadable": "[tool.playful] cannot be read: {file}: {error}",
         "config-not-table": "[tool.playful] in {file} is not a table",
         "config-not-strings": "tool.playful.{key} in {file} must be a list of strings",
+    },
+    hints={
+        "did-you-mean": "did you mean '{suggestion}'?",
     })
 
 PF107 = _code(
@@ -533,7 +548,9 @@ paper's multiple-balls variant does with `2 + 1/distance`).
 targeting ball: following, whenever time_ago < 2, priority of 2     # PF302
 """,
     hints={
-        "depend": "make a priority depend on the target, e.g. `priority of 2 + 1/distance`",
+        "depend": "make a priority depend on the target, e.g. `priority of {example}`",
+        "depend-generic": "make a priority depend on the target: an evaluation that takes "
+                          "the target and returns a number",
     })
 
 PF401 = _code(
@@ -545,6 +562,9 @@ PF401 = _code(
     """
 ball_chase, switch to sleep if battery_low     # PF401: no sibling 'sleep'
 """,
+    hints={
+        "did-you-mean": "did you mean '{suggestion}'?",
+    },
     variants={
         "no-sibling": "'switch to {name}' names no sibling statement in '{parent}'",
         "no-sibling-at-root": "'switch to {name}' names no sibling statement in the program's root",
@@ -614,11 +634,29 @@ _label("first-program", Role.FIRST_DEFINITION, "first 'program:' here")
 _label("first-given", Role.FIRST_DEFINITION, "first given here")
 _label("other-leaf", Role.OTHER_LEAF, "'{leaf}' also claims {resources}")
 _label("claim", Role.CLAIM, "'{leaf}' claims '{resource}'")
+_label("left-unknown", Role.LEFT_UNKNOWN,
+       "'{name}' is unknown because of the missing {what} (not reported on its own)")
+_label("more-left-unknown", Role.LEFT_UNKNOWN,
+       "{count} more names are unknown because of the missing {what}")
 
 
 def lookup(code: str) -> Code | None:
-    """The registry entry for ``code`` (case-insensitive), or None."""
-    return REGISTRY.get(code.upper())
+    """The registry entry for a code (``PF301``, case-insensitive) or a rule name
+    (``resource-conflict``), or None."""
+    entry = REGISTRY.get(code.upper())
+    if entry is not None:
+        return entry
+    wanted = code.strip().lower()
+    return next((e for e in REGISTRY.values() if e.name == wanted), None)
+
+
+def did_you_mean(code: str) -> str | None:
+    """The code or rule name an unknown one most likely means (``resouce-conflict``)."""
+    from ..suggest import closest
+
+    if code[:2].upper() == "PF":
+        return closest(code.upper(), REGISTRY)
+    return closest(code.strip().lower(), (e.name for e in REGISTRY.values()))
 
 
 # ---------------------------------------------------------------- run time (playful run)

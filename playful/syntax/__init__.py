@@ -29,10 +29,28 @@ def decode(path: str, data: bytes, real_path: Path | None = None) -> tuple[Sourc
 
 
 def parse_source(source: SourceFile) -> tuple[ast.Module, list[Diagnostic]]:
-    """Parse a decoded source file into a module and its syntax diagnostics."""
+    """Parse a decoded source file into a module and its syntax diagnostics.
+
+    A carriage return that is not part of a CRLF ends no line in Playful: a file
+    with one (CR-only line endings) is PF001 at the first, and not parsed."""
+    text = source.text
+    lone = _lone_cr(text) if "\r" in text else -1
+    if lone >= 0:
+        empty = ast.Module(source.path, (), (), (), (), (), source.span(0, len(text)))
+        return empty, [make(codes.PF001, source.span(lone, lone + 1), variant="cr-line-endings")]
     from .parser import get_parser
 
     return get_parser().parse(source)
+
+
+def _lone_cr(text: str) -> int:
+    """The offset of the first CR not followed by LF, or -1."""
+    start = text.find("\r")
+    while start != -1:
+        if text[start + 1:start + 2] != "\n":
+            return start
+        start = text.find("\r", start + 2)
+    return -1
 
 
 def parse_text(text: str, path: str = "<string>") -> tuple[ast.Module, list[Diagnostic]]:

@@ -259,6 +259,7 @@ class _FileParse:
         self.body: list[ast.Statement] = []
         self.block_lines = 0  # lines seen in the open block, parsed or not
         self.orphan_block = False  # inside the block of a header that failed to parse
+        self.bare_statement: ast.Statement | None = None  # the last line, if it could be a header
 
     def span(self, start: int, end: int) -> Span:
         return Span(self.path, start, end)
@@ -290,9 +291,12 @@ class _FileParse:
     def line(self, line) -> None:
         first = line.tokens[0]
         indent = indentation_of(self.source.text, first.start_pos)
+        candidate, self.bare_statement = self.bare_statement, None
         if indent == "":
             self.close_definition()
         else:
+            if candidate is not None and self.header is None and not self.orphan_block:
+                self.missing_colon(candidate)
             problem = self.blocks.judge(indent)
             if problem is not None:
                 self.error(codes.PF002, first.start_pos - len(indent), first.start_pos,
@@ -358,6 +362,17 @@ class _FileParse:
             self.blocks.open_block()
         else:
             self.statements.append(item)
+            if item.targeting is None and not item.clauses:
+                self.bare_statement = item
+
+    def missing_colon(self, statement: ast.Statement) -> None:
+        """``name [| params]`` followed by an indented block: a header without its ':'.
+        Said once on the header line; the block is read as the definition's body, so its
+        lines and the name's uses raise nothing more."""
+        self.statements.remove(statement)
+        end = statement.span.end
+        self.error(codes.PF001, end, end, variant="missing-colon", name=statement.node.text)
+        self.top_level_item(Header(statement.node, statement.config, statement.span))
 
     def block_item(self, item) -> None:
         if isinstance(item, ast.Statement):
@@ -405,6 +420,9 @@ class _FileParse:
         else:
             start, end = tok.start_pos, tok.end_pos
             found = _describe_token(tok)
+        if tok.type == "COMPARE" and _chained(tokens, tok):
+            self.error(codes.PF001, start, end, variant="chained-comparison", operator=tok.value)
+            return
         expected = _describe_expected(set(exc.expected))
         unclosed = line.open_parens[0] if line.open_parens else None
         if unclosed is not None and tok.line > unclosed.line:
@@ -413,6 +431,27 @@ class _FileParse:
                        found=found, line=unclosed.line, column=column)
         else:
             self.error(codes.PF001, start, end, variant="unexpected", expected=expected, found=found)
+
+
+_COMPARISON_BOUNDS = frozenset({"AND", "OR", "NOT", "COMMA", "IF", "OF", "WHENEVER", "WHILE",
+                                "VBAR", "COLON"})
+
+
+def _chained(tokens: list[Token], comparison: Token) -> bool:
+    """Whether ``comparison`` follows another comparison of the same operand (``a < b < c``)."""
+    depth = 0
+    for tok in reversed(tokens[:tokens.index(comparison)]):
+        if tok.type == "RPAR":
+            depth += 1
+        elif tok.type == "LPAR":
+            if depth == 0:
+                return False
+            depth -= 1
+        elif depth == 0 and tok.type in _COMPARISON_BOUNDS:
+            return False
+        elif depth == 0 and tok.type == "COMPARE":
+            return True
+    return False
 
 
 def _statement_depth(statement: ast.Statement) -> int:

@@ -105,6 +105,16 @@ def locate(spec: str, is_file: bool, from_dir: Path, search: SearchPath) -> tupl
     raise VocabularyError("no-module", spec=spec)
 
 
+_CONTROL = bytes(c for c in range(32) if chr(c) not in "\t\n\r\f\x1b")
+
+
+def _binary(data: bytes) -> bool:
+    """Whether a file's bytes are not text: a NUL, or another control character that no
+    text file holds (an image, an archive, a compiled module)."""
+    head = data[:8192]
+    return b"\0" in data or len(head.translate(None, _CONTROL)) != len(head)
+
+
 @dataclass
 class _File:
     path: Path
@@ -131,6 +141,8 @@ class _Reader:
             return known
         try:
             data = fs.read_bytes(path)
+            if _binary(data):
+                raise VocabularyError("not-text", path=path)
             sha, summary = summary_for(data)
             text = importlib.util.decode_source(data)
         except OSError as exc:

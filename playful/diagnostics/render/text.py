@@ -16,6 +16,7 @@ from ...source import SourceMap, Span
 from ..model import Diagnostic
 
 TAB = "    "
+MAX_EXCERPT = 100  # characters of a source line shown; a longer line is cut around the culprit
 _SEVERITY_STYLE = {"error": "bold red", "warning": "bold yellow"}
 
 Segment = tuple[str, str]  # (text, rich style; "" for none)
@@ -36,15 +37,34 @@ def _excerpt(span: Span, sources: SourceMap, caret_style: str) -> list[Line]:
     if source is None or not source.is_script:  # never echo a vocabulary's or any other file's text
         return []
     pos = source.position(span)
-    line_text = source.line_text(pos.line)
+    line_text = source.line_text(pos.line).replace("\r", " ")
     gutter = f"{pos.line:>4} │ "
     blank = " " * (len(gutter) - 2) + "│ "
-    before = line_text[: pos.column - 1].replace("\t", TAB)
     end_col = pos.end_column if pos.end_line == pos.line else len(line_text) + 1
-    culprit = line_text[pos.column - 1: max(end_col, pos.column) - 1].replace("\t", TAB)
+    before, culprit, after = _window(line_text[: pos.column - 1],
+                                     line_text[pos.column - 1: max(end_col, pos.column) - 1],
+                                     line_text[max(end_col, pos.column) - 1:])
     carets = " " * cell_width(before) + "^" * max(1, cell_width(culprit))
-    return [[(gutter, "blue"), (line_text.replace("\t", TAB), "")],
+    return [[(gutter, "blue"), (before + culprit + after, "")],
             [(blank, "blue"), (carets, caret_style)]]
+
+
+def _window(before: str, culprit: str, after: str) -> tuple[str, str, str]:
+    """The excerpt of a line, cut around the culprit when the line is longer than
+    :data:`MAX_EXCERPT` characters (``…`` marks the cuts); tabs expanded."""
+    before, culprit, after = (part.replace("\t", TAB) for part in (before, culprit, after))
+    if len(before) + len(culprit) + len(after) <= MAX_EXCERPT:
+        return before, culprit, after
+    if len(culprit) > MAX_EXCERPT // 2:
+        culprit = culprit[: MAX_EXCERPT // 2 - 1] + "…"
+    room = max(0, MAX_EXCERPT - len(culprit))
+    if len(before) > room // 2:
+        keep = room // 2 if len(after) > room - room // 2 else room - len(after)
+        before = "…" + before[len(before) - max(0, keep - 1):]
+    room = max(0, MAX_EXCERPT - len(before) - len(culprit))
+    if len(after) > room:
+        after = after[: max(0, room - 1)] + "…"
+    return before, culprit, after
 
 
 def _location(sources: SourceMap, span: Span) -> str:
