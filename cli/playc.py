@@ -27,6 +27,13 @@ Examples:
   playc check -I nao behaviors/*.play
   playc check --format sarif chase.play > playc.sarif
   playc check --format github chase.play      # annotations in GitHub Actions
+  playc check --statistics behaviors/*.play   # how many of each code
+  playc check --unused-noqa chase.play        # also # noqa comments that suppress nothing
+
+Which warnings are reported is configured under [tool.playful] in the nearest
+pyproject.toml, as ruff's: select, extend-select, ignore, per-file-ignores (codes,
+prefixes such as PF3, or rule names such as resource-conflict). Errors are always
+reported.
 """
 
 COMPILE_HELP = """Check FILE, then write its JSON IR (SPEC §6).
@@ -80,11 +87,15 @@ def main() -> None:
     """
 
 
-def _report(results, fmt: str, stream) -> None:
+def _report(results, fmt: str, stream, statistics: bool = False) -> None:
     from playful.diagnostics.render import render
     from playful.source import SourceMap
 
-    diagnostics = [d for r in results for d in r.diagnostics]
+    # one pyproject.toml's problems are every program's: said once
+    diagnostics = list(dict.fromkeys(d for r in results for d in r.diagnostics))
+    if statistics:
+        stream.write(_statistics(diagnostics, fmt))
+        return
     merged = SourceMap()
     for r in results:
         for source in r.sources:
@@ -105,7 +116,29 @@ def _report(results, fmt: str, stream) -> None:
         stream.write(render(diagnostics, merged, fmt))
 
 
-def _check_each(files, imports):
+def _statistics(diagnostics, fmt: str) -> str:
+    """How many diagnostics of each code, most frequent first (``--statistics``)."""
+    from collections import Counter
+
+    counts = Counter(d.code for d in diagnostics)
+    rows = sorted(counts.items(), key=lambda item: (-item[1], item[0]))
+    if fmt == "json":
+        import json
+
+        from playful.diagnostics.codes import REGISTRY
+
+        return json.dumps([{"code": code, "name": REGISTRY[code].name, "count": count,
+                            "severity": REGISTRY[code].severity.value} for code, count in rows],
+                          indent=2) + "\n"
+    from playful.diagnostics.codes import REGISTRY
+
+    width = max((len(str(count)) for _, count in rows), default=1)
+    lines = [f"{count:>{width}}  {code}  {REGISTRY[code].name} ({REGISTRY[code].severity.value})"
+             for code, count in rows]
+    return "".join(line + "\n" for line in lines) or "no problems\n"
+
+
+def _check_each(files, imports, unused_noqa: bool = False):
     """Check each file; unreadable files are reported and make the exit code 2."""
     from playful.check import SourceReadError
     from playful.pipeline import check_file
@@ -113,7 +146,8 @@ def _check_each(files, imports):
     results, unreadable = [], False
     for name in files:
         try:
-            results.append(check_file(Path(name), display=name, imports=tuple(imports)))
+            results.append(check_file(Path(name), display=name, imports=tuple(imports),
+                                      unused_noqa=unused_noqa))
         except SourceReadError as exc:
             click.echo(f"playc: {exc}", err=True)
             unreadable = True
@@ -125,11 +159,19 @@ def _check_each(files, imports):
 @_import_option
 @_format_option
 @_warnings_option
+@click.option("--unused-noqa", is_flag=True,
+              help="Also report `# noqa` comments that suppress nothing (PF008).")
+@click.option("--statistics", is_flag=True,
+              help="Print how many diagnostics of each code were found, instead of them "
+                   "(text, or JSON with --format json).")
 @guarded
-def check_command(files, imports, fmt, warnings_as_errors) -> None:
-    results, unreadable = _check_each(files, imports)
+def check_command(files, imports, fmt, warnings_as_errors, unused_noqa, statistics) -> None:
+    fmt = fmt or default_format()
+    if statistics and fmt not in ("text", "json"):
+        raise click.UsageError("--statistics prints text or json, not " + fmt)
+    results, unreadable = _check_each(files, imports, unused_noqa)
     if results:
-        _report(results, fmt or default_format(), sys.stdout)
+        _report(results, fmt, sys.stdout, statistics)
     failed = any(r.failed(warnings_as_errors) for r in results)
     sys.exit(EXIT_USAGE if unreadable else EXIT_FAILED if failed else EXIT_OK)
 

@@ -1,29 +1,54 @@
 """Project configuration: ``[tool.playful]`` in the nearest ``pyproject.toml`` (SPEC §3).
 
 Keys: ``vocabularies`` (list of names, as if imported), ``include-path`` and
-``paths`` (lists of directories, relative to the pyproject.toml).
+``paths`` (lists of directories, relative to the pyproject.toml); which warnings the
+checker reports, as ruff's are chosen: ``select``, ``extend-select``, ``ignore`` (lists
+of codes, code prefixes or rule names) and ``per-file-ignores`` (a table of glob
+patterns, relative to the pyproject.toml, to such lists); and the shared memory's
+keys (SPEC §13). What cannot be used is kept as :class:`ConfigProblem` values, which
+the checker reports located in the pyproject.toml.
 """
 
 from __future__ import annotations
 
+import re
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 from . import fs
 
+# Every key [tool.playful] may hold; any other is reported (with a did-you-mean).
+LIST_KEYS = ("vocabularies", "include-path", "paths", "select", "extend-select", "ignore")
+KNOWN_KEYS = frozenset({*LIST_KEYS, "per-file-ignores",
+                        # the shared memory (SPEC §13)
+                        "memory", "zenoh-listen", "zenoh-connect", "zenoh-config", "system",
+                        "on-writer-lost"})
+
+_TOML_WHERE = re.compile(r"\s*\(at (?:line (\d+), column (\d+)|end of document)\)\s*$")
+
 
 @dataclass(frozen=True)
 class ConfigProblem:
-    """Why ``[tool.playful]`` cannot be used: a PF106 variant of the registry and its fields."""
+    """What in ``[tool.playful]`` cannot be used: a PF005 shape of the registry, its
+    fields, and where it is: the ``key`` it is about and the ``value`` (a string in that
+    key's list) when known, or the ``line`` and ``column`` the TOML reader named."""
 
     variant: str
     fields: tuple[tuple[str, Any], ...]
+    key: str | None = None
+    value: str | None = None
+    line: int | None = None
+    column: int | None = None
 
     @classmethod
     def of(cls, variant: str, **fields: Any) -> "ConfigProblem":
         return cls(variant, tuple(fields.items()))
+
+    def at(self, **where: Any) -> "ConfigProblem":
+        """The same problem, located (``key``, ``value``, ``line``, ``column``)."""
+        return replace(self, **where)
 
 
 @dataclass(frozen=True)
@@ -35,6 +60,18 @@ class ProjectConfig:
     include_path: tuple[Path, ...] = ()
     paths: tuple[Path, ...] = ()
     problems: tuple[ConfigProblem, ...] = ()
+    select: tuple[str, ...] | None = None  # None: the default selection
+    extend_select: tuple[str, ...] = ()
+    ignore: tuple[str, ...] = ()
+    per_file_ignores: tuple[tuple[str, tuple[str, ...]], ...] = ()
+    unknown_keys: tuple[str, ...] = ()
+    text: str = ""  # the pyproject.toml's text, for locating problems
+
+    @property
+    def lints(self) -> bool:
+        """Whether it chooses warnings (select, ignore, ...) at all."""
+        return bool(self.select is not None or self.extend_select or self.ignore
+                    or self.per_file_ignores)
 
 
 def find_pyproject(start: Path) -> Path | None:
@@ -56,29 +93,62 @@ def load_config(script_dir: Path) -> ProjectConfig:
     if pyproject is None:
         return ProjectConfig()
     try:
-        data = tomllib.loads(fs.read_text(pyproject))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        problem = ConfigProblem.of("config-unreadable", file=str(pyproject), error=str(exc))
+        text = fs.read_text(pyproject)
+    except (OSError, UnicodeDecodeError) as exc:
+        problem = ConfigProblem.of("unreadable", file=str(pyproject),
+                                   error=getattr(exc, "strerror", None) or str(exc))
         return ProjectConfig(pyproject, problems=(problem,))
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        message = str(exc)
+        where = _TOML_WHERE.search(message)
+        problem = ConfigProblem.of("invalid-toml", file=pyproject.name,
+                                   error=message[:where.start()] if where else message)
+        if where and where.group(1):
+            problem = problem.at(line=int(where.group(1)), column=int(where.group(2)))
+        elif where:  # at the end: its last character
+            lines = text.rstrip().split("\n")
+            problem = problem.at(line=len(lines), column=max(1, len(lines[-1])))
+        return ProjectConfig(pyproject, problems=(problem,), text=text)
     tool = data.get("tool", {})
     table = tool.get("playful", {}) if isinstance(tool, dict) else None
     if not isinstance(table, dict):
-        problem = ConfigProblem.of("config-not-table", file=str(pyproject))
-        return ProjectConfig(pyproject, problems=(problem,))
+        problem = ConfigProblem.of("not-a-table", file=pyproject.name).at(key="")
+        return ProjectConfig(pyproject, problems=(problem,), text=text)
+    return _read_table(pyproject, table, text)
+
+
+def _read_table(pyproject: Path, table: dict, text: str) -> ProjectConfig:
     base = pyproject.parent
     problems: list[ConfigProblem] = []
 
-    def strings(key: str) -> tuple[str, ...]:
-        value = table.get(key, [])
+    def strings(key: str, value: Any = None, where: str | None = None) -> tuple[str, ...]:
+        value = table.get(key, []) if value is None else value
         if isinstance(value, list) and all(isinstance(v, str) for v in value):
             return tuple(value)
-        problems.append(ConfigProblem.of("config-not-strings", file=str(pyproject), key=key))
+        problems.append(ConfigProblem.of("not-strings", key=where or key).at(key=key))
         return ()
 
+    per_file: list[tuple[str, tuple[str, ...]]] = []
+    raw = table.get("per-file-ignores", {})
+    if isinstance(raw, dict):
+        for pattern, selectors in raw.items():
+            per_file.append((pattern, strings("per-file-ignores", selectors,
+                                              f"per-file-ignores.{pattern}")))
+    else:
+        problems.append(ConfigProblem.of("not-a-pattern-table", key="per-file-ignores")
+                        .at(key="per-file-ignores"))
     return ProjectConfig(
         file=pyproject,
         vocabularies=strings("vocabularies"),
         include_path=tuple(base / p for p in strings("include-path")),
         paths=tuple(base / p for p in strings("paths")),
         problems=tuple(problems),
+        select=strings("select") if "select" in table else None,
+        extend_select=strings("extend-select"),
+        ignore=strings("ignore"),
+        per_file_ignores=tuple(per_file),
+        unknown_keys=tuple(key for key in table if key not in KNOWN_KEYS),
+        text=text,
     )

@@ -92,17 +92,20 @@ def test_pyproject_configuration(tmp_path):
     assert result.diagnostics == []
 
 
-@pytest.mark.parametrize("text, message", [
-    ("[tool.playful\n", "[tool.playful] cannot be read: {file}: Expected ']'"),
-    ("[tool]\nplayful = 3\n", "[tool.playful] in {file} is not a table"),
-    ("[tool.playful]\npaths = 3\n", "tool.playful.paths in {file} must be a list of strings"),
+@pytest.mark.parametrize("text, message, where", [
+    ("[tool.playful\n", "pyproject.toml is not valid TOML: Expected ']'", (1, 14)),
+    ("[tool]\nplayful = 3\n", "tool.playful in pyproject.toml is not a table", (2, 1)),
+    ("[tool.playful]\npaths = 3\n", "tool.playful.paths must be a list of strings", (2, 1)),
 ])
-def test_an_unusable_pyproject_says_which_file_and_what_is_wrong(tmp_path, text, message):
+def test_an_unusable_pyproject_is_reported_in_it(tmp_path, text, message, where):
     (tmp_path / "pyproject.toml").write_text(text)
     script = tmp_path / "s.play"
     script.write_text("import nao\nturning\n")
-    (d,) = check_file(script).diagnostics
-    assert d.code == "PF106" and d.message.startswith(message.format(file=tmp_path / "pyproject.toml"))
+    result = check_file(script, cwd=tmp_path)
+    (d,) = result.diagnostics
+    pos = result.sources.position(d.span)
+    assert d.code == "PF005" and d.message.startswith(message)
+    assert (d.span.file, pos.line, pos.column) == ("pyproject.toml", *where)
 
 
 def test_an_included_file_that_cannot_be_read_says_so(tmp_path, monkeypatch):

@@ -164,3 +164,37 @@ def test_a_reader_that_goes_away_is_no_internal_error(tmp_path):
                               text=True, timeout=60)
     assert "PF101" in pipeline.stdout
     assert "internal error" not in pipeline.stderr and "Traceback" not in pipeline.stderr, pipeline.stderr
+
+
+def test_statistics_counts_each_code_most_frequent_first(tmp_path):
+    script = tmp_path / "s.play"
+    script.write_text("import nao\nlook_att\nlook_att\nturning\nturning\nspare:\n  turning\n")
+    result = run("check", "--statistics", str(script))
+    assert result.exit_code == 1
+    assert result.output.splitlines() == ["2  PF101  unknown-node (error)",
+                                          "1  PF107  unused-definition (warning)",
+                                          "1  PF301  resource-conflict (warning)"]
+    rows = json.loads(run("check", "--statistics", "--format", "json", str(script)).output)
+    assert rows[0] == {"code": "PF101", "name": "unknown-node", "count": 2, "severity": "error"}
+    assert run("check", "--statistics", "--format", "sarif", str(script)).exit_code == 2
+
+
+def test_unused_noqa_reports_suppressions_that_suppress_nothing(tmp_path):
+    script = tmp_path / "s.play"
+    script.write_text("import nao\nturning   # noqa: PF301\nturning   # noqa\n")
+    assert run("check", str(script)).exit_code == 0
+    result = run("check", "--unused-noqa", str(script))
+    assert result.exit_code == 0 and "PF008" in result.output
+    assert "s.play:2:11: warning[PF008]: unused '# noqa' codes: PF301" in result.output
+    assert result.exit_code == 0 and run("check", "--unused-noqa", "--warnings-as-errors",
+                                         str(script)).exit_code == 1
+
+
+def test_one_pyproject_problem_is_said_once_for_several_scripts(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "pyproject.toml").write_text('[tool.playful]\nvocabulary = ["nao"]\n')
+    for name in ("a.play", "b.play"):
+        (tmp_path / name).write_text("import nao\nturning\n")
+    result = run("check", "a.play", "b.play")
+    assert result.output.count("PF006") == 1
+    assert "pyproject.toml:2:1: warning[PF006]: unknown key 'vocabulary' in [tool.playful]" in result.output

@@ -21,7 +21,7 @@ NOT_FIELDS = {"variant", "hint", "labels", "traceback"}
 DEFERRED = {
     "problem": ("PF108", 1, frozenset()),                  # vocab/static.py: _Reader.problem
     "VocabularyError": ("PF106", 0, frozenset({"name"})),  # vocab/loader.py
-    "ConfigProblem.of": ("PF106", 0, frozenset()),         # config.py
+    "ConfigProblem.of": ("PF005", 0, frozenset()),         # config.py
     "IndentProblem": ("PF002", 0, frozenset()),            # syntax/layout.py
 }
 DIAGNOSTIC_CALLEES = {"make", "report", "error"}

@@ -16,7 +16,7 @@ from pathlib import Path
 from .. import fs
 from ..diagnostics.model import Diagnostic
 from ..source import SourceFile, SourceMap
-from . import noqa, unknown
+from . import noqa, selection, unknown
 from .context import Context, build_scopes
 from .load import Program, SourceReadError, load_program
 from .vocabularies import load_vocabularies, symbol_span, symbols_of, vocabulary_collisions
@@ -54,17 +54,21 @@ def _sort_key(d: Diagnostic, sources: SourceMap):
     return (d.span.file, pos.line, pos.column, d.code, d.message)
 
 
-def finish(program: Program, diagnostics: list[Diagnostic]) -> tuple[list[Diagnostic], int]:
-    """Drop duplicates and suppressed diagnostics; sort by (file, line, column, code)."""
+def finish(program: Program, diagnostics: list[Diagnostic],
+           chosen: selection.Selection = selection.DEFAULT) -> tuple[list[Diagnostic], int]:
+    """Drop duplicates, warnings not selected and suppressed diagnostics; add the noqa
+    comments' own problems; sort by (file, line, column, code)."""
     sources = program.sources
     table = {f.path: noqa.suppressions(f.module, sources) for f in program.files}
-    unique = list(dict.fromkeys(diagnostics))
+    unique = [d for d in dict.fromkeys(diagnostics) if chosen.reports(d, sources)]
     from .resources import pf301_label_spans
 
     kept = [d for d in unique
             if not noqa.is_suppressed(d, table, sources, pf301_label_spans(d))]
+    suppressed = len(unique) - len(kept)
+    kept += [d for d in noqa.problems(table, chosen.unused_noqa) if chosen.reports(d, sources)]
     kept.sort(key=lambda d: _sort_key(d, sources))
-    return kept, len(unique) - len(kept)
+    return kept, suppressed
 
 
 @contextmanager
@@ -81,18 +85,20 @@ def _collector_paused():
 
 
 def check_file(path: Path | str, *, display: str | None = None, imports: tuple[str, ...] = (),
-               cwd: Path | None = None, text: str | None = None) -> CheckResult:
+               cwd: Path | None = None, text: str | None = None,
+               unused_noqa: bool = False) -> CheckResult:
     """Check the program rooted at ``path``.
 
-    ``text`` replaces the file's content (an editor's unsaved buffer). Raises
+    ``text`` replaces the file's content (an editor's unsaved buffer); ``unused_noqa``
+    reports ``# noqa`` comments that suppress nothing (PF008). Raises
     :class:`SourceReadError` only when the file itself cannot be read.
     """
     with _collector_paused():
-        return _check(Path(path), display, imports, cwd, text)
+        return _check(Path(path), display, imports, cwd, text, unused_noqa)
 
 
 def _check(path: Path, display: str | None, imports: tuple[str, ...], cwd: Path | None,
-           text: str | None) -> CheckResult:
+           text: str | None, unused_noqa: bool = False) -> CheckResult:
     display = display or str(path)
     source = SourceFile(display, text, fs.resolve(path)) if text is not None else None
     program, diagnostics = load_program(path, display, cwd=cwd, source=source)
@@ -111,7 +117,8 @@ def _check(path: Path, display: str | None, imports: tuple[str, ...], cwd: Path 
     if ctx.left_unknown:
         includes = {i.path_span: i.path for f in program.files for i in f.module.includes}
         diagnostics = unknown.attach(diagnostics, ctx.left_unknown, includes)
-    kept, suppressed = finish(program, diagnostics)
+    diagnostics += selection.config_diagnostics(program.config, program.sources, cwd)
+    kept, suppressed = finish(program, diagnostics, selection.selection(program.config, unused_noqa))
     return CheckResult(program, names, kept, suppressed=suppressed, context=ctx)
 
 

@@ -45,10 +45,6 @@ def load_vocabularies(program: Program, extra: tuple[str, ...], cwd: Path | None
     vocabularies = [builtin_vocabulary()]
     by_path: dict[str, Vocabulary] = {}
     diagnostics: list[Diagnostic] = []
-    first_char = _first_char(program)
-    for problem in program.config.problems:
-        diagnostics.append(make(codes.PF106, first_char, variant=problem.variant,
-                                **dict(problem.fields)))
     for spec, is_file, from_dir, span in _requests(program, extra):
         try:
             vocabulary, texts = load_vocabulary(spec, is_file, from_dir, search)

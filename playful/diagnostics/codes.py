@@ -255,6 +255,82 @@ file is a node of the including program, so a cycle would be an infinite tree.
 include "b.play"     # PF004 when b.play includes a.play
 """)
 
+PF005 = _code(
+    "PF005", "invalid-config", _E, None,
+    """
+The `[tool.playful]` table of the nearest pyproject.toml cannot be used: the file
+is not valid TOML, `tool.playful` is not a table, or a key's value has the wrong
+type or names no diagnostic. Reported in the pyproject.toml, at the key (or where
+the TOML reader stopped). `select`, `extend-select` and `ignore` are lists of codes
+(`PF301`), code prefixes (`PF3`) or rule names (`resource-conflict`), and
+`per-file-ignores` a table of glob patterns to such lists; they choose among
+warnings: errors are always reported.
+""",
+    """
+[tool.playful]
+ignore = ["PF3O1"]     # PF005: 'PF3O1' is no diagnostic code, prefix or rule name
+""",
+    variants={
+        "unreadable": "{file} cannot be read: {error}",
+        "invalid-toml": "{file} is not valid TOML: {error}",
+        "not-a-table": "tool.playful in {file} is not a table",
+        "not-strings": "tool.playful.{key} must be a list of strings",
+        "not-a-pattern-table": "tool.playful.{key} must be a table of glob patterns to lists "
+                               "of codes",
+        "unknown-selector": "tool.playful.{key}: {selector!r} is no diagnostic code, prefix or "
+                            "rule name",
+        "error-selector": "tool.playful.{key}: {selector!r} is an error, always reported; "
+                          "select and ignore choose among warnings",
+    },
+    hints={
+        "did-you-mean": "did you mean '{suggestion}'?",
+    })
+
+PF006 = _code(
+    "PF006", "unknown-config-key", _W, "unknown key {key!r} in [tool.playful]",
+    """
+`[tool.playful]` holds a key the toolchain does not read: usually a typo, which
+would otherwise silently leave the setting at its default. Reported in the
+pyproject.toml, at the key.
+""",
+    """
+[tool.playful]
+vocabularys = ["nao"]     # PF006: did you mean 'vocabularies'?
+""",
+    hints={
+        "did-you-mean": "did you mean '{suggestion}'?",
+    })
+
+PF007 = _code(
+    "PF007", "unknown-noqa-code", _W,
+    "'# noqa' names {code!r}, which is no diagnostic code or rule name",
+    """
+A `# noqa: CODE` comment names a code or rule name the checker does not have, so it
+suppresses nothing of what was meant (like ruff's RUF102).
+""",
+    """
+turning   # noqa: PF31     # PF007: did you mean 'PF301'?
+""",
+    hints={
+        "did-you-mean": "did you mean '{suggestion}'?",
+    })
+
+PF008 = _code(
+    "PF008", "unused-noqa", _W, None,
+    """
+A `# noqa` comment suppresses nothing: no diagnostic (of the codes it names) starts
+on its line. Left behind after a fix, it would hide the next problem there. Only
+reported with `playc check --unused-noqa`, or when selected in `[tool.playful]`
+(like ruff's RUF100).
+""",
+    """
+turning   # noqa: PF301     # PF008 when nothing on this line claims a resource
+""",
+    variants={
+        "all": "unused '# noqa': nothing is reported on this line",
+        "codes": "unused '# noqa' codes: {codes} (not reported on this line)",
+    })
+
 PF101 = _code(
     "PF101", "unknown-node", _E, "unknown node {name!r}",
     """
@@ -363,10 +439,6 @@ import naoo     # PF106
     variants={
         **{variant: "vocabulary {name!r} not found or unreadable: " + reason
            for variant, reason in VOCABULARY_REASONS.items()},
-        # [tool.playful] in pyproject.toml, which names vocabularies
-        "config-unreadable": "[tool.playful] cannot be read: {file}: {error}",
-        "config-not-table": "[tool.playful] in {file} is not a table",
-        "config-not-strings": "tool.playful.{key} in {file} must be a list of strings",
     },
     hints={
         "did-you-mean": "did you mean '{suggestion}'?",
