@@ -76,6 +76,7 @@ def main() -> None:
     \b
     playc check FILE...             diagnostics for each program
     playc compile FILE -o OUT.json  the JSON IR of a checked program
+    playc fmt FILE...               rewrite scripts in the canonical layout
     playc explain CODE              what a diagnostic code means, with an example
     playc vocab NAME                a vocabulary's leaves and evaluations
     playc lsp                       the language server for editors (stdio)
@@ -294,6 +295,11 @@ def lsp_command(imports, stdio) -> None:
         click.echo(f"playc: the language server needs pygls ({exc}); pip install 'pygls>=2'", err=True)
         sys.exit(EXIT_USAGE)
     serve(imports=tuple(imports))
+
+
+from .fmt import fmt_command  # noqa: E402 - the subcommand's own module
+
+main.add_command(fmt_command)
 
 
 def console() -> None:
