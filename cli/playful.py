@@ -48,6 +48,7 @@ def main() -> None:
     playful run FILE      execute a .play script or a compiled .json IR
     playful graph FILE    draw the behavior tree, or a snapshot of it from a trace
     playful view TRACE    serve the web view of a trace (live runs: playful run --web)
+    playful trace summary|timeline TRACE   what a trace says: per leaf, per state; a picture
     """
 
 
@@ -210,6 +211,9 @@ def graph_command(file, output, imports, sim, trace_path, times, frames, every, 
 from .view import view_command  # noqa: E402 - its own module; registered here
 
 main.add_command(view_command)
+from .trace import trace_group  # noqa: E402 - playful trace summary|timeline, in its own module
+
+main.add_command(trace_group)
 
 __all__ = ["main", "EXIT_OK", "EXIT_FAILED", "EXIT_USAGE", "EXIT_FAULT_STOP"]
 

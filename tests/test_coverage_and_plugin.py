@@ -122,6 +122,7 @@ def _quiet_ini(request):
         request.getfixturevalue("pytester").makeini("[pytest]\nasyncio_default_fixture_loop_scope = function\n")
 
 
+@pytest.mark.slow
 def test_the_trace_of_a_failed_test_is_kept(pytester):
     pytester.makepyfile(test_chase=TESTS)
     result = pytester.runpytest("--playful-trace-on-failure", "--playful-trace-dir", "traces")
@@ -133,12 +134,14 @@ def test_the_trace_of_a_failed_test_is_kept(pytester):
     result.stdout.fnmatch_lines(["*playful traces*", "*traces/test_chase.py_test_sits.jsonl"])
 
 
+@pytest.mark.slow
 def test_no_trace_is_kept_without_the_option(pytester):
     pytester.makepyfile(test_chase=TESTS)
     pytester.runpytest().assert_outcomes(passed=1, failed=1)
     assert not (pytester.path / "playful-traces").exists()
 
 
+@pytest.mark.slow
 @needs_lcov
 def test_coverage_is_collected_across_a_test_session(pytester):
     pytester.makepyfile(test_chase=TESTS)
