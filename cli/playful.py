@@ -211,6 +211,7 @@ def graph_command(file, output, imports, sim, trace_path, times, frames, every, 
 from .view import view_command  # noqa: E402 - its own module; registered here
 
 main.add_command(view_command)
+
 from .trace import trace_group  # noqa: E402 - playful trace summary|timeline, in its own module
 
 main.add_command(trace_group)
