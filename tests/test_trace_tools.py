@@ -68,7 +68,7 @@ def test_the_summary_as_text(chase):
     result = cli("trace", "summary", path)
     assert result.exit_code == 0, result.output
     text = result.output
-    assert text.splitlines()[0] == f"{path}: 30.00 s of engine time at 50 Hz"
+    assert text.splitlines()[0] == f"{path}: 30.00 s of engine time at 50 Hz ({PAPER / 'algorithm2.play'})"
     line = next(line for line in text.splitlines() if line.startswith("ball_chase/searching/turning "))
     assert f"{FOLLOW}/walk_to (legs)" in line
     assert "(root): ball_chase " in text and "; 2 switches" in text
