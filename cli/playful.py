@@ -12,6 +12,7 @@ from playful import __version__
 
 from .common import (EXIT_FAILED, EXIT_FAULT_STOP, EXIT_OK, EXIT_USAGE, FORMATS, default_format, guarded,
                      run_console, use_color)
+from .memory import memory_group, run_memory_options
 
 RUN_HELP = """Run a behavior: a .play script (checked and compiled in-process) or a .json IR.
 
@@ -49,7 +50,11 @@ def main() -> None:
     playful graph FILE    draw the behavior tree, or a snapshot of it from a trace
     playful view TRACE    serve the web view of a trace (live runs: playful run --web)
     playful trace summary|timeline TRACE   what a trace says: per leaf, per state; a picture
+    playful memory …      inspect and change a memory shared over zenoh
     """
+
+
+main.add_command(memory_group)
 
 
 MAX_FREQUENCY = 1e6   # Hz: above it engine time k/F stops advancing in floating point
@@ -137,10 +142,11 @@ def _sim_options(values) -> dict[str, str]:
 @click.option("--commands", "commands_path", type=click.Path(dir_okay=False), default=None,
               metavar="TRACE.jsonl", help="Re-apply the web view's commands (pause, step, resume, push, delete) "
                                           "recorded in a trace, at the ticks they applied.")
+@run_memory_options
 @guarded
 def run_command(file, imports, sim, fast, duration, frequency, trace_path, seed, sim_options,
                 perception, record, viewer, monitor, on_fault, fmt, coverage_path, trace_values, web,
-                commands_path) -> None:
+                commands_path, memory) -> None:
     from playful.cli.run import RunRequest, execute
 
     _check_timing(fast, duration, frequency)
@@ -152,7 +158,8 @@ def run_command(file, imports, sim, fast, duration, frequency, trace_path, seed,
         fast=fast, duration=duration, frequency=frequency, trace_path=trace_path, seed=seed,
         sim_options=options, record=record, viewer=viewer, monitor=monitor, on_fault=on_fault,
         diagnostics_format=fmt or default_format(), color=use_color(sys.stderr),
-        coverage_path=coverage_path, trace_values=trace_values, web=web, commands_path=commands_path)
+        coverage_path=coverage_path, trace_values=trace_values, web=web, commands_path=commands_path,
+        memory=memory)
     sys.exit(execute(request))
 
 

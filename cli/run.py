@@ -34,6 +34,7 @@ class RunRequest:
     trace_values: bool = False
     web: str | None = None              # [HOST:]PORT of a live web view
     commands_path: str | None = None    # a trace whose commands are re-applied
+    memory: dict = field(default_factory=dict)  # the memory options (cli/memory.py), over [tool.playful]
 
 
 def _fail(message: str, code: int) -> int:
@@ -74,6 +75,9 @@ def _execute(request: RunRequest, diagnostics, signals: StopOnSignal) -> int:
     imports = request.imports
     if request.sim in ("none", "null"):  # --sim none: no robot, and no vocabulary of that name
         imports = tuple(i for i in imports if i != request.sim)
+    memory = _memory_settings(request)
+    if isinstance(memory, int):
+        return memory
     try:
         loaded = load(request.file, request.display, imports)
     except LoadError as exc:
@@ -110,12 +114,25 @@ def _execute(request: RunRequest, diagnostics, signals: StopOnSignal) -> int:
         except OutputError as exc:
             return _fail(f"cannot write {request.coverage_path}: {exc}", EXIT_USAGE)
     if sim is None:
-        return _run(request, loaded, bindings, diagnostics, signals, None)
-    return _run_sim(request, loaded, bindings, diagnostics, signals, sim)
+        return _run(request, loaded, bindings, diagnostics, signals, None, memory=memory)
+    return _run_sim(request, loaded, bindings, diagnostics, signals, sim, memory)
+
+
+def _memory_settings(request: RunRequest):
+    """The run's shared memory settings (None for the local memory), or the exit code of a bad
+    option or ``[tool.playful]`` key."""
+    from playful.remote.session import RemoteError
+    from playful.remote.settings import resolve
+
+    try:
+        settings = resolve(request.file.parent, request.memory)
+    except RemoteError as exc:
+        return _fail(str(exc), EXIT_USAGE if exc.usage else EXIT_FAILED)
+    return settings if settings.shared else None
 
 
 def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSignal, robot, session=None,
-         summary=None) -> int:
+         summary=None, memory=None) -> int:
     from playful.engine import Engine, RunOptions
     from playful.engine.trace import TraceFile
 
@@ -133,6 +150,7 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
             if session is not None:
                 session.close_unused()
             return _fail(str(exc), exc.code)
+    zenoh_session, shared = None, []
     try:
         if request.trace_path:
             try:
@@ -145,10 +163,22 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
         metadata = {"script": request.display, "seed": request.seed, "fast": request.fast}
         if request.sim is not None:
             metadata.update(sim=request.sim, sim_options=dict(sorted(request.sim_options.items())))
+        if memory is not None:
+            metadata.update(memory="zenoh", system=memory.system)
         options = RunOptions(frequency=request.frequency, duration=request.duration, fast=request.fast,
                              on_fault=request.on_fault, trace=trace_file, report=diagnostics,
                              metadata=metadata, trace_values=request.trace_values,
                              observers=web.observers if web is not None else ())
+        if memory is not None:
+            from playful.remote import RemoteError
+            from playful.remote.settings import open_shared
+
+            try:
+                zenoh_session, options.memory, shared = open_shared(memory)
+            except RemoteError as exc:
+                if session is not None:
+                    session.close_unused()
+                return _fail(str(exc), EXIT_USAGE if exc.usage else EXIT_FAILED)
         engine = Engine(loaded.ir, options, bindings=bindings, robot=robot)
         coverage = _coverage(request, engine)
         if web is not None:
@@ -175,6 +205,10 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
             session.finish(engine)
         if trace_file is not None:
             trace_file.close()
+        if zenoh_session is not None:
+            _close_memory(zenoh_session, shared)
+    if shared:
+        print(f"playful: {shared[0].replica.stats.text(memory.system)}", file=sys.stderr)
     code = _outcome(request, engine, reason, session, summary, coverage)
     if web is not None:
         web.finish(signals, reason)
@@ -260,7 +294,15 @@ class _CliSession:
         return out
 
 
-def _run_sim(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSignal, name: str) -> int:
+def _close_memory(zenoh_session, shared: list) -> None:
+    """Leave the shared memory (the others see this writer go)."""
+    for made in shared:
+        made.close()
+    zenoh_session.close()
+
+
+def _run_sim(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSignal, name: str,
+             memory=None) -> int:
     from playful.sim import SimError, configure_gl, create
     from playful.sim.summary import RunSummary
 
@@ -308,4 +350,4 @@ def _run_sim(request: RunRequest, loaded, bindings, diagnostics, signals: StopOn
         return _fail(str(exc), EXIT_FAILED)
     session = _CliSession(request, backend, recorder, viewer)
     return _run(request, loaded, bindings, diagnostics, signals, backend.robot, session=session,
-                summary=RunSummary())
+                summary=RunSummary(), memory=memory)

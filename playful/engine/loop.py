@@ -67,6 +67,7 @@ class RunOptions:
     metadata: dict[str, Any] = field(default_factory=dict)
     trace_values: bool = False         # write eval/push/delete events (SPEC §12)
     observers: tuple[Callable[[dict[str, Any]], None], ...] = ()  # get every event, values too
+    memory: Callable[[Callable[[], float]], Memory] | None = None  # makes the memory from the clock
 
 
 class Engine:
@@ -83,7 +84,7 @@ class Engine:
         self.frequency = float(self.options.frequency)
         self.stderr = self.options.stderr or sys.stderr
         self.clock = Clock()
-        self.memory = Memory(lambda: self.clock.now)
+        self.memory = (self.options.memory or Memory)(lambda: self.clock.now)
         self.trace = Trace(self.options.trace, self.options.keep_trace)
         self.robot = robot
         self.bindings = bindings or bind(program)

@@ -1,0 +1,120 @@
+"""Memory across processes and machines, over Eclipse Zenoh (SPEC §13).
+
+For programs that are not Playful engines (a perception process, a ROS 2 node, a test)::
+
+    from playful import remote
+
+    with remote.connect(connect=["tcp/127.0.0.1:7447"], system="default") as memory:
+        memory.push("ball", {"color": "red", "position": [1.0, 0.2, 0.05], "time_stamp": 3.2},
+                    id="red")
+        memory.keys("ball")         # [Key("ball", "red"), ...] of every process of the system
+
+The object returned has the §5 API (``push``, ``pull``, ``keys``, ``stamp``, ``delete``);
+what others push is pulled as a :class:`types.SimpleNamespace` of its JSON fields.
+"""
+
+from __future__ import annotations
+
+import sys
+import threading
+import time
+from typing import IO, Any, Callable, Iterable
+
+from ..api import Key
+from ..engine.memory import Memory
+from .replica import DELETE, LOST, PUT, WRITER_LOST, Replica, Update
+from .session import RemoteError, open_session
+
+__all__ = ["connect", "RemoteMemory", "RemoteError", "Update", "PUT", "DELETE", "LOST", "WRITER_LOST"]
+
+
+class RemoteMemory(Memory):
+    """A shared memory seen from a program that is not an engine: changes from the network are
+    applied as they arrive; ``stamp`` is this process's ``time.time()`` when a change was applied.
+    Close it (or use it as a context manager) to leave the system."""
+
+    def __init__(self, session, system: str = "default", *, on_writer_lost: str = "keep",
+                 stderr: IO[str] | None = None) -> None:
+        super().__init__(time.time)
+        self._listeners: list[Callable[[Update], None]] = []
+        self._applying = threading.Lock()
+        self.replica = Replica(session, system, self, self._arrived, on_writer_lost=on_writer_lost,
+                               stderr=stderr)
+        self.system = system
+        self.replica.open()
+
+    @property
+    def writer(self) -> str:
+        """This process's writer id (its zenoh session id)."""
+        return self.replica.writer
+
+    def push(self, type_name: str, scheme: Any, id: Any = None) -> Key:
+        """Store ``scheme`` under ``(type_name, id)`` here and in every process of the system."""
+        key = super().push(type_name, scheme, id)
+        self.take_events()  # nobody targets here: creation/deletion events are not kept
+        if not self.replica.applying():
+            self.replica.published_put(key, scheme)
+        return key
+
+    def delete(self, key: Key) -> None:
+        """Remove a key here and in every process of the system."""
+        key = Key(*key)
+        super().delete(key)
+        self.take_events()
+        if not self.replica.applying():
+            self.replica.published_delete(key)
+
+    def all_keys(self) -> list[Key]:
+        """Every live key, by type, each type's in creation order."""
+        with self._lock:
+            return [key for keys in self._by_type.values() for key in keys]
+
+    def writer_of(self, key: Key) -> str | None:
+        """The writer of the key's current value."""
+        return self.replica.writer_of(key)
+
+    def listen(self, callback: Callable[[Update], None]) -> None:
+        """Call ``callback(update)`` (on zenoh's threads) after each change from the network."""
+        self._listeners.append(callback)
+
+    def _arrived(self, update: Update) -> None:
+        with self._applying:
+            self.replica.apply(update)
+            self.take_events()
+        for callback in list(self._listeners):
+            callback(update)
+
+    def close(self) -> None:
+        """Leave the system (the others see this writer go)."""
+        self.replica.close()
+
+    def __enter__(self) -> "RemoteMemory":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def connect(connect: Iterable[str] = (), listen: Iterable[str] = (), system: str = "default", *,
+            config: str | None = None, on_writer_lost: str = "keep",
+            stderr: IO[str] | None = None) -> RemoteMemory:
+    """Join the shared memory of ``system``: connect to the ``connect`` endpoints (e.g.
+    ``tcp/127.0.0.1:7447``), listen on the ``listen`` ones, or use a zenoh configuration file
+    (``config``, json5). Returns once every live key of the system is known. Raises
+    :class:`RemoteError` when the endpoints are bad or cannot be reached."""
+    if isinstance(connect, str) or isinstance(listen, str):
+        raise TypeError("connect and listen are lists of endpoints")
+    if on_writer_lost not in WRITER_LOST:
+        raise RemoteError(f"on_writer_lost must be one of {', '.join(WRITER_LOST)}", usage=True)
+    from .keys import check_system
+
+    try:
+        check_system(system)
+    except ValueError as exc:
+        raise RemoteError(str(exc), usage=True) from None
+    session = open_session(list(listen), list(connect), config)
+    try:
+        return RemoteMemory(session, system, on_writer_lost=on_writer_lost, stderr=stderr or sys.stderr)
+    except BaseException:
+        session.close()
+        raise

@@ -1,0 +1,218 @@
+"""Memory shared over zenoh (SPEC §13): real zenoh sessions on 127.0.0.1, multicast scouting off
+(every session names its endpoints). Engines run as `playful run` processes; writers are this
+process (playful.remote) or processes of their own. Every wait polls with a deadline."""
+
+from __future__ import annotations
+
+import json
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from helpers import DATA
+
+from playful import remote
+from playful.api import Key
+
+pytestmark = pytest.mark.slow
+
+GREET = DATA / "remote" / "greet.play"
+ANNOUNCE = DATA / "remote" / "announce.play"
+
+
+def free_endpoint() -> str:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return f"tcp/127.0.0.1:{s.getsockname()[1]}"
+
+
+class Run:
+    """A `playful run --memory zenoh` process, its live trace and its stderr."""
+
+    def __init__(self, tmp_path: Path, script: Path, *args: str, name: str = "run") -> None:
+        self.trace, self.err = tmp_path / f"{name}.jsonl", tmp_path / f"{name}.err"
+        with open(tmp_path / f"{name}.out", "w") as out, open(self.err, "w") as err:
+            self.proc = subprocess.Popen(
+                [sys.executable, "-m", "playful.cli.playful", "run", str(script), "--memory", "zenoh",
+                 "--trace", str(self.trace), "--duration", "120", *args],
+                stdout=out, stderr=err, cwd=tmp_path)
+        self.wait(lambda events: any(e["ev"] == "run" for e in events), "the run event")
+
+    def events(self) -> list[dict]:
+        text = self.trace.read_text("utf-8") if self.trace.exists() else ""
+        return [json.loads(line) for line in text.splitlines() if line.endswith("}")]
+
+    def stderr(self) -> str:
+        return self.err.read_text("utf-8")
+
+    def wait(self, found, what: str, within: float = 20.0):
+        deadline = time.monotonic() + within
+        while True:
+            events = self.events()
+            if found(events):
+                return events
+            assert self.proc.poll() is None, f"the run ended early ({self.proc.returncode}): {self.stderr()}"
+            assert time.monotonic() < deadline, f"no {what} after {within} s: {events[-3:]} {self.stderr()}"
+            time.sleep(0.05)
+
+    def wait_stderr(self, text: str, within: float = 20.0) -> str:
+        deadline = time.monotonic() + within
+        while text not in self.stderr():
+            assert self.proc.poll() is None, f"the run ended early: {self.stderr()}"
+            assert time.monotonic() < deadline, f"no {text!r} on stderr after {within} s: {self.stderr()}"
+            time.sleep(0.05)
+        return self.stderr()
+
+    def stop(self) -> int:
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+        try:
+            return self.proc.wait(timeout=30)
+        finally:
+            self.kill()
+
+    def kill(self) -> None:
+        if self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait()
+
+
+def has(ev: str, **fields):
+    return lambda events: any(e["ev"] == ev and all(e.get(k) == v for k, v in fields.items()) for e in events)
+
+
+def poll(predicate, what: str, within: float = 20.0) -> None:
+    deadline = time.monotonic() + within
+    while not predicate():
+        assert time.monotonic() < deadline, f"no {what} after {within} s"
+        time.sleep(0.02)
+
+
+@pytest.fixture
+def runs():
+    started: list[Run] = []
+    yield started
+    for run in started:
+        run.kill()
+
+
+def test_a_remote_push_spawns_and_a_remote_delete_despawns(tmp_path, runs):
+    here = free_endpoint()
+    runs.append(engine := Run(tmp_path, GREET, "--zenoh-listen", here))
+    with remote.connect(connect=[here]) as memory:
+        memory.push("person", {"name": "Ann"}, id="ann")
+        engine.wait(has("start", path="greet[person:ann]"), "greet of ann")
+        # the engine's own push comes back: greet pulled the remote scheme's field
+        poll(lambda: Key("greeted", "ann") in memory, "greeted:ann from the engine")
+        assert memory.pull(Key("greeted", "ann")).name == "Ann"
+        memory.delete(Key("person", "ann"))
+        engine.wait(has("despawn", key="person:ann"), "despawn of ann")
+    assert engine.stop() == 0
+    assert "1 put and 1 delete received" in engine.stderr()
+
+
+def test_a_late_joiner_sees_every_live_key(tmp_path, runs):
+    here = free_endpoint()
+    with remote.connect(listen=[here]) as memory:
+        memory.push("person", {"name": "Ann"}, id="ann")
+        memory.push("person", {"name": "Bo"}, id="bo")
+        memory.delete(Key("person", "ann"))
+        runs.append(engine := Run(tmp_path, GREET, "--zenoh-connect", here))
+        events = engine.wait(has("start", path="greet[person:bo]"), "greet of bo")
+        assert not any(e.get("key") == "person:ann" for e in events)
+        poll(lambda: Key("greeted", "bo") in memory, "greeted:bo from the engine")
+        # a process joining later still: the engine's queryable answers for the keys it holds
+        with remote.connect(connect=[here]) as later:
+            assert set(later.all_keys()) >= {Key("person", "bo"), Key("greeted", "bo")}
+            assert later.pull(Key("greeted", "bo")).by == "greet"
+    assert engine.stop() == 0
+
+
+WRITER = """
+import sys, time
+from playful import remote
+memory = remote.connect(connect=[sys.argv[1]])
+memory.push("person", {"name": "Wes"}, id="wes")
+print("pushed", flush=True)
+time.sleep(600)
+"""
+
+
+@pytest.mark.parametrize("policy", ["delete", "keep"])
+def test_a_writer_killed_leaves_its_keys_per_the_policy(tmp_path, runs, policy):
+    here = free_endpoint()
+    runs.append(engine := Run(tmp_path, GREET, "--zenoh-listen", here, "--on-writer-lost", policy))
+    writer = subprocess.Popen([sys.executable, "-c", WRITER, here], stdout=subprocess.PIPE, text=True)
+    try:
+        assert writer.stdout.readline().strip() == "pushed"
+        engine.wait(has("start", path="greet[person:wes]"), "greet of wes")
+        writer.send_signal(signal.SIGKILL)
+        writer.wait(timeout=10)
+        verb = "deleted" if policy == "delete" else "kept"
+        engine.wait_stderr(f"its 1 key was {verb} (--on-writer-lost {policy})")
+    finally:
+        if writer.poll() is None:
+            writer.kill()
+            writer.wait()
+    if policy == "delete":
+        engine.wait(has("despawn", key="person:wes"), "despawn of wes")
+    else:
+        with remote.connect(connect=[here]) as later:
+            assert later.pull(Key("person", "wes")).name == "Wes"
+        assert not has("despawn", key="person:wes")(engine.events())
+    assert engine.stop() == 0
+
+
+def test_two_engines_share_one_memory(tmp_path, runs):
+    here = free_endpoint()
+    runs.append(first := Run(tmp_path, ANNOUNCE, "--zenoh-listen", here, name="announce"))
+    runs.append(second := Run(tmp_path, GREET, "--zenoh-connect", here, name="greet"))
+    # bob, pushed by the first engine, is greeted by the second; its greeting noticed by the first
+    second.wait(has("start", path="greet[person:bob]"), "greet of bob")
+    first.wait(has("start", path="noticed[greeted:bob]"), "noticed of greeted:bob")
+    assert first.stop() == 0 and second.stop() == 0
+
+
+def test_malformed_input_is_dropped_with_one_warning_per_writer(tmp_path, runs):
+    from playful.remote.session import open_session
+
+    here = free_endpoint()
+    runs.append(engine := Run(tmp_path, GREET, "--zenoh-listen", here))
+    session = open_session(connect=[here])  # a plain zenoh session: returns once connected
+    try:
+        prefix = "playful/default/memory/"
+        def value(scheme, writer="w1", stamp=1.0):
+            return json.dumps({"scheme": scheme, "stamp": stamp, "writer": writer})
+        bad = [
+            (prefix + "person/x", b"not json {", b"raw"),                  # not JSON (attachment names it)
+            (prefix + "person/x", b"[1, 2]", b"raw"),                      # not an object
+            (prefix + "person/x", value([1]), None),                       # scheme not an object
+            (prefix + "person/x", value({"a": 1}, stamp="soon"), None),    # stamp not a number
+            (prefix + "person/x", b'{"scheme": {}, "stamp": NaN, "writer": "w1"}', None),
+            (prefix + "person/x", value({"blob": "x" * (2 << 20)}), None),  # oversized
+            (prefix + "person", value({"a": 1}, writer="w2"), None),        # not <type>/<id>
+            (prefix + "9lives/x", value({"a": 1}, writer="w2"), None),      # type not a name
+            ("playful/default/memorial/person/x", value({"a": 1}, writer="w3"), None),  # not ours:
+        ]
+        for expr, payload, attachment in bad:
+            session.put(expr, payload, attachment=attachment)
+        session.put(prefix + "person/ok", value({"name": "Ok"}, writer="w4"))
+        engine.wait(has("start", path="greet[person:ok]"), "greet of ok")  # after the bad ones
+    finally:
+        session.close()
+    warnings = [line for line in engine.stderr().splitlines() if line.startswith("warning: dropped")]
+    # one per writer: "raw" (the attachment), w1, w2, and the oversized value's unreadable writer
+    assert len(warnings) == 4, warnings
+    assert warnings[0].endswith("on playful/default/memory/person/x: not JSON "
+                                "(Expecting value: line 1 column 1 (char 0))")
+    assert any('"scheme" is not an object' in w for w in warnings)
+    assert any("larger than" in w for w in warnings)
+    assert any(w.endswith("memory/person: not <type>/<id>") for w in warnings)
+    assert engine.stop() == 0
+    assert "8 malformed inputs dropped" in engine.stderr()
+    assert not any(e["ev"] == "fault" for e in engine.events())
