@@ -270,8 +270,11 @@ def explain_command(code) -> None:
 
 LSP_HELP = """Run the Playful language server on stdin/stdout (LSP, for editors).
 
-Diagnostics as `playc check` reports them (on open, change and save), hover,
-go to definition, completion and document symbols for .play files. Editors
+Diagnostics as `playc check` reports them (on open, change and save; each
+linked to its explanation), hover, go to definition, completion, document symbols,
+references, rename, quick fixes (did-you-mean, # noqa), semantic tokens and
+formatting for .play files; included files open in the editor are read from their
+unsaved buffers. Editors
 start it themselves; see `man playc` for set-ups (VS Code, Neovim, Helix, Emacs).
 
 \b

@@ -86,22 +86,24 @@ def _collector_paused():
 
 def check_file(path: Path | str, *, display: str | None = None, imports: tuple[str, ...] = (),
                cwd: Path | None = None, text: str | None = None,
-               unused_noqa: bool = False) -> CheckResult:
+               unused_noqa: bool = False, overlays: dict[Path, str] | None = None) -> CheckResult:
     """Check the program rooted at ``path``.
 
-    ``text`` replaces the file's content (an editor's unsaved buffer); ``unused_noqa``
-    reports ``# noqa`` comments that suppress nothing (PF008). Raises
-    :class:`SourceReadError` only when the file itself cannot be read.
+    ``text`` replaces the file's content (an editor's unsaved buffer), ``overlays`` the
+    content of included files (by resolved path); ``unused_noqa`` reports ``# noqa``
+    comments that suppress nothing (PF008). Raises :class:`SourceReadError` only when
+    the file itself cannot be read.
     """
     with _collector_paused():
-        return _check(Path(path), display, imports, cwd, text, unused_noqa)
+        return _check(Path(path), display, imports, cwd, text, unused_noqa, overlays)
 
 
 def _check(path: Path, display: str | None, imports: tuple[str, ...], cwd: Path | None,
-           text: str | None, unused_noqa: bool = False) -> CheckResult:
+           text: str | None, unused_noqa: bool = False,
+           overlays: dict[Path, str] | None = None) -> CheckResult:
     display = display or str(path)
     source = SourceFile(display, text, fs.resolve(path)) if text is not None else None
-    program, diagnostics = load_program(path, display, cwd=cwd, source=source)
+    program, diagnostics = load_program(path, display, cwd=cwd, source=source, overlays=overlays)
     vocabularies, vocab_diagnostics = load_vocabularies(program, tuple(imports), cwd)
     symbols = symbols_of(vocabularies)
     names, name_diagnostics = collect_names(

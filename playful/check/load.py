@@ -101,9 +101,11 @@ def read_root(path: Path, display: str) -> tuple[SourceFile, list[Diagnostic]]:
 
 
 class _Loader:
-    def __init__(self, config: ProjectConfig, cwd: Path | None) -> None:
+    def __init__(self, config: ProjectConfig, cwd: Path | None,
+                 overlays: dict[Path, str] | None = None) -> None:
         self.config = config
         self.cwd = cwd
+        self.overlays = overlays or {}
         self.sources = SourceMap()
         self.files: list[LoadedFile] = []
         self.by_real: dict[Path, LoadedFile] = {}
@@ -150,6 +152,9 @@ class _Loader:
             self.diagnostics.append(make(codes.PF004, directive.path_span, cycle=names))
             return
         loaded = self.by_real.get(target)
+        if loaded is None and target in self.overlays:  # an editor's unsaved buffer
+            display = display_path(target, self.cwd)
+            loaded = self.add(SourceFile(display, self.overlays[target], target), target, [])
         if loaded is None:
             display = display_path(target, self.cwd)
             try:
@@ -224,16 +229,18 @@ def _unique(paths: list[Path]) -> list[Path]:
 
 
 def load_program(path: Path, display: str | None = None, *, cwd: Path | None = None,
-                 source: SourceFile | None = None) -> tuple[Program, list[Diagnostic]]:
+                 source: SourceFile | None = None, overlays: dict[Path, str] | None = None
+                 ) -> tuple[Program, list[Diagnostic]]:
     """Load the program rooted at ``path`` with all its includes.
 
     ``source`` may give the root's text directly (an editor buffer); otherwise
-    the file is read, and an OS error raises :class:`SourceReadError`.
+    the file is read, and an OS error raises :class:`SourceReadError`. ``overlays``
+    gives the text of included files by their resolved path (unsaved editor buffers).
     """
     display = display or str(path)
     real = fs.resolve(path)
     config = load_config(real.parent)
-    loader = _Loader(config, cwd)
+    loader = _Loader(config, cwd, overlays)
     if source is None:
         source, problems = read_root(path, display)
     else:

@@ -34,6 +34,7 @@ class Diagnostic:
     hint: str | None = None
     labels: tuple[Label, ...] = ()
     traceback: str | None = None  # a fault's: the user's frames, shown as they are after it
+    suggestion: str | None = None  # what a did-you-mean hint proposes (editors offer it as a fix)
 
     @property
     def entry(self) -> Code:
@@ -54,7 +55,9 @@ def make(code: Code, span: Span, /, *, variant: str | None = None, hint: str | N
     code's template) and the hint named ``hint`` (None: no hint), both worded from ``fields``;
     ``traceback``: a fault's user frames."""
     hint_text = None if hint is None else code.hint(hint, **fields)
-    return Diagnostic(code.code, code.format(variant, **fields), span, hint_text, labels, traceback)
+    suggestion = fields.get("suggestion") if hint == "did-you-mean" else None
+    return Diagnostic(code.code, code.format(variant, **fields), span, hint_text, labels, traceback,
+                      None if suggestion is None else str(suggestion))
 
 
 def label(shape_name: str, span: Span, /, **fields: object) -> Label:

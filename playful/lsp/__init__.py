@@ -1,5 +1,6 @@
 """The Playful language server (``playc lsp``): diagnostics, hover, go to definition,
-completion and document symbols for ``.play`` files, over stdio.
+completion, document symbols, references, rename, code actions, semantic tokens and
+formatting for ``.play`` files, over stdio.
 
 Importing this package is cheap; pygls is imported only by :func:`serve` (so
 ``playc check`` never loads it).

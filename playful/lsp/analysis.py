@@ -60,6 +60,7 @@ class Occurrence:
     target: Any = None
     statement: ast.Statement | None = None
     scope: Scope | None = None
+    file: str = ""  # the .play file it is in, as shown ("": the buffer's own)
 
 
 @dataclass
@@ -73,6 +74,7 @@ class Analysis:
     elapsed: float
     occurrences: list[Occurrence] = field(default_factory=list)
     producers: dict[str, list[tuple[ast.Statement, LeafInfo, Any]]] = field(default_factory=dict)
+    _elsewhere: list[Occurrence] | None = None
 
     @property
     def root(self) -> LoadedFile:
@@ -81,6 +83,16 @@ class Analysis:
     @property
     def display(self) -> str:
         return self.root.path
+
+    def program_occurrences(self) -> list[Occurrence]:
+        """The buffer's occurrences, then those of every other .play file of the program
+        (indexed on first use: only references and rename need them)."""
+        if self._elsewhere is None:
+            self._elsewhere = []
+            if self.result.context is not None:
+                for f in self.result.program.files[1:]:
+                    _index_file(self, f.module, f.path, self._elsewhere)
+        return self.occurrences + self._elsewhere
 
     # ------------------------------------------------------------------ lookups
     def at(self, offset: int) -> Occurrence | None:
@@ -255,10 +267,12 @@ def _meaning(symbol: Any) -> Any:
 
 
 def analyse(path: Path, text: str, version: int | None = None, *, imports: tuple[str, ...] = (),
-            cwd: Path | None = None) -> Analysis:
-    """Check ``text`` as the content of ``path`` and index it."""
+            cwd: Path | None = None, overlays: dict[Path, str] | None = None) -> Analysis:
+    """Check ``text`` as the content of ``path`` and index it; ``overlays``: the unsaved
+    text of other open files (by resolved path), read in place of those files."""
     t0 = time.perf_counter()
-    result = check_file(path, display=str(path), imports=imports, cwd=cwd, text=text)
+    result = check_file(path, display=str(path), imports=imports, cwd=cwd, text=text,
+                        overlays=overlays)
     analysis = Analysis(path, text, version, result, time.perf_counter() - t0)
     if result.context is not None:
         _index(analysis)
@@ -266,78 +280,79 @@ def analyse(path: Path, text: str, version: int | None = None, *, imports: tuple
 
 
 def _index(a: Analysis) -> None:
-    ctx = a.result.context
-    root = a.display
-    occ = a.occurrences
     a.producers = _producers(a)
+    _index_file(a, a.root.module, "", a.occurrences)
+
+
+def _index_file(a: Analysis, module: ast.Module, file: str, occ: list[Occurrence]) -> None:
+    """Index one file's names into ``occ`` (``file``: how the file is shown, "" for the buffer)."""
+    ctx = a.result.context
+    shown = file or a.display
     for scope in ctx.scopes:
-        if scope.kind == INCLUDED_SCOPE:
+        if scope.kind == INCLUDED_SCOPE and not file:
             continue
-        if scope.kind == DEFINITION_SCOPE and scope.file != root:
+        if scope.kind == DEFINITION_SCOPE and scope.file != shown:
             continue
         for statement in scope.statements:
-            if statement.span.file != root:
+            if statement.span.file != shown:
                 continue
-            _index_statement(a, scope, statement)
-    module = a.root.module
+            _index_statement(a, scope, statement, occ, file)
     for definition in module.definitions:
         occ.append(Occurrence(definition.name.span.start, definition.name.span.end, HEADER,
-                              definition.name.text, definition))
+                              definition.name.text, definition, file=file))
         scope = ctx.scope_of_definition.get(definition.name.text)
         for item in definition.params:
             param = scope.params.get(item.key.text) if scope is not None and scope.node is definition \
                 else None
             if param is not None:
                 occ.append(Occurrence(item.key.span.start, item.key.span.end, HEADER_PARAM,
-                                      item.key.text, param, scope=scope))
+                                      item.key.text, param, scope=scope, file=file))
     for directive in module.includes:
         occ.append(Occurrence(directive.path_span.start, directive.path_span.end, INCLUDE,
-                              directive.path, _included_file(a, directive)))
+                              directive.path, _included_file(a, directive), file=file))
     by_name = {v.name: v for v in ctx.vocabularies}
     for imp in module.imports:
         occ.append(Occurrence(imp.target_span.start, imp.target_span.end, IMPORT, imp.target,
-                              by_name.get(imp.target)))
+                              by_name.get(imp.target), file=file))
     occ.sort(key=lambda o: (o.start, o.end))
 
 
-def _index_statement(a: Analysis, scope: Scope, statement: ast.Statement) -> None:
+def _index_statement(a: Analysis, scope: Scope, statement: ast.Statement, occ: list[Occurrence],
+                     file: str = "") -> None:
     ctx = a.result.context
-    occ = a.occurrences
+
+    def add(start, end, kind, name, target) -> None:
+        occ.append(Occurrence(start, end, kind, name, target, statement, scope, file))
+
     symbol = ctx.node_symbol.get(id(statement))
     name = statement.node
-    occ.append(Occurrence(name.span.start, name.span.end, NODE, name.text, symbol, statement, scope))
+    add(name.span.start, name.span.end, NODE, name.text, symbol)
     if statement.targeting is not None:
         t = statement.targeting
-        occ.append(Occurrence(t.span.start, t.span.end, SCHEME_TYPE, t.text, None, statement, scope))
+        add(t.span.start, t.span.end, SCHEME_TYPE, t.text, None)
     for root in ast.statement_expressions(statement):
         for node in ast.walk_expr(root):
             if not isinstance(node, ast.Ref):
                 continue
             span = node.name.span
             if id(node) in ctx.param_of:
-                occ.append(Occurrence(span.start, span.end, PARAM, node.name.text,
-                                      ctx.param_of[id(node)], statement, scope))
+                add(span.start, span.end, PARAM, node.name.text, ctx.param_of[id(node)])
             else:
-                occ.append(Occurrence(span.start, span.end, EVAL, node.name.text,
-                                      ctx.evaluation_of.get(id(node)), statement, scope))
+                add(span.start, span.end, EVAL, node.name.text, ctx.evaluation_of.get(id(node)))
     for clause in statement.transitions:
         targets = [s for s in scope.statements if s.node.text == clause.target.text]
         span = clause.target.span
-        occ.append(Occurrence(span.start, span.end, STATE, clause.target.text,
-                              targets[0] if len(targets) == 1 else None, statement, scope))
+        add(span.start, span.end, STATE, clause.target.text, targets[0] if len(targets) == 1 else None)
     for item in statement.config:
         found = receivers(ctx, statement, item.key.text) if id(statement) in ctx.node_symbol else []
-        occ.append(Occurrence(item.key.span.start, item.key.span.end, KEY, item.key.text, found,
-                              statement, scope))
+        add(item.key.span.start, item.key.span.end, KEY, item.key.text, found)
         value = item.value
         if isinstance(value, ast.NameValue):
             param = ctx.param_of.get(id(value))
             if param is not None:
-                occ.append(Occurrence(value.span.start, value.span.end, VALUE, value.name.text,
-                                      param, statement, scope))
+                add(value.span.start, value.span.end, VALUE, value.name.text, param)
             elif any(getattr(p, "type", None) == SCHEME for _, p in found):
-                occ.append(Occurrence(value.span.start, value.span.end, VALUE, value.name.text,
-                                      None, statement, scope))
+                add(value.span.start, value.span.end, VALUE, value.name.text, None)
 
 
 def _producers(a: Analysis) -> dict[str, list]:

@@ -9,8 +9,14 @@
   the server keeps reading while one runs; edits that arrive meanwhile are
   coalesced into one re-check of the newest text, and a result that is already
   stale is not published.
+  Each diagnostic links (``codeDescription``) to its explanation page
+  (:mod:`.explanations`). An included file open in the editor is read from its
+  buffer, saved or not, and the scripts including it are re-checked as it changes.
 - Hover, go to definition, completion, document symbols: see :mod:`.analysis`
-  and :mod:`.completion`.
+  and :mod:`.completion`; references and rename (definitions, parameters, scheme
+  types, across the included files): :mod:`.refactor`; code actions (every
+  did-you-mean, and ``# noqa`` for a diagnostic's line): :mod:`.actions`; semantic
+  tokens: :mod:`.tokens`; formatting: :mod:`playful.syntax.fmt`.
 - Positions: the client's ``positionEncoding`` is negotiated (utf-16 by default;
   utf-8 and utf-32 when the client prefers them) and converted to and from the
   checker's code-point offsets by :mod:`.positions`.
@@ -33,6 +39,7 @@ from pathlib import Path
 from urllib.parse import unquote, urlparse
 
 from lsprotocol import types as lsp
+from pygls.exceptions import JsonRpcException
 from pygls.lsp.server import LanguageServer
 from pygls.protocol import LanguageServerProtocol
 from pygls.protocol.language_server import lsp_method
@@ -41,12 +48,21 @@ from playful import __version__
 
 from ..diagnostics.codes import Severity
 from ..diagnostics.model import Diagnostic
+from ..source import Span
 from ..syntax import ast
 from .analysis import Analysis, Target, analyse
+from . import actions, refactor, tokens
 from .completion import complete
+from .explanations import explanation_uri
 from .positions import LineIndex, normalise_encoding
 
 log = logging.getLogger("playful.lsp")
+
+
+class RequestFailed(JsonRpcException):
+    """LSP's RequestFailed: a request that is valid but cannot be done (a rename refused)."""
+
+    CODE = -32803
 
 SOURCE = "playc"
 TRIGGER_CHARACTERS = ["|", ",", ";", "=", ":"]
@@ -151,9 +167,11 @@ class PlayfulServer(LanguageServer):
                 if self.documents.get(uri) is not doc or doc.version != version:
                     continue
             version, text = doc.version, doc.text
+            overlays = self.overlays(uri)
             try:
                 analysis = await loop.run_in_executor(
-                    self.pool, lambda: analyse(doc.path, text, version, imports=self.imports))
+                    self.pool, lambda: analyse(doc.path, text, version, imports=self.imports,
+                                               overlays=overlays))
             except Exception as exc:  # noqa: BLE001 - a checker bug must not end the session
                 self._internal_error(exc)
                 return None
@@ -166,6 +184,24 @@ class PlayfulServer(LanguageServer):
             self.analyses[uri] = analysis
             self.publish(uri, analysis)
             return analysis
+
+    def overlays(self, uri: str) -> dict[Path, str]:
+        """The unsaved text of every other open buffer, by resolved path, for includes."""
+        from .. import fs
+
+        return {fs.resolve(doc.path): doc.text for other, doc in self.documents.items() if other != uri}
+
+    def schedule_dependents(self, uri: str) -> None:
+        """Re-check the open scripts whose program includes the buffer ``uri``."""
+        doc = self.documents.get(uri)
+        if doc is None:
+            return
+        from .. import fs
+
+        real = fs.resolve(doc.path)
+        for other, analysis in list(self.analyses.items()):
+            if other != uri and any(f.real_path == real for f in analysis.result.program.files[1:]):
+                self.schedule(other)
 
     async def fresh(self, uri: str) -> Analysis | None:
         """The analysis of the newest text of ``uri`` (waiting for a check if needed)."""
@@ -289,16 +325,36 @@ class PlayfulServer(LanguageServer):
             severity=lsp.DiagnosticSeverity.Error if d.severity is Severity.ERROR
             else lsp.DiagnosticSeverity.Warning,
             related_information=related or None,
-            tags=[lsp.DiagnosticTag.Unnecessary] if d.code == "PF107" else None,
-            data={"name": d.entry.name})
+            tags=[lsp.DiagnosticTag.Unnecessary] if d.code in ("PF107", "PF008") else None,
+            code_description=_code_description(d.code),
+            data={"name": d.entry.name, **({"suggestion": d.suggestion} if d.suggestion else {})})
 
     # ------------------------------------------------------------ positions
+    async def buffer(self, uri: str) -> tuple[Document | None, Analysis | None]:
+        """The open buffer ``uri`` and the analysis of its newest text."""
+        doc = self.documents.get(uri)
+        analysis = await self.fresh(uri) if doc is not None else None
+        return doc, analysis
+
+    def location_in(self, analysis: Analysis, file: str, start: int, end: int) -> lsp.Location:
+        """The location of a code-point range of one of the program's files (as shown)."""
+        where = self.span_range(Span(file, start, end), analysis)
+        if where is None:
+            return lsp.Location(uri=self.uri_for(analysis.path), range=lsp.Range(lsp.Position(0, 0),
+                                                                               lsp.Position(0, 0)))
+        return lsp.Location(uri=where[0], range=where[1])
+
     def offset_of(self, doc: Document, position: lsp.Position) -> int:
         return doc.index.offset(position.line, position.character, self.encoding)
 
     def location_of(self, target: Target) -> lsp.Location:
         return lsp.Location(uri=self.uri_for(target.path),
                             range=self.range_in(target.text, target.start, target.end))
+
+
+def _code_description(code: str) -> lsp.CodeDescription | None:
+    uri = explanation_uri(code)
+    return lsp.CodeDescription(href=uri) if uri else None
 
 
 # ---------------------------------------------------------------------- features
@@ -324,6 +380,7 @@ def create_server(imports: tuple[str, ...] = (), debounce: float = 0.0) -> Playf
         path = uri_to_path(item.uri) or (Path.cwd() / "untitled.play")
         ls.documents[item.uri] = Document(item.uri, path, item.text, item.version)
         ls.schedule(item.uri)
+        ls.schedule_dependents(item.uri)
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_CHANGE)
     def did_change(ls: PlayfulServer, params: lsp.DidChangeTextDocumentParams) -> None:
@@ -334,6 +391,7 @@ def create_server(imports: tuple[str, ...] = (), debounce: float = 0.0) -> Playf
             doc.apply(change, ls.encoding)
         doc.version = params.text_document.version
         ls.schedule(doc.uri)
+        ls.schedule_dependents(doc.uri)
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_SAVE, lsp.SaveOptions(include_text=False))
     def did_save(ls: PlayfulServer, params: lsp.DidSaveTextDocumentParams) -> None:
@@ -343,6 +401,10 @@ def create_server(imports: tuple[str, ...] = (), debounce: float = 0.0) -> Playf
     def did_close(ls: PlayfulServer, params: lsp.DidCloseTextDocumentParams) -> None:
         if ls.documents.pop(params.text_document.uri, None) is not None:
             ls.forget(params.text_document.uri)
+            for other in list(ls.documents):  # its includers read it from the disk again
+                if other in ls.analyses:
+                    ls.analyses.pop(other, None)
+                    ls.schedule(other)
 
     @server.feature(lsp.WORKSPACE_DID_CHANGE_WATCHED_FILES)
     def watched(ls: PlayfulServer, params: lsp.DidChangeWatchedFilesParams) -> None:
@@ -389,6 +451,85 @@ def create_server(imports: tuple[str, ...] = (), debounce: float = 0.0) -> Playf
         if analysis is None:
             return None
         return document_symbols(ls, analysis)
+
+    @server.feature(lsp.TEXT_DOCUMENT_REFERENCES)
+    async def references(ls: PlayfulServer, params: lsp.ReferenceParams) -> list[lsp.Location] | None:
+        doc, analysis = await ls.buffer(params.text_document.uri)
+        if analysis is None:
+            return None
+        found = refactor.references(analysis, ls.offset_of(doc, params.position),
+                                    params.context.include_declaration)
+        return [ls.location_in(analysis, o.file or analysis.display, o.start, o.end) for o in found] or None
+
+    @server.feature(lsp.TEXT_DOCUMENT_PREPARE_RENAME)
+    async def prepare_rename(ls: PlayfulServer, params: lsp.PrepareRenameParams
+                             ) -> lsp.PrepareRenamePlaceholder | None:
+        doc, analysis = await ls.buffer(params.text_document.uri)
+        if analysis is None:
+            return None
+        try:
+            occ = refactor.rename_target(analysis, ls.offset_of(doc, params.position))
+        except refactor.RenameError as exc:
+            raise RequestFailed(str(exc)) from exc
+        return lsp.PrepareRenamePlaceholder(range=ls.range_in(analysis.text, occ.start, occ.end),
+                                            placeholder=occ.name)
+
+    @server.feature(lsp.TEXT_DOCUMENT_RENAME, lsp.RenameOptions(prepare_provider=True))
+    async def rename(ls: PlayfulServer, params: lsp.RenameParams) -> lsp.WorkspaceEdit | None:
+        doc, analysis = await ls.buffer(params.text_document.uri)
+        if analysis is None:
+            return None
+        try:
+            edits = refactor.rename(analysis, ls.offset_of(doc, params.position), params.new_name)
+        except refactor.RenameError as exc:
+            raise RequestFailed(str(exc)) from exc
+        changes: dict[str, list[lsp.TextEdit]] = {}
+        for edit in edits:
+            where = ls.location_in(analysis, edit.file, edit.start, edit.end)
+            changes.setdefault(where.uri, []).append(lsp.TextEdit(range=where.range, new_text=edit.text))
+        return lsp.WorkspaceEdit(changes=changes)
+
+    @server.feature(lsp.TEXT_DOCUMENT_CODE_ACTION, lsp.CodeActionOptions(
+        code_action_kinds=[lsp.CodeActionKind.QuickFix]))
+    async def code_action(ls: PlayfulServer, params: lsp.CodeActionParams) -> list[lsp.CodeAction] | None:
+        doc, analysis = await ls.buffer(params.text_document.uri)
+        if analysis is None or analysis.text != doc.text:
+            return None
+        start = ls.offset_of(doc, params.range.start)
+        end = ls.offset_of(doc, params.range.end)
+        out = []
+        for fix in actions.fixes(analysis, start, end):
+            edits = [lsp.TextEdit(range=ls.range_in(doc.text, a, b, doc.index), new_text=text)
+                     for a, b, text in fix.edits]
+            out.append(lsp.CodeAction(
+                title=fix.title, kind=lsp.CodeActionKind.QuickFix, is_preferred=fix.preferred or None,
+                diagnostics=[ls.to_lsp(fix.diagnostic, analysis)],
+                edit=lsp.WorkspaceEdit(changes={doc.uri: edits})))
+        return out or None
+
+    @server.feature(lsp.TEXT_DOCUMENT_SEMANTIC_TOKENS_FULL,
+                    lsp.SemanticTokensLegend(token_types=list(tokens.TYPES),
+                                             token_modifiers=list(tokens.MODIFIERS)))
+    async def semantic_tokens(ls: PlayfulServer, params: lsp.SemanticTokensParams) -> lsp.SemanticTokens:
+        doc, analysis = await ls.buffer(params.text_document.uri)
+        if analysis is None:
+            return lsp.SemanticTokens(data=[])
+        index = doc.index if doc.text == analysis.text else _index_of(analysis.text)
+        return lsp.SemanticTokens(data=tokens.encode(
+            analysis, lambda offset: index.position(offset, ls.encoding)))
+
+    @server.feature(lsp.TEXT_DOCUMENT_FORMATTING)
+    def formatting(ls: PlayfulServer, params: lsp.DocumentFormattingParams) -> list[lsp.TextEdit] | None:
+        from ..syntax.fmt import format_text
+
+        doc = ls.documents.get(params.text_document.uri)
+        if doc is None:
+            return None
+        result = format_text(doc.text, str(doc.path))
+        if not result.changed(doc.text):
+            return [] if result.text is not None else None
+        whole = ls.range_in(doc.text, 0, len(doc.text), doc.index)
+        return [lsp.TextEdit(range=whole, new_text=result.text)]
 
     @server.feature(lsp.SHUTDOWN)
     def shutdown(ls: PlayfulServer, params) -> None:
