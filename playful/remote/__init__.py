@@ -44,6 +44,11 @@ class RemoteMemory(Memory):
         self.replica.open()
 
     @property
+    def session(self):
+        """The zenoh session, for key expressions of the program's own (sensor streams...)."""
+        return self.replica.session
+
+    @property
     def writer(self) -> str:
         """This process's writer id (its zenoh session id)."""
         return self.replica.writer

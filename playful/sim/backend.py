@@ -52,6 +52,9 @@ class Backend(ABC):
     def set_event_sink(self, sink: Callable[..., None] | None) -> None:
         """Where robot-side events (``bump``, ``kick``, ``battery_empty``...) go: ``sink(ev, **fields)``."""
 
+    def attach(self, engine) -> None:
+        """The engine it runs with now exists (its memory, its trace): nothing by default."""
+
     @abstractmethod
     def step(self, seconds: float) -> None:
         """Advance the simulation by exactly ``seconds`` (one engine period)."""

@@ -42,6 +42,7 @@ class SimSession:
         self.wall_end: float | None = None
         self.ticks = 0
         backend.set_event_sink(engine.trace.event)
+        backend.attach(engine)
         engine.after_tick.append(self.after_tick)
 
     def after_tick(self, engine) -> None:

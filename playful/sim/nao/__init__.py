@@ -22,6 +22,7 @@ from ..backend import Backend  # noqa: E402 - after configure_gl, on purpose
 from ..options import Option, SimError, bounded, choice, parse_bool, parse_floats, parse_options, parse_size
 from . import scene  # noqa: E402
 from .driver import NaoDriver  # noqa: E402
+from .camera_stream import CameraStream, frame_publisher  # noqa: E402
 from .perception import GeometricPerception, RenderPerception  # noqa: E402
 from .robot import Battery, MujocoNao  # noqa: E402
 
@@ -31,9 +32,10 @@ MAX_NOISE = 100.0     # px: geometric perception's pixel noise sigma (the head c
 OPTIONS = (
     Option("balls", bounded(int, 0, len(scene.BALL_COLORS)), 1, "number of balls (colours red, green, blue, "
            "yellow in that order), placed 0.8-2.0 m from the robot, >= 0.5 m apart, on clear straight paths", "int"),
-    Option("perception", choice("geometric", "render"), "geometric",
-           "geometric (field of view + occlusion rays + noise, no OpenGL) or render (head camera images, "
-           "colour segmentation)", "geometric|render"),
+    Option("perception", choice("geometric", "render", "remote"), "geometric",
+           "geometric (field of view + occlusion rays + noise, no OpenGL), render (head camera images, "
+           "colour segmentation) or remote (the camera images are published over --memory zenoh for "
+           "perception in another process; the sim detects nothing itself)", "geometric|render|remote"),
     Option("battery", bounded(float, 0.0, 1.0), 1.0, "initial state of charge (0..1)", "float"),
     Option("battery_drain", bounded(float, 0.0, 1.0), 1 / 5400, "minimum drain per second while not sitting "
            "(0..1; walking at full speed doubles it); 1/5400 = a 90 min autonomy", "float"),
@@ -193,6 +195,8 @@ class NaoBackend(Backend):
         width, height = values["camera_size"]
         if values["perception"] == "render":
             self.perception = RenderPerception(driver, width=width, height=height, cameras=values["cameras"])
+        elif values["perception"] == "remote":
+            self.perception = CameraStream(driver, width=width, height=height, cameras=values["cameras"])
         else:
             self.perception = GeometricPerception(driver, np.random.default_rng(perception_seq), values["noise"],
                                                   values["dropout"], width=width, height=height,
@@ -216,6 +220,10 @@ class NaoBackend(Backend):
         self._events = sink
         self.driver.events = sink
 
+    def attach(self, engine) -> None:
+        if isinstance(self.perception, CameraStream):
+            self.perception.connect(frame_publisher(engine.memory))
+
     def step(self, seconds: float) -> None:
         steps = self._steps
         if steps is None:
@@ -227,6 +235,8 @@ class NaoBackend(Backend):
             self._events("battery_empty")
         if self.battery.empty:
             self.driver.set_walk(0.0, 0.0, 0.0)
+        if isinstance(self.perception, CameraStream):
+            self.perception.after_step(self.driver.time)
 
     def sample(self) -> dict[str, Any]:
         d = self.driver

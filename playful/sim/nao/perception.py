@@ -84,14 +84,24 @@ class CameraModel:
     def sighting(self, color: str, u: float, v: float) -> Sighting | None:
         """Back-project pixel (u, v) onto the ball plane."""
         c, r = self.frame()
-        x, y = (u - self.width / 2) / self.f, -(v - self.height / 2) / self.f
-        direction = r @ np.array((x, y, -1.0))
-        if direction[2] > -1e-6:
-            return None  # at or above the horizon: no ground intersection
-        t = (scene.BALL_RADIUS - c[2]) / direction[2]
-        p = c + t * direction
-        return Sighting(color, (float(p[0]), float(p[1]), scene.BALL_RADIUS), self.name, float(u), float(v),
-                        math.atan(x), math.atan(y), float(t * np.linalg.norm(direction)))
+        return back_project(c, r, self.width, self.height, self.name, color, u, v)
+
+
+def back_project(position, rotation, width: int, height: int, camera: str, color: str, u: float,
+                 v: float) -> Sighting | None:
+    """The sighting of a ball whose centre is at pixel (u, v) of a camera at ``position`` (world,
+    3) with ``rotation`` (camera-to-world, 3x3; the camera looks along its -z): the ray through
+    the pixel intersected with the plane z = ball radius (None above the horizon)."""
+    c, r = np.asarray(position, dtype=float), np.asarray(rotation, dtype=float).reshape(3, 3)
+    f = (height / 2) / math.tan(FOVY / 2)
+    x, y = (u - width / 2) / f, -(v - height / 2) / f
+    direction = r @ np.array((x, y, -1.0))
+    if direction[2] > -1e-6:
+        return None  # at or above the horizon: no ground intersection
+    t = (scene.BALL_RADIUS - c[2]) / direction[2]
+    p = c + t * direction
+    return Sighting(color, (float(p[0]), float(p[1]), scene.BALL_RADIUS), camera, float(u), float(v),
+                    math.atan(x), math.atan(y), float(t * np.linalg.norm(direction)))
 
 
 class Perception:
@@ -229,6 +239,22 @@ def _blob_centre(rows: np.ndarray, cols: np.ndarray, width: int, height: int) ->
     return u, v
 
 
+def blobs(image: np.ndarray, colors) -> list[tuple[str, float, float]]:
+    """``(color, u, v)``: the centre of each ball colour segmented in an RGB image (H x W x 3)."""
+    channels = image.astype(np.int16)
+    height, width = image.shape[:2]
+    out = []
+    for color in colors:
+        mask = _MASKS[color](channels[:, :, 0], channels[:, :, 1], channels[:, :, 2])
+        rows, cols = np.nonzero(mask)
+        if rows.size < RenderPerception.MIN_PIXELS:
+            continue
+        centre = _blob_centre(rows, cols, width, height)
+        if centre is not None:
+            out.append((color, *centre))
+    return out
+
+
 class RenderPerception(Perception):
     """The head cameras rendered headless, colour-segmented."""
 
@@ -269,19 +295,9 @@ class RenderPerception(Perception):
         return self.renderer.render()
 
     def detect(self, camera: CameraModel, colors: list[str]) -> list[Sighting]:
-        img = self.image(camera)
-        channels = img.astype(np.int16)
         out = []
-        for color in colors:
-            mask = _MASKS[color](channels[:, :, 0], channels[:, :, 1], channels[:, :, 2])
-            rows, cols = np.nonzero(mask)
-            n = rows.size
-            if n < self.MIN_PIXELS:
-                continue
-            centre = _blob_centre(rows, cols, camera.width, camera.height)
-            if centre is None:
-                continue
-            s = camera.sighting(color, *centre)
+        for color, u, v in blobs(self.image(camera), colors):
+            s = camera.sighting(color, u, v)
             if s is not None and s.distance <= MAX_RANGE + 0.5:
                 out.append(s)
         return out
