@@ -9,7 +9,7 @@ from pathlib import Path
 from .common import EXIT_FAILED, EXIT_FAULT_STOP, EXIT_OK, EXIT_USAGE
 from .stopping import Signalled, StopOnSignal
 
-SIMS = ("nao", "none")
+SIMS = ("apollo", "nao", "none")
 
 
 @dataclass

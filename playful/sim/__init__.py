@@ -2,6 +2,7 @@
 
 - :mod:`.backend`: the narrow interface (:class:`Backend`) and ``none`` (:class:`NullBackend`);
 - :mod:`.nao`: the MuJoCo Nao (scene, driver, perception, battery);
+- :mod:`.apollo`: the MuJoCo Apollo (torque-controlled arms, IK, grasps, people, perception);
 - :mod:`.session`: joins a backend to an engine (lock-step stepping, ``sample`` events);
 - :mod:`.recording` (``--record``), :mod:`.viewer` (``--viewer``), :mod:`.summary`.
 
@@ -16,7 +17,7 @@ import os
 
 from .backend import Backend, NullBackend, SimError
 
-SIMS = ("nao", "none")
+SIMS = ("apollo", "nao", "none")
 
 
 def configure_gl(window: bool = False) -> None:
@@ -38,6 +39,11 @@ def create(name: str, seed: int = 0, options: dict[str, str] | None = None) -> B
         from .nao import NaoBackend
 
         return NaoBackend(seed=seed, options=options)
+    if name == "apollo":
+        configure_gl()
+        from .apollo import ApolloBackend
+
+        return ApolloBackend(seed=seed, options=options)
     raise SimError(f"unknown simulation {name!r}; available: {', '.join(SIMS)}")
 
 

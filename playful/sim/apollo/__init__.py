@@ -1,0 +1,173 @@
+"""``--sim apollo``: the MuJoCo Apollo backend (SPEC §11): scene, arm controller and IK, grasps,
+people acting out a seeded timeline, perception, recording camera.
+
+    from playful.sim.apollo import ApolloBackend
+    sim = ApolloBackend(seed=3, options={"scenario": "handover"})
+    sim.check_period(50)              # physics steps per engine period (SimError if not whole)
+    sim.robot                         # -> leaves' self.robot (MujocoApollo)
+    sim.step(0.02); sim.sample()      # one engine period; SPEC §11 ground truth
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from .. import configure_gl
+
+configure_gl()  # before the driver imports mujoco, which picks its GL backend once, at import
+
+from ..backend import Backend  # noqa: E402 - after configure_gl, on purpose
+from ..options import Option, SimError, bounded, choice, parse_bool, parse_options, parse_size  # noqa: E402
+from . import scene  # noqa: E402
+from .driver import HOME, ApolloDriver  # noqa: E402
+from .perception import GeometricPerception, RenderPerception  # noqa: E402
+from .robot import MujocoApollo  # noqa: E402
+
+SCENARIOS = ("full", "mirror", "handover", "two_cups")
+SCENARIO_CUPS = {"full": 1, "mirror": 1, "handover": 1, "two_cups": 2}
+
+OPTIONS = (
+    Option("scenario", choice(*SCENARIOS), "full", "what the people act out: full (mirror, handover, place), "
+           "mirror, handover or two_cups", "|".join(SCENARIOS)),
+    Option("people", bounded(int, 1, 2), 1, "1, or 2 (a second person 1.6-2.0 m away steps to 0.6-0.8 m "
+           "20 s into the run)", "1|2"),
+    Option("cups", bounded(int, 1, len(scene.CUP_COLORS)), None, "number of cups (colours red, green, blue, "
+           "yellow in that order; default: what the scenario uses, 1, or 2 for two_cups)", "int"),
+    Option("perception", choice("geometric", "render"), "geometric",
+           "geometric (field of view + occlusion rays + noise, no OpenGL) or render (the head camera's RGB-D "
+           "images: cups by colour and depth)", "geometric|render"),
+    Option("noise", bounded(float, 0.0, 0.1), 0.005, "perception: noise sigma on every reported point (m)",
+           "float"),
+    Option("camera_size", parse_size, scene.CAMERA_SIZE, "head camera resolution WIDTHxHEIGHT", "WxH"),
+    Option("timestep", bounded(float, 5e-4, 0.005), 0.002, "physics step in seconds (the engine period must be "
+           "a whole multiple)", "float"),
+    Option("record_size", parse_size, (640, 480), "--record video size WIDTHxHEIGHT", "WxH"),
+    Option("record_fps", bounded(float, 1.0, 60.0), 25.0, "--record frames per second of engine time", "float"),
+    Option("record_shadows", parse_bool, True, "--record with shadows (false: cheaper frames)", "true|false"),
+)
+
+
+def settings(options: dict[str, str] | None = None) -> dict[str, Any]:
+    """Parsed and checked ``--sim-option`` values (a :class:`SimError` otherwise)."""
+    values = parse_options(OPTIONS, dict(options or {}), "apollo")
+    needed = SCENARIO_CUPS[values["scenario"]]
+    if values["cups"] is None:
+        values["cups"] = needed
+    elif values["cups"] < needed:
+        raise SimError(f"--sim-option cups={values['cups']}: scenario={values['scenario']} uses {needed} "
+                       f"cup{'s' if needed > 1 else ''}; give at least that many")
+    return values
+
+
+def _point(p) -> list[float]:
+    return [round(float(p[0]), 4), round(float(p[1]), 4), round(float(p[2]), 4)]
+
+
+class ApolloBackend(Backend):
+    """The MuJoCo Apollo: ``robot`` for the leaves, lock-step ``step``, ground-truth ``sample``."""
+
+    name = "apollo"
+
+    def __init__(self, seed: int = 0, options: dict[str, str] | None = None) -> None:
+        values = settings(options)
+        self.settings = values
+        self.seed = seed
+        timeline_seq, perception_seq = np.random.SeedSequence(seed).spawn(2)
+        cups = scene.CUP_COLORS[:values["cups"]]
+        people = scene.PERSON_NAMES[:values["people"]]
+        self.timestep = float(values["timestep"])
+        self.driver = ApolloDriver(cups, people, values["scenario"], np.random.default_rng(timeline_seq),
+                                   self.timestep)
+        width, height = values["camera_size"]
+        rng = np.random.default_rng(perception_seq)
+        kind = RenderPerception if values["perception"] == "render" else GeometricPerception
+        self.perception = kind(self.driver, rng, values["noise"], width, height)
+        self.robot = MujocoApollo(self.driver, self.perception)
+        self._steps: int | None = None
+        self._k = 0
+        self._frequency: float | None = None
+        self._frame = None
+
+    # ------------------------------------------------------------------ lock-step
+
+    def check_period(self, frequency: float) -> int:
+        self._steps = super().check_period(frequency)
+        self._frequency = float(frequency)
+        return self._steps
+
+    def set_event_sink(self, sink) -> None:
+        self.driver.events = sink
+
+    def step(self, seconds: float) -> None:
+        steps = self._steps
+        if steps is None:
+            steps = self.check_period(1.0 / seconds)
+        self.driver.step(seconds, steps)
+        self._k += 1
+        self.driver.time = self._k / self._frequency if self._frequency else self._k * seconds
+
+    def sample(self) -> dict[str, Any]:
+        d = self.driver
+        pan, tilt = d.head()
+        camera, rot = d.camera_frame()
+        axis = -rot[:, 2]
+        dist, _ = d.ray(camera, axis)
+        gaze = camera + (dist if dist >= 0 else 2.0) * axis
+        shoulder = d.shoulder("right")
+        robot = {"head_pan": round(pan, 4), "head_tilt": round(tilt, 4), "camera": _point(camera),
+                 "gaze": _point(gaze), "right_hand": _point(d.hand_position("right")),
+                 "right_shoulder": _point(shoulder), "left_hand": _point(d.hand_position("left")),
+                 "hand_closed": d.hand_closed("right"), "holding": d.holding}
+        people = [{"name": p.name, **{k: _point(p.points[k]) for k in ("head", "shoulder", "elbow", "hand",
+                                                                           "right_hand")}}
+                  for p in d.timeline.people]
+        cups = []
+        for c in d.cups:
+            pos = d.cup_position(c)
+            held = d.cup_held(c)
+            presented = held == "person" and float(np.linalg.norm(pos - shoulder)) <= 0.70
+            cups.append({"color": c, "x": round(float(pos[0]), 4), "y": round(float(pos[1]), 4),
+                         "z": round(float(pos[2]), 4), "upright": d.cup_upright(c), "held": held,
+                         "presented": presented})
+        spot = d.timeline.spot
+        return {"robot": robot, "people": people, "cups": cups, "place": None if spot is None else _point(spot)}
+
+    def safe_posture(self, max_seconds: float = 2.0, on_step=None) -> None:
+        """Both arms home (a held cup stays held), the head forward."""
+        d = self.driver
+        for side in ("right", "left"):
+            d.set_arm(side, HOME[side])
+        d.set_head(0.0, 0.3)
+        period = 1.0 / self._frequency if self._frequency else 0.02
+        steps = self._steps or max(1, round(period / self.timestep))
+        t = 0.0
+        while t < max_seconds:
+            settled = all(np.max(np.abs(d.desired[s] - HOME[s])) < 1e-9 for s in ("right", "left"))
+            if settled and np.max(np.abs(d.data.qvel[d.arms["right"]["dadr"]])) < 0.02:
+                break
+            d.step(period, steps)
+            t += period
+            if on_step is not None:
+                on_step()
+
+    def summary_hints(self):
+        from .summary import ApolloSummary
+
+        return ApolloSummary()
+
+    # ------------------------------------------------------------------ pictures
+
+    def viewer_target(self):
+        return self.driver.model, self.driver.data
+
+    def close(self) -> None:
+        self.perception.close()
+        if self._frame is not None:
+            self._frame.close()
+            self._frame = None
+
+
+__all__ = ["ApolloBackend", "OPTIONS", "SCENARIOS", "settings"]

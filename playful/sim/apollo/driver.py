@@ -1,0 +1,470 @@
+"""The MuJoCo Apollo driver: the arm controller, hands and grasps, the head, the people, contacts,
+and lock-step stepping.
+
+Arms are torque-controlled by joint-space inverse dynamics tracking the desired joint state the
+leaves set: once per engine period the desired state moves towards the leaves' target at most at
+the KUKA joint speeds (a rate limit, so that switching between leaves at every tick never makes
+the wrist whip), and the torque is
+
+    tau = bias(q, qd) + Kp (q_des - q) + Kd (qd_des - qd),     Kp = w^2 M_ii,  Kd = 2 z w M_ii
+
+with the gravity and Coriolis feed-forward ``bias`` (MuJoCo's ``qfrc_bias``) refreshed each
+period and the PD part in the actuators (evaluated every physics step, damping integrated
+implicitly). ``apollo_sim_notes.md`` measured this form calmer under switching than a Python
+computed-torque law every step, and four times cheaper.
+
+A grasp is a weld made while the closed hand encloses a cup: in the same physics step the person
+holding it lets go. Releasing it deactivates the weld; the cup falls physically.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from . import scene
+from .ik import ROT_WEIGHT as IK_ROT_WEIGHT, ArmIK
+from .people import HOLD_OFFSET, Timeline
+
+#: Home postures (rad): the hand 0.11 m above the table top, pointing down, the elbow out and up
+#: (the inverse kinematics' basin from which grasps from above reach every spot on the table
+#: within reach and cups held out at shoulder height).
+HOME = {"right": np.array((-2.733, -0.589, -0.676, -1.709, -1.378, -1.223, -1.598)),
+        "left": np.array((2.613, -0.654, 0.864, -1.717, -1.846, 1.115, 1.462))}
+OMEGA = 20.0          # rad/s, closed-loop natural frequency of the arm joints
+ZETA = 1.0
+SPEED_FRACTION = 0.9  # of the KUKA joint speeds, for the desired state
+HAND_SPEED = 2.5      # closure per second (0 open .. 1 closed)
+HEAD_SPEED = 2.5      # rad/s
+CLOSED = 0.95         # closure from which a hand counts as closed
+ENCLOSE_RADIAL = 0.03  # m: a cup's axis this close to the grasp point, ...
+ENCLOSE_AXIAL = 0.035  # ... and its centre this close along the approach axis, is enclosed
+CARTESIAN_SPEED = 0.8  # m/s: the fastest an IK goal moves
+RESEED_ERROR = 0.01   # m: an IK error above this tries again from the home posture (twice a second at most)
+WITHDRAW = 0.14       # m: ``place``'s open hand counts as holding until it rose this much
+
+
+def _quat_of(xmat: np.ndarray) -> np.ndarray:
+    q = np.zeros(4)
+    mujoco.mju_mat2Quat(q, xmat.reshape(9))
+    return q
+
+
+class ApolloDriver:
+    """Owns ``MjModel``/``MjData`` of the Apollo scene and drives them one engine period at a time."""
+
+    def __init__(self, cups: tuple[str, ...], people: tuple[str, ...], scenario: str,
+                 rng: np.random.Generator, timestep: float = 0.002) -> None:
+        self.model = m = mujoco.MjModel.from_xml_string(scene.build(cups, people, timestep))
+        self.data = d = mujoco.MjData(m)
+        self.timestep = timestep
+        self.cups = cups
+        self.names = people
+        self.time = 0.0
+        self.ticks = 0
+        self.events = None  # sink(ev, **fields)
+        self.arms = {}
+        for side in ("right", "left"):
+            s = side[0]
+            joints = [m.joint(f"{s}_a{i + 1}").id for i in range(7)]
+            self.arms[side] = {
+                "qadr": np.array([m.jnt_qposadr[j] for j in joints]),
+                "dadr": np.array([m.jnt_dofadr[j] for j in joints]),
+                "act": np.array([m.actuator(f"{s}_a{i + 1}").id for i in range(7)]),
+                "fingers": np.array([m.actuator(f"{s}_{f}_{k}").id for f in ("f1", "f2", "thumb") for k in (1, 2)]),
+                "site": m.site(f"{s}_grasp").id,
+                "hand_body": m.body(f"{s}_hand").id,
+                "lower": m.jnt_range[joints, 0], "upper": m.jnt_range[joints, 1],
+            }
+            d.qpos[self.arms[side]["qadr"]] = HOME[side]
+        self.vmax = np.array(scene.arm_speeds()) * SPEED_FRACTION
+        mujoco.mj_forward(m, d)
+        self._set_gains()
+        self.target = {side: HOME[side].copy() for side in self.arms}
+        self.desired = {side: HOME[side].copy() for side in self.arms}
+        self.ik = {side: ArmIK(m, side, HOME[side]) for side in self.arms}
+        self._ik_warm = {side: HOME[side].copy() for side in self.arms}
+        self._reseed_at = {side: 0.0 for side in self.arms}
+        self._goal: dict[str, np.ndarray | None] = {}
+        self._goal_time: dict[str, float] = {}
+        self.closure = {side: 0.0 for side in self.arms}
+        self.closure_target = {side: 0.0 for side in self.arms}
+        self.head_pan_act, self.head_tilt_act = m.actuator("head_pan").id, m.actuator("head_tilt").id
+        self.q_head = np.array([m.jnt_qposadr[m.joint(n).id] for n in ("head_pan", "head_tilt")])
+        self.head_target = np.zeros(2)
+        self.head_command = np.zeros(2)
+        self.head_speed = HEAD_SPEED
+        self.camera = m.camera("head_camera").id
+        self.head_body = m.body("head").id
+        # Cups and welds.
+        self.cup_body = {c: m.body(f"cup_{c}").id for c in cups}
+        self.cup_geom = {c: m.geom(f"cup_{c}").id for c in cups}
+        self.cup_qpos = {c: m.jnt_qposadr[m.joint(f"cup_{c}").id] for c in cups}
+        self.cup_qvel = {c: m.jnt_dofadr[m.joint(f"cup_{c}").id] for c in cups}
+        self.grasp_weld = {c: m.equality(f"grasp_{c}").id for c in cups}
+        self.person_weld = {(n, h, c): m.equality(f"{n}_{h}_{c}").id for n in people for h in ("r_hand", "l_hand")
+                            for c in cups}
+        self.held: str | None = None           # the cup welded to the right hand
+        self.withdrawing: tuple[str, float, float] | None = None  # (cup, release z, time) after ``place``
+        # People.
+        self.timeline = Timeline(scenario, people, cups, rng)
+        self.mocap = {(n, part): m.body_mocapid[m.body(f"{n}_{part}").id] for n in people
+                      for part in scene.PERSON_PARTS}
+        self.person_body = {m.body(f"{n}_{part}").id: n for n in people for part in scene.PERSON_PARTS}
+        # Contacts: which geoms are arm links, the table, a person.
+        self.link_of_geom = {m.geom(f"{s}_link{k}").id: f"{s}_link{k}" for s in "rl" for k in range(2, 8)}
+        self.link_of_geom.update({m.geom(f"{s}_palm").id: f"{s}_palm" for s in "rl"})
+        self.other_of_geom = {m.geom("table").id: "table"}
+        self.other_of_geom.update({m.geom(f"{n}_{p}").id: n for n in people for p in scene.PERSON_PARTS})
+        self.contacts_now: set[tuple[str, str]] = set()
+        self.contact_counts: dict[tuple[str, str], int] = {}
+        self.robot_geom = np.array([m.geom_group[g] == 2 for g in range(m.ngeom)])
+        self._place_people_and_cups()
+
+    # ------------------------------------------------------------------ set-up
+
+    def _set_gains(self) -> None:
+        """PD gains per arm joint from its diagonal inertia at the home posture."""
+        m, d = self.model, self.data
+        full = np.zeros((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, full)
+        for arm in self.arms.values():
+            inertia = full[arm["dadr"], arm["dadr"]]
+            kp, kd = OMEGA ** 2 * inertia, 2 * ZETA * OMEGA * inertia
+            arm["kd"] = kd
+            for i, act in enumerate(arm["act"]):
+                m.actuator_gainprm[act, 0] = kp[i]
+                m.actuator_biasprm[act, 1] = -kp[i]
+                m.actuator_biasprm[act, 2] = -kd[i]
+
+    def _place_people_and_cups(self) -> None:
+        m, d = self.model, self.data
+        self.timeline.update(0.0, self)
+        self._pose_people()
+        extra = 0
+        for c in self.cups:
+            holder = self._holder(c)
+            if holder is not None:
+                person, hand = holder
+                p = person.points["hand" if hand == "l_hand" else "right_hand"]
+                pos = p + HOLD_OFFSET[0] * person.forward + np.array((0, 0, HOLD_OFFSET[1]))
+            else:  # a cup nobody uses stands on the table, left of the robot
+                pos = np.array((0.45 + 0.12 * (extra % 2), 0.22 + 0.12 * (extra // 2),
+                                scene.TABLE_TOP + scene.CUP_HALF_HEIGHT))
+                extra += 1
+            adr = self.cup_qpos[c]
+            d.qpos[adr:adr + 7] = (*pos, 1, 0, 0, 0)
+        mujoco.mj_forward(m, d)
+        self._sync_person_welds()
+        mujoco.mj_forward(m, d)
+
+    def _holder(self, cup: str):
+        for person in self.timeline.people:
+            for hand, held in person.holds.items():
+                if held == cup:
+                    return person, hand
+        return None
+
+    # ------------------------------------------------------------------ state
+
+    def arm_q(self, side: str) -> np.ndarray:
+        return self.data.qpos[self.arms[side]["qadr"]].copy()
+
+    def hand_position(self, side: str) -> np.ndarray:
+        return self.data.site_xpos[self.arms[side]["site"]].copy()
+
+    def hand_frame(self, side: str) -> tuple[np.ndarray, np.ndarray]:
+        site = self.arms[side]["site"]
+        return self.data.site_xpos[site].copy(), self.data.site_xmat[site].reshape(3, 3).copy()
+
+    def shoulder(self, side: str) -> np.ndarray:
+        return np.array(scene.SHOULDER[side])
+
+    def head(self) -> tuple[float, float]:
+        q = self.data.qpos[self.q_head]
+        return float(q[0]), float(q[1])
+
+    def camera_frame(self) -> tuple[np.ndarray, np.ndarray]:
+        """Optical centre and rotation (columns: image right, image up, backwards)."""
+        d = self.data
+        return d.cam_xpos[self.camera].copy(), d.cam_xmat[self.camera].reshape(3, 3).copy()
+
+    def cup_position(self, cup: str) -> np.ndarray:
+        adr = self.cup_qpos[cup]
+        return self.data.qpos[adr:adr + 3].copy()
+
+    def cup_upright(self, cup: str, tilt: float = 0.26) -> bool:
+        """The cup's axis is within ``tilt`` rad of vertical."""
+        return bool(self.data.xmat[self.cup_body[cup]][8] >= math.cos(tilt))
+
+    def cup_held(self, cup: str) -> str | None:
+        """``"robot"``, ``"person"`` or None."""
+        if self.held == cup:
+            return "robot"
+        return "person" if self._holder(cup) is not None else None
+
+    def robot_holds(self, cup: str) -> bool:
+        return self.held == cup
+
+    @property
+    def holding(self) -> bool:
+        """The right hand holds a cup: welded, or ``place`` opened it and it has not risen yet."""
+        if self.held is not None:
+            return True
+        if self.withdrawing is not None:
+            _, z0, t0 = self.withdrawing
+            if self.hand_position("right")[2] - z0 < WITHDRAW and self.time - t0 < 4.0:
+                return True
+            self.withdrawing = None
+        return False
+
+    def hand_closed(self, side: str = "right") -> bool:
+        return self.closure[side] >= CLOSED
+
+    # ------------------------------------------------------------------ commands
+
+    def set_arm(self, side: str, q) -> None:
+        """The desired joint state the controller tracks (clipped to the limits; NaN keeps the old)."""
+        arm = self.arms[side]
+        q = np.asarray(q, dtype=float)
+        if q.shape != (7,) or not np.all(np.isfinite(q)):
+            return
+        self.target[side] = np.clip(q, arm["lower"], arm["upper"])
+        self._goal[side] = None  # the next IK goal starts from where the hand is
+
+    def reach(self, side: str, position, approach=None, weight: float = 1.0, iterations: int = 6) -> float:
+        """Track ``position`` (approach axis along ``approach``, that error weighted ``weight``
+        times the default) by IK, warm-started; the desired state becomes the solution. The
+        remaining error (m), ``inf`` for a bad position."""
+        q, err = self.solve_ik(side, position, approach, weight, iterations)
+        if math.isfinite(err):
+            arm = self.arms[side]
+            self.target[side] = np.clip(q, arm["lower"], arm["upper"])
+        return err
+
+    def solve_ik(self, side: str, position, approach=None, weight: float = 1.0,
+                 iterations: int = 6) -> tuple[np.ndarray, float]:
+        """Joints for the hand at ``position`` (approach axis along ``approach``, that error
+        weighted ``weight`` times the default), warm-started, the goal slewed."""
+        p = np.asarray(position, dtype=float)
+        if p.shape != (3,) or not np.all(np.isfinite(p)):
+            return self.target[side].copy(), math.inf
+        p = self._slew(side, p)
+        ik = self.ik[side]
+        w = IK_ROT_WEIGHT * weight
+        q, err = ik.solve(self._ik_warm[side], p, approach, iterations, weight=w)
+        if err > RESEED_ERROR and self.time >= self._reseed_at[side]:
+            # Stuck in a poor basin (a target that moved far, or came back into reach): try from home.
+            self._reseed_at[side] = self.time + 0.5
+            q2, err2 = ik.solve(HOME[side], p, approach, 30, weight=w)
+            if err2 < err:
+                q, err = q2, err2
+        self._ik_warm[side] = q
+        return q, err
+
+    def _slew(self, side: str, goal: np.ndarray) -> np.ndarray:
+        """The IK goal moved towards ``goal`` at most at ``CARTESIAN_SPEED``: the hand then follows
+        a straight line (a joint-space path between two poses over the table can dip into it)."""
+        last = self._goal.get(side)
+        if last is None:
+            last = self.hand_position(side)
+        dt = min(0.1, max(self.time - self._goal_time.get(side, self.time), 1e-3))
+        step = goal - last
+        size = float(np.linalg.norm(step))
+        limit = CARTESIAN_SPEED * dt
+        out = last + step * (limit / size) if size > limit else goal
+        self._goal[side], self._goal_time[side] = out, self.time
+        return out
+
+    def set_hand(self, side: str, closure: float) -> None:
+        closure = float(closure)
+        if closure == closure:
+            self.closure_target[side] = min(1.0, max(0.0, closure))
+
+    def set_head(self, pan: float, tilt: float, speed: float = HEAD_SPEED) -> None:
+        for i, (value, key) in enumerate(((pan, "pan"), (tilt, "tilt"))):
+            value = float(value)
+            if value == value:
+                lo, hi = scene.HEAD_LIMITS[key]
+                self.head_target[i] = min(hi, max(lo, value))
+        speed = float(speed)
+        if speed == speed and speed > 0:
+            self.head_speed = min(speed, 6.0)
+
+    def release(self, withdraw: bool = False) -> str | None:
+        """Open the right hand; a held cup's weld goes (it falls). ``withdraw``: it still counts as
+        held until the open hand rose (``place``)."""
+        self.closure_target["right"] = 0.0
+        cup, self.held = self.held, None
+        if cup is None:
+            return None
+        self.data.eq_active[self.grasp_weld[cup]] = 0
+        if withdraw:
+            self.withdrawing = (cup, float(self.hand_position("right")[2]), self.time)
+        self._emit("released", cup=cup)
+        return cup
+
+    # ------------------------------------------------------------------ stepping
+
+    def step(self, period: float, steps: int) -> None:
+        """One engine period: commands, grasps, people, then ``steps`` physics steps."""
+        m, d = self.model, self.data
+        self._arm_commands(period)
+        self._hand_commands(period)
+        delta = self.head_target - self.head_command
+        lim = self.head_speed * period
+        self.head_command += np.clip(delta, -lim, lim)
+        d.ctrl[self.head_pan_act], d.ctrl[self.head_tilt_act] = self.head_command
+        self._grasp_check()
+        self.timeline.update(self.time, self)
+        self._pose_people()
+        self._sync_person_welds()
+        for _ in range(steps):
+            mujoco.mj_step(m, d)
+        self.ticks += 1
+        self._contacts()
+
+    def _arm_commands(self, period: float) -> None:
+        d = self.data
+        lim = self.vmax * period
+        for side, arm in self.arms.items():
+            old = self.desired[side]
+            delta = self.target[side] - old
+            # One factor for all joints: the desired state moves straight towards the target.
+            over = float(np.max(np.abs(delta) / lim))
+            new = old + (delta / over if over > 1.0 else delta)
+            self.desired[side] = new
+            dadr = arm["dadr"]
+            d.ctrl[arm["act"]] = new
+            # Inverse-dynamics feed-forward: gravity and Coriolis now, and the damping term's
+            # desired velocity (the actuator's bias only sees -Kd qd).
+            d.qfrc_applied[dadr] = d.qfrc_bias[dadr] + arm["kd"] * ((new - old) / period)
+
+    def _hand_commands(self, period: float) -> None:
+        d = self.data
+        for side, arm in self.arms.items():
+            c = self.closure[side]
+            c += max(-HAND_SPEED * period, min(HAND_SPEED * period, self.closure_target[side] - c))
+            self.closure[side] = c
+            d.ctrl[arm["fingers"]] = np.tile((-0.45 + 0.5 * c, 0.15 * c), 3)
+
+    def _enclosed(self) -> str | None:
+        """The cup the right hand's fingers enclose now, if any."""
+        pos, rot = self.hand_frame("right")
+        for c in self.cups:
+            local = rot.T @ (self.cup_position(c) - pos)
+            if math.hypot(local[0], local[1]) < ENCLOSE_RADIAL and abs(local[2]) < ENCLOSE_AXIAL:
+                return c
+        return None
+
+    def _grasp_check(self) -> None:
+        if self.held is not None or self.closure["right"] < CLOSED or self.closure_target["right"] < CLOSED:
+            return
+        if getattr(self, "_closed_on", None) == "nothing":
+            return
+        cup = self._enclosed()
+        if cup is None:
+            self._closed_on = "nothing"
+            return
+        self._weld(self.grasp_weld[cup], self.arms["right"]["hand_body"], self.cup_body[cup])
+        self.held = cup
+        self.withdrawing = None
+        holder = self._holder(cup)
+        if holder is not None:  # the person lets go in the same physics step
+            holder[0].holds.pop(holder[1], None)
+            self._sync_person_welds()
+        self._emit("grasped", cup=cup)
+
+    def closed_on_nothing(self) -> bool:
+        """The right hand closed and no cup was between its fingers."""
+        return getattr(self, "_closed_on", None) == "nothing" and self.hand_closed("right")
+
+    def open_hand(self) -> None:
+        self.closure_target["right"] = 0.0
+        self._closed_on = None
+
+    def close_hand(self) -> None:
+        if self.closure_target["right"] < CLOSED:
+            self._closed_on = None
+        self.closure_target["right"] = 1.0
+
+    def _weld(self, eq: int, body1: int, body2: int) -> None:
+        """Activate weld ``eq`` at the bodies' current relative pose."""
+        m, d = self.model, self.data
+        p1, p2 = d.xpos[body1], d.xpos[body2]
+        r1 = d.xmat[body1].reshape(3, 3)
+        q1, q2 = d.xquat[body1].copy(), d.xquat[body2].copy()
+        inv = np.zeros(4)
+        mujoco.mju_negQuat(inv, q1)
+        rel = np.zeros(4)
+        mujoco.mju_mulQuat(rel, inv, q2)
+        m.eq_data[eq, 0:3] = 0.0
+        m.eq_data[eq, 3:6] = r1.T @ (p2 - p1)
+        m.eq_data[eq, 6:10] = rel
+        d.eq_active[eq] = 1
+
+    def _sync_person_welds(self) -> None:
+        d = self.data
+        for person in self.timeline.people:
+            for hand in ("r_hand", "l_hand"):
+                held = person.holds.get(hand)
+                for c in self.cups:
+                    eq = self.person_weld[(person.name, hand, c)]
+                    want = held == c
+                    if want and not d.eq_active[eq]:
+                        self._weld(eq, self.model.body(f"{person.name}_{hand}").id, self.cup_body[c])
+                    elif not want and d.eq_active[eq]:
+                        d.eq_active[eq] = 0
+
+    def _pose_people(self) -> None:
+        d = self.data
+        quat = np.zeros(4)
+        for person in self.timeline.people:
+            pts = person.pose()
+            base = person.base
+            yaw = person.yaw
+            mid = self.mocap
+            n = person.name
+            d.mocap_pos[mid[(n, "torso")]] = (base[0], base[1], 0.0)
+            d.mocap_quat[mid[(n, "torso")]] = (math.cos(yaw / 2), 0, 0, math.sin(yaw / 2))
+            d.mocap_pos[mid[(n, "head")]] = pts["head"]
+            d.mocap_pos[mid[(n, "l_hand")]] = pts["hand"]
+            d.mocap_pos[mid[(n, "r_hand")]] = pts["right_hand"]
+            for part, a, b in (("l_upper", "shoulder", "elbow"), ("l_fore", "elbow", "hand"),
+                               ("r_upper", "right_shoulder", "right_elbow"), ("r_fore", "right_elbow", "right_hand")):
+                pa, pb = pts[a], pts[b]
+                d.mocap_pos[mid[(n, part)]] = (pa + pb) / 2
+                mujoco.mju_quatZ2Vec(quat, pb - pa)
+                d.mocap_quat[mid[(n, part)]] = quat
+
+    def _contacts(self) -> None:
+        d = self.data
+        now: set[tuple[str, str]] = set()
+        links, others = self.link_of_geom, self.other_of_geom
+        for i in range(d.ncon):
+            g1, g2 = d.contact.geom1[i], d.contact.geom2[i]
+            if g1 in links and g2 in others:
+                now.add((links[g1], others[g2]))
+            elif g2 in links and g1 in others:
+                now.add((links[g2], others[g1]))
+        for pair in now - self.contacts_now:
+            self.contact_counts[pair] = self.contact_counts.get(pair, 0) + 1
+            self._emit("contact", link=pair[0], **{"with": pair[1]})
+        self.contacts_now = now
+
+    def _emit(self, ev: str, **fields) -> None:
+        if self.events is not None:
+            self.events(ev, **fields)
+
+    # ------------------------------------------------------------------ rays
+
+    def ray(self, origin, direction, robot: bool = False) -> tuple[float, int]:
+        """Distance to and geom of the first geom hit (-1: none); the robot's own geoms count only
+        with ``robot``; hidden colliders never."""
+        groups = np.array((1, 1, 1 if robot else 0, 0, 0, 0), dtype=np.uint8)
+        geom = np.zeros(1, dtype=np.int32)
+        dist = mujoco.mj_ray(self.model, self.data, np.asarray(origin, float), np.asarray(direction, float),
+                             groups, 1, -1, geom)
+        return float(dist), int(geom[0])

@@ -1,0 +1,282 @@
+"""The simulated people and the seeded timeline they act out (SPEC §11).
+
+A person is kinematic: a standing point and a facing direction, and two hand positions; the
+elbows follow by two-link inverse kinematics, and the driver poses eight mocap bodies from
+that. A person holds a cup through a weld from their hand to it.
+
+The timeline is a small state machine per scenario, advanced once per engine tick with what
+the world did (does the robot hold the cup, where do the cups stand), so that "until the
+robot holds it" and "until a cup stands within 0.05 m" are answered by the physics. Every
+choice (where people stand, where the cup is held out, where they point) is drawn from the
+seed when the run starts; nothing depends on wall-clock time.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import scene
+
+UP = np.array((0.0, 0.0, 1.0))
+MIRROR_SECONDS = 15.0
+RAISE_SECONDS = 2.5       # hand from the side to the presentation point (the part starts it at 0.3 s)
+LOWER_SECONDS = 1.5
+POINT_SECONDS = 1.0
+WAVE_RAMP = 1.5
+HOLD_OFFSET = (0.08, 0.045)  # m: a person's hand holds a cup this far behind and below its centre
+REACTION = 1.0          # s: a person sees the cup placed, then lowers the arm
+
+
+def smooth(u: float) -> float:
+    """0 -> 1 smoothly (zero speed at both ends)."""
+    u = min(1.0, max(0.0, u))
+    return u * u * (3 - 2 * u)
+
+
+def elbow_of(shoulder: np.ndarray, hand: np.ndarray, bend: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(elbow, hand) of a two-link arm reaching for ``hand``: the elbow bends towards ``bend``; a
+    hand out of reach is pulled back onto the reachable sphere."""
+    l1, l2 = scene.PERSON_UPPER, scene.PERSON_FORE
+    v = hand - shoulder
+    d = float(np.linalg.norm(v))
+    u = v / d if d > 1e-9 else -UP
+    d = min(max(d, abs(l1 - l2) + 0.02), l1 + l2 - 1e-4)
+    hand = shoulder + d * u
+    a = (l1 * l1 - l2 * l2 + d * d) / (2 * d)
+    h = math.sqrt(max(0.0, l1 * l1 - a * a))
+    b = bend - (bend @ u) * u
+    nb = float(np.linalg.norm(b))
+    b = b / nb if nb > 1e-9 else np.cross(u, UP) / max(1e-9, float(np.linalg.norm(np.cross(u, UP))))
+    return shoulder + a * u + h * b, hand
+
+
+@dataclass
+class Person:
+    """One simulated person: where they stand, which way they face, where their hands are."""
+
+    name: str
+    base: np.ndarray                  # x, y on the floor
+    yaw: float                        # facing direction (rad)
+    left_target: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    right_target: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    holds: dict[str, str] = field(default_factory=dict)   # "l_hand"/"r_hand" -> cup colour
+    points: dict[str, np.ndarray] = field(default_factory=dict)  # computed by pose()
+
+    @property
+    def forward(self) -> np.ndarray:
+        return np.array((math.cos(self.yaw), math.sin(self.yaw), 0.0))
+
+    @property
+    def left(self) -> np.ndarray:
+        return np.array((-math.sin(self.yaw), math.cos(self.yaw), 0.0))
+
+    def shoulder(self, side: str) -> np.ndarray:
+        s = 1.0 if side == "left" else -1.0
+        return np.array((self.base[0], self.base[1], scene.PERSON_SHOULDER_HEIGHT)) + \
+            s * scene.PERSON_SHOULDER_HALF * self.left
+
+    def rest_hand(self, side: str) -> np.ndarray:
+        """A hand hanging at the person's side."""
+        s = 1.0 if side == "left" else -1.0
+        return self.shoulder(side) + 0.06 * self.forward + s * 0.05 * self.left - 0.56 * UP
+
+    def pose(self) -> dict[str, np.ndarray]:
+        """The key points: head, both shoulders, elbows and hands."""
+        out = {"head": np.array((self.base[0], self.base[1], scene.PERSON_HEAD_HEIGHT))}
+        for side, target, key in (("left", self.left_target, ""), ("right", self.right_target, "right_")):
+            shoulder = self.shoulder(side)
+            s = 1.0 if side == "left" else -1.0
+            bend = -UP + 0.6 * s * self.left - 0.2 * self.forward
+            elbow, hand = elbow_of(shoulder, target, bend)
+            out[key + "shoulder"], out[key + "elbow"], out[key + "hand"] = shoulder, elbow, hand
+        self.points = out
+        return out
+
+
+def facing(base: np.ndarray) -> float:
+    """The yaw that faces the robot (the origin) from ``base``."""
+    return math.atan2(-base[1], -base[0])
+
+
+class Timeline:
+    """The seeded script the people act out: ``full`` (mirror, handover, place), ``mirror``,
+    ``handover`` or ``two_cups``; ``people=2`` adds a second person who steps close at 20 s."""
+
+    def __init__(self, scenario: str, names: tuple[str, ...], cups: tuple[str, ...], rng: np.random.Generator):
+        self.scenario = scenario
+        self.rng = rng
+        self.cups = cups
+        self.people = []
+        d = rng.uniform(0.9, 1.3)
+        y = rng.uniform(-0.10, 0.10)
+        base = np.array((math.sqrt(d * d - y * y), y))
+        self.people.append(Person(names[0], base, facing(base)))
+        if len(names) > 1:
+            r, bearing = rng.uniform(1.6, 2.0), math.radians(rng.uniform(50, 62))
+            far = np.array((r * math.cos(bearing), r * math.sin(bearing)))
+            d2 = rng.uniform(0.62, 0.78)
+            near = np.array((0.12, math.sqrt(d2 * d2 - 0.12 ** 2)))
+            self.people.append(Person(names[1], far, facing(far)))
+            self.second = (far, near)
+        # Draws made now, whatever happens later (same seed, same choices).
+        self.gap = rng.uniform(0.5, 1.5)                       # mirror -> handover
+        self.handover_base = np.array((rng.uniform(1.02, 1.08), rng.uniform(-0.05, 0.05)))
+        self.present = np.array((rng.uniform(0.57, 0.62), rng.uniform(-0.10, -0.02), rng.uniform(1.28, 1.31)))
+        self.wobble = rng.uniform(0, 2 * math.pi, 3)
+        self.spot_draws = rng.uniform(0, 1, (64, 2))
+        self.wave_phase = rng.uniform(0, 2 * math.pi, 2)
+        # State.
+        self.part = {"full": "mirror", "mirror": "mirror", "handover": "handover",
+                     "two_cups": "handover"}[scenario]
+        self.part_start = 0.0
+        self.spot: np.ndarray | None = None   # where the person points now (SPEC: ``place``)
+        self.pointing_at: np.ndarray | None = None
+        self.presented_cup = cups[0]
+        self.held_since: float | None = None
+        self.handovers = 0
+        anna = self.people[0]
+        self.stand_from = anna.base.copy()
+        anna.left_target = anna.rest_hand("left")
+        anna.right_target = anna.rest_hand("right")
+        anna.holds = {"r_hand": cups[0]}
+        if scenario == "two_cups":
+            anna.holds["l_hand"] = cups[1]
+        for p in self.people[1:]:
+            p.left_target, p.right_target = p.rest_hand("left"), p.rest_hand("right")
+        self._left_from, self._right_from = anna.left_target.copy(), anna.right_target.copy()
+
+    # ------------------------------------------------------------------ helpers
+
+    def _wave(self, p: Person, t: float) -> np.ndarray:
+        """The left hand waving slowly between shoulder and head height (hand <= 0.3 m/s)."""
+        w1, w2 = 2 * math.pi / 5.0, 2 * math.pi / 3.7
+        a, b = self.wave_phase
+        out = 0.30 + 0.12 * math.sin(w1 * t + a)
+        up = 0.10 + 0.07 * math.sin(w2 * t + b)
+        fwd = 0.16 + 0.05 * math.sin(0.5 * w1 * t + b)
+        return p.shoulder("left") + fwd * p.forward + out * p.left + up * UP
+
+    def _presentation(self, t: float) -> np.ndarray:
+        w = self.wobble
+        return self.present + np.array((0.025 * math.sin(0.9 * t + w[0]), 0.03 * math.sin(0.7 * t + w[1]),
+                                        0.012 * math.sin(0.8 * t + w[2])))
+
+    def _choose_spot(self, cup_positions: list[np.ndarray]) -> np.ndarray:
+        for u, v in self.spot_draws:
+            spot = np.array((0.46 + 0.15 * u, -0.40 + 0.28 * v, scene.TABLE_TOP))
+            if all(math.hypot(*(spot[:2] - c[:2])) >= 0.25 for c in cup_positions):
+                return spot
+        return np.array((0.55, -0.38, scene.TABLE_TOP))
+
+    # ------------------------------------------------------------------ the script
+
+    def update(self, t: float, world) -> None:
+        """Advance to engine time ``t``. ``world`` answers ``robot_holds(colour)``,
+        ``cup_position(colour)`` and ``cup_upright(colour)``."""
+        anna = self.people[0]
+        if len(self.people) > 1:
+            ben = self.people[1]
+            far, near = self.second
+            u = smooth((t - 20.0) / 2.0)
+            ben.base = far + u * (near - far)
+            ben.yaw = facing(ben.base)
+            ben.left_target, ben.right_target = ben.rest_hand("left"), ben.rest_hand("right")
+        tp = t - self.part_start
+        part = self.part
+        if part == "mirror":
+            rest = anna.rest_hand("left")
+            ramp = smooth(tp / WAVE_RAMP) * smooth((MIRROR_SECONDS - tp) / WAVE_RAMP)
+            anna.left_target = rest + ramp * (self._wave(anna, t) - rest)
+            if tp >= MIRROR_SECONDS:
+                anna.left_target = rest
+                if self.scenario == "full":
+                    self._start("between", t)
+                else:
+                    self._start("idle", t)
+        elif part == "between":
+            if tp >= self.gap:
+                self._start("handover", t)
+        elif part == "handover":
+            self._handover(anna, t, tp, world)
+        elif part == "lowering":
+            self._lower_right(anna, tp)
+            if self.scenario == "full" and tp >= 2.0:
+                self._start("place", t)
+                positions = [world.cup_position(c) for c in self.cups]
+                self.pointing_at = self._choose_spot(positions)
+            elif self.scenario == "two_cups" and tp >= 3.0 and self.handovers == 1:
+                self._start("swap", t)
+        elif part == "idle_lowering":
+            self._lower_right(anna, tp)
+        elif part == "place":
+            self._point(anna, tp, world)
+        elif part == "swap":
+            self._swap(anna, tp, t, world)
+        elif part == "done_pointing":
+            s = anna.shoulder("left")
+            start = s + 0.98 * (scene.PERSON_UPPER + scene.PERSON_FORE) * self._unit(self.pointing_at - s)
+            anna.left_target = start + smooth(tp / POINT_SECONDS) * (anna.rest_hand("left") - start)
+
+    def _start(self, part: str, t: float) -> None:
+        anna = self.people[0]
+        self.part, self.part_start = part, t
+        self.stand_from = anna.base.copy()
+        self._left_from, self._right_from = anna.left_target.copy(), anna.right_target.copy()
+
+    @staticmethod
+    def _unit(v: np.ndarray) -> np.ndarray:
+        return v / max(1e-9, float(np.linalg.norm(v)))
+
+    def _handover(self, anna: Person, t: float, tp: float, world) -> None:
+        cup = self.presented_cup
+        step = smooth(tp / 1.2)
+        anna.base = self.stand_from + step * (self.handover_base - self.stand_from)
+        anna.yaw = facing(anna.base)
+        anna.left_target = self._left_from + step * (anna.rest_hand("left") - self._left_from)
+        rest = self._right_from
+        # The hand holds the cup from the far side and a little below its centre.
+        goal = self._presentation(t) - HOLD_OFFSET[0] * self._unit(self.present - anna.shoulder("right")) * \
+            np.array((1, 1, 0)) - HOLD_OFFSET[1] * UP
+        anna.right_target = rest + smooth((tp - 0.3) / RAISE_SECONDS) * (goal - rest)
+        if world.robot_holds(cup):
+            self.held_since = t
+            self.handovers += 1
+            anna.holds.pop("r_hand", None)
+            self._start("lowering", t)
+        elif self.scenario == "two_cups" and self.handovers == 1 and tp > 20.0:
+            self._start("idle_lowering", t)
+
+    def _lower_right(self, anna: Person, tp: float) -> None:
+        start = self._right_from
+        anna.right_target = start + smooth(tp / LOWER_SECONDS) * (anna.rest_hand("right") - start)
+
+    def _point(self, anna: Person, tp: float, world) -> None:
+        s = anna.shoulder("left")
+        reach = 0.98 * (scene.PERSON_UPPER + scene.PERSON_FORE)
+        aim = s + reach * self._unit(self.pointing_at - s)
+        rest = anna.rest_hand("left")
+        anna.left_target = rest + smooth(tp / POINT_SECONDS) * (aim - rest)
+        self.spot = self.pointing_at.copy() if tp >= POINT_SECONDS else None
+        for c in self.cups:
+            p = world.cup_position(c)
+            if world.cup_upright(c) and not world.robot_holds(c) and \
+                    math.hypot(*(p[:2] - self.pointing_at[:2])) <= 0.05 and p[2] < scene.TABLE_TOP + 0.08:
+                self.spot = None
+                self._start("done_pointing", self.part_start + tp + REACTION)
+                return
+
+    def _swap(self, anna: Person, tp: float, t: float, world) -> None:
+        """The second cup goes from the left hand to the right one in front of the belly, then is
+        presented as the first was."""
+        middle = np.array((anna.base[0], anna.base[1], 1.02)) + 0.28 * anna.forward
+        u = smooth(tp / 1.2)
+        anna.left_target = anna.rest_hand("left") + u * (middle + 0.05 * anna.left - anna.rest_hand("left"))
+        anna.right_target = anna.rest_hand("right") + u * (middle - 0.05 * anna.left - anna.rest_hand("right"))
+        if tp >= 1.3 and "l_hand" in anna.holds:
+            anna.holds["r_hand"] = anna.holds.pop("l_hand")
+            self.presented_cup = anna.holds["r_hand"]
+        if tp >= 1.5:
+            self._start("handover", t)

@@ -1,0 +1,278 @@
+"""What Apollo's head camera reports: people (a skeleton per person), cups, and where people point.
+
+Two modes, as for nao:
+
+- ``geometric`` (default): a point is seen when it lies in the camera's 60 x 45 degree view,
+  within 3 m, and a ray from the optical centre reaches the object it belongs to first. The
+  robot's own body never occludes (a robot self-filter, as point-cloud pipelines have); seeded
+  Gaussian noise on every reported point.
+- ``render``: the head camera's RGB-D image is rendered headless; cups are found by colour and
+  placed by the depth image; the people's skeletons still come from the skeleton tracker
+  (geometric), as an RGB-D camera's tracker would give them.
+
+Pointing: a person whose seen left arm is stretched (shoulder to hand at least 90% of the arm's
+length) and points down and forward has the spot where the line from the shoulder through the
+hand meets the table top, if it lies on the table.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from . import scene
+
+MAX_RANGE = 3.0  # m
+
+
+@dataclass(frozen=True)
+class PersonSighting:
+    name: str
+    head: tuple[float, float, float]
+    shoulder: tuple[float, float, float]
+    elbow: tuple[float, float, float]
+    hand: tuple[float, float, float]
+    right_hand: tuple[float, float, float]
+    distance: float
+
+
+@dataclass(frozen=True)
+class CupSighting:
+    color: str
+    position: tuple[float, float, float]
+    held: str | None
+
+
+def _t(p) -> tuple[float, float, float]:
+    return (round(float(p[0]), 5), round(float(p[1]), 5), round(float(p[2]), 5))
+
+
+def pointed_spot(shoulder, hand) -> tuple[float, float, float] | None:
+    """Where the line from ``shoulder`` through ``hand`` meets the table top, if the arm is
+    stretched, points down and forward and the spot is on the table; else None."""
+    s, h = np.asarray(shoulder, float), np.asarray(hand, float)
+    v = h - s
+    length = float(np.linalg.norm(v))
+    if length < 0.9 * (scene.PERSON_UPPER + scene.PERSON_FORE) or v[2] > -0.1 * length:
+        return None
+    if math.hypot(v[0], v[1]) < 0.3 * length:
+        return None
+    k = (scene.TABLE_TOP - s[2]) / v[2]
+    x, y = s[0] + k * v[0], s[1] + k * v[1]
+    (x0, x1), (y0, y1) = scene.TABLE_X, scene.TABLE_Y
+    if not (x0 <= x <= x1 and y0 <= y <= y1):
+        return None
+    return (round(float(x), 5), round(float(y), 5), scene.TABLE_TOP)
+
+
+class Camera:
+    """The head camera's geometry now: frame, field of view, projection."""
+
+    def __init__(self, driver, width: int, height: int) -> None:
+        self.driver = driver
+        self.width, self.height = width, height
+        self.tan_y = math.tan(math.radians(scene.CAMERA_FOVY / 2))
+        self.tan_x = self.tan_y * width / height
+
+    def frame(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.driver.camera_frame()
+
+    def local(self, point) -> np.ndarray:
+        c, r = self.frame()
+        return r.T @ (np.asarray(point, float) - c)
+
+    def in_view(self, point) -> bool:
+        x, y, z = self.local(point)
+        depth = -z
+        return 0.05 < depth and abs(x) < self.tan_x * depth and abs(y) < self.tan_y * depth and \
+            math.sqrt(x * x + y * y + z * z) <= MAX_RANGE
+
+    def angles(self, point) -> tuple[float, float]:
+        """Image angles of a world point: (+ right, + up) from the optical axis, rad."""
+        x, y, z = self.local(point)
+        depth = max(-z, 1e-6)
+        return math.atan2(x, depth), math.atan2(y, depth)
+
+    def off_axis(self, point) -> float:
+        """Angle between the optical axis and the direction to ``point``, rad."""
+        x, y, z = self.local(point)
+        return math.atan2(math.hypot(x, y), -z)
+
+
+class Perception:
+    """Common part: caching per tick, the skeleton tracker and pointing."""
+
+    mode = "?"
+
+    def __init__(self, driver, rng: np.random.Generator, noise: float = 0.005, width: int = 168,
+                 height: int = 120) -> None:
+        self.driver = driver
+        self.rng = rng
+        self.noise = noise
+        self.camera = Camera(driver, width, height)
+        self.frames = 0
+        self._cache: dict[str, tuple[int, object]] = {}
+        m = driver.model
+        self.person_geoms = {n: {m.geom(f"{n}_{p}").id for p in scene.PERSON_PARTS} for n in driver.names}
+
+    def _cached(self, what: str, compute):
+        tick = self.driver.ticks
+        hit = self._cache.get(what)
+        if hit is not None and hit[0] == tick:
+            return hit[1]
+        value = compute()
+        self._cache[what] = (tick, value)
+        return value
+
+    def visible(self, point, geoms) -> bool:
+        """In view, within range, and the first thing (robot excluded) on the ray is one of ``geoms``."""
+        if not self.camera.in_view(point):
+            return False
+        c, _ = self.camera.frame()
+        v = np.asarray(point, float) - c
+        dist = float(np.linalg.norm(v))
+        hit, geom = self.driver.ray(c, v / dist)
+        return hit >= 0 and geom in geoms
+
+    def _noisy(self, p) -> np.ndarray:
+        n = self.rng.normal(0.0, 1.0, 3)
+        return np.asarray(p, float) + (self.noise * n if self.noise > 0 else 0.0)
+
+    def people(self) -> list[PersonSighting]:
+        return self._cached("people", self._people)
+
+    def _people(self) -> list[PersonSighting]:
+        self.frames += 1
+        out = []
+        for person in self.driver.timeline.people:
+            pts = person.points
+            geoms = self.person_geoms[person.name]
+            keys = ("head", "shoulder", "elbow", "hand", "right_hand")
+            noisy = {k: self._noisy(pts[k]) for k in keys}  # drawn whether seen or not: runs stay comparable
+            if not any(self.visible(pts[k], geoms) for k in ("head", "hand", "right_hand", "shoulder")):
+                continue
+            head = noisy["head"]
+            out.append(PersonSighting(person.name, *(_t(noisy[k]) for k in keys),
+                                      distance=round(float(math.hypot(head[0], head[1])), 5)))
+        return out
+
+    def pointings(self) -> dict[str, tuple[float, float, float] | None]:
+        """Per person seen now: the spot they point at on the table, or None."""
+        return self._cached("pointing", lambda: {p.name: pointed_spot(p.shoulder, p.hand) for p in self.people()})
+
+    def cups(self) -> list[CupSighting]:
+        return self._cached("cups", self._cups)
+
+    def _cups(self) -> list[CupSighting]:
+        raise NotImplementedError
+
+    def close(self) -> None:
+        pass
+
+
+class GeometricPerception(Perception):
+    """Field of view + occlusion rays + seeded noise; no OpenGL."""
+
+    mode = "geometric"
+
+    def _cups(self) -> list[CupSighting]:
+        d = self.driver
+        out = []
+        for c in d.cups:
+            centre = d.cup_position(c)
+            noisy = self._noisy(centre)
+            geoms = {d.cup_geom[c]}
+            top = centre + d.data.xmat[d.cup_body[c]].reshape(3, 3)[:, 2] * (scene.CUP_HALF_HEIGHT * 0.8)
+            if self.visible(centre, geoms) or self.visible(top, geoms):
+                out.append(CupSighting(c, _t(noisy), d.cup_held(c)))
+        return out
+
+
+#: Chromaticity tests per cup colour on int16 r, g, b planes (the room, robot and people are kept
+#: unsaturated or of other hues).
+_MASKS = {
+    "red": lambda r, g, b: (r > 60) & (r > 2 * g) & (r > 2 * b),
+    "green": lambda r, g, b: (g > 50) & (g > 2 * r) & (g > 2 * b),
+    "blue": lambda r, g, b: (b > 60) & (b > 2 * r) & (2 * b > 3 * g),
+    "yellow": lambda r, g, b: (r > 70) & (g > 60) & (2 * b < g) & (2 * b < r) & (4 * g > 3 * r),
+}
+
+
+class RenderPerception(Perception):
+    """Cups from the rendered RGB-D head camera (colour blobs placed by depth); people from the
+    skeleton tracker."""
+
+    mode = "render"
+    MIN_PIXELS = 4
+
+    def __init__(self, driver, rng, noise: float = 0.005, width: int = 168, height: int = 120) -> None:
+        super().__init__(driver, rng, noise, width, height)
+        m = driver.model
+        quality = m.vis.quality
+        saved = quality.offsamples, quality.numslices, quality.numstacks
+        quality.offsamples, quality.numslices, quality.numstacks = 0, 12, 8
+        try:
+            self.renderer = mujoco.Renderer(m, height, width)
+        except Exception as exc:  # no OpenGL
+            from ..options import SimError
+
+            raise SimError(f"perception=render needs headless OpenGL (MUJOCO_GL=egl or osmesa): {exc}") from None
+        finally:
+            quality.offsamples, quality.numslices, quality.numstacks = saved
+        flags = self.renderer.scene.flags
+        for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION,
+                     mujoco.mjtRndFlag.mjRND_SKYBOX, mujoco.mjtRndFlag.mjRND_HAZE):
+            flags[flag] = 0
+        self.option = mujoco.MjvOption()
+        self.option.flags[mujoco.mjtVisFlag.mjVIS_TEXTURE] = 0
+        self.option.geomgroup[:] = (1, 1, 1, 0, 0, 0)
+        self._thread = threading.get_ident()
+        self._rgb = np.zeros((height, width, 3), dtype=np.uint8)
+        self._depth = np.zeros((height, width), dtype=np.float32)
+        extent = m.stat.extent
+        self._near, self._far = m.vis.map.znear * extent, m.vis.map.zfar * extent
+
+    def image(self) -> tuple[np.ndarray, np.ndarray]:
+        """The head camera's RGB image and depth (metres along the optical axis), rendered once."""
+        if threading.get_ident() != self._thread:
+            raise RuntimeError("perception=render draws on the thread that runs the simulation: a threaded "
+                               "leaf cannot look through the camera (an OpenGL context belongs to one thread)")
+        r = self.renderer
+        r.update_scene(self.driver.data, camera=self.driver.camera, scene_option=self.option)
+        viewport = mujoco.MjrRect(0, 0, self.camera.width, self.camera.height)
+        mujoco.mjr_render(viewport, r.scene, r._mjr_context)
+        mujoco.mjr_readPixels(self._rgb, self._depth, viewport, r._mjr_context)
+        self.frames += 1
+        near, far = self._near, self._far
+        depth = near / (1.0 - self._depth * (1.0 - near / far))
+        return np.flipud(self._rgb), np.flipud(depth)
+
+    def _cups(self) -> list[CupSighting]:
+        rgb, depth = self.image()
+        channels = rgb.astype(np.int16)
+        c, rot = self.camera.frame()
+        cam = self.camera
+        out = []
+        for color in self.driver.cups:
+            mask = _MASKS[color](channels[:, :, 0], channels[:, :, 1], channels[:, :, 2])
+            rows, cols = np.nonzero(mask)
+            if rows.size < self.MIN_PIXELS:
+                continue
+            u, v = float(cols.mean()) + 0.5, float(rows.mean()) + 0.5
+            z = float(np.median(depth[rows, cols])) + scene.CUP_RADIUS * 0.6  # surface -> axis
+            x = (u / cam.width * 2 - 1) * cam.tan_x * z
+            y = (1 - v / cam.height * 2) * cam.tan_y * z
+            world = c + rot @ np.array((x, y, -z))
+            if np.linalg.norm(world - c) > MAX_RANGE:
+                continue
+            out.append(CupSighting(color, _t(world), self.driver.cup_held(color)))
+        return out
+
+    def close(self) -> None:
+        renderer, self.renderer = getattr(self, "renderer", None), None
+        if renderer is not None:
+            renderer.close()

@@ -1,0 +1,86 @@
+"""The geometry the ``apollo`` leaves share: the mirror image of an arm, clearances."""
+
+from __future__ import annotations
+
+import math
+
+ROBOT_ARM = 0.79       # m, the robot's shoulder-to-wrist length (0.40 + 0.39)
+MAX_REACH = 0.72       # m, longest mirrored offset
+MIN_REACH = 0.48       # m, the closest to its shoulder the hand can be (the elbow bends at most 120 deg)
+TABLE_CLEARANCE = 0.05  # m above the table top
+PEOPLE_CLEARANCE = 0.10  # m from any part of a person
+#: (part a, part b, body radius): the segments of a person scheme kept clear of.
+_SEGMENTS = (("shoulder", "elbow", 0.05), ("elbow", "hand", 0.05), ("head", "head", 0.10),
+             ("right_hand", "right_hand", 0.05))
+
+
+def sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def add(a, b):
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
+def scale(a, k: float):
+    return (a[0] * k, a[1] * k, a[2] * k)
+
+
+def dot(a, b) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def norm(a) -> float:
+    return math.sqrt(dot(a, a))
+
+
+def mirror_offset(shoulder, elbow, hand, robot_shoulder):
+    """SPEC §11: the robot's hand offset from its shoulder that mirrors a person's left arm:
+    (v - 2 (v.n) n) * 0.79 / L, at most 0.72 m long."""
+    nx, ny = robot_shoulder[0] - shoulder[0], robot_shoulder[1] - shoulder[1]
+    length = math.hypot(nx, ny) or 1.0
+    n = (nx / length, ny / length, 0.0)
+    v = sub(hand, shoulder)
+    arm = norm(sub(shoulder, elbow)) + norm(sub(elbow, hand))
+    reflected = sub(v, scale(n, 2 * dot(v, n)))
+    off = scale(reflected, ROBOT_ARM / arm if arm > 1e-6 else 0.0)
+    size = norm(off)
+    return scale(off, MAX_REACH / size) if size > MAX_REACH else off
+
+
+def within_reach(point, shoulder):
+    """``point`` moved horizontally away from ``shoulder`` (forward if right above or below it)
+    until it is at least ``MIN_REACH`` from it: the hand cannot come closer."""
+    off = sub(point, shoulder)
+    if norm(off) >= MIN_REACH:
+        return point
+    horizontal = math.hypot(off[0], off[1])
+    need = math.sqrt(max(0.0, MIN_REACH ** 2 - off[2] ** 2))
+    ux, uy = (off[0] / horizontal, off[1] / horizontal) if horizontal > 1e-6 else (1.0, 0.0)
+    return (shoulder[0] + need * ux, shoulder[1] + need * uy, point[2])
+
+
+def _closest_on_segment(p, a, b):
+    ab = sub(b, a)
+    length2 = dot(ab, ab)
+    t = 0.0 if length2 < 1e-12 else max(0.0, min(1.0, dot(sub(p, a), ab) / length2))
+    return add(a, scale(ab, t))
+
+
+def keep_clear(point, people, table_top: float):
+    """``point`` moved at least 0.05 m above the table top and 0.10 m from the people's parts
+    (their schemes)."""
+    p = tuple(point)
+    for _ in range(3):
+        for person in people:
+            for a, b, radius in _SEGMENTS:
+                q = _closest_on_segment(p, getattr(person, a), getattr(person, b))
+                away = sub(p, q)
+                d = norm(away)
+                need = radius + PEOPLE_CLEARANCE
+                if d < need:
+                    away = away if d > 1e-6 else (-1.0, 0.0, 0.0)
+                    p = add(q, scale(away, need / max(d, 1e-6)))
+        if p[2] < table_top + TABLE_CLEARANCE:
+            p = (p[0], p[1], table_top + TABLE_CLEARANCE)
+    return p
