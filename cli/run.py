@@ -350,4 +350,4 @@ def _run_sim(request: RunRequest, loaded, bindings, diagnostics, signals: StopOn
         return _fail(str(exc), EXIT_FAILED)
     session = _CliSession(request, backend, recorder, viewer)
     return _run(request, loaded, bindings, diagnostics, signals, backend.robot, session=session,
-                summary=RunSummary(), memory=memory)
+                summary=RunSummary(backend.summary_hints()), memory=memory)

@@ -8,10 +8,12 @@ the backend to
 - ``step(seconds)`` the physics by exactly one engine period (a whole number of
   physics steps, checked once by ``check_period``),
 
-and, at the end (or on Ctrl-C), ``safe_posture()``. Optional parts: ``frame()`` (a
+and, at the end (or on Ctrl-C), ``safe_posture(on_step=...)`` (``on_step`` is called after each
+period it steps, so that a recording sees the robot settle). Optional parts: ``frame()`` (a
 third-person image, for ``--record``), ``viewer_target()`` (model and data for an
-interactive viewer), ``summary_hints()``. A new simulator — or a bridge to a real
-robot — implements this class; the vocabulary only ever talks to ``robot``.
+interactive viewer), ``summary_hints()`` (what the run summary reports for this robot). A new
+simulator — or a bridge to a real robot — implements this class; the vocabulary only ever talks
+to ``robot``.
 """
 
 from __future__ import annotations
@@ -63,8 +65,14 @@ class Backend(ABC):
     def sample(self) -> dict[str, Any]:
         """Ground truth for a ``sample`` trace event (its fields)."""
 
-    def safe_posture(self, max_seconds: float = 2.0) -> None:
-        """Stop moving and settle in the robot's safe posture (end of run, Ctrl-C)."""
+    def safe_posture(self, max_seconds: float = 2.0, on_step: Callable[[], None] | None = None) -> None:
+        """Stop moving and settle in the robot's safe posture (end of run, Ctrl-C), for at most
+        ``max_seconds``; ``on_step()`` after each engine period stepped."""
+
+    def summary_hints(self) -> Any:
+        """What the run summary adds for this simulation (a :class:`playful.sim.summary.SimSummary`),
+        or None."""
+        return None
 
     def frame(self, width: int, height: int) -> Any:
         """A third-person RGB image (H x W x 3 uint8) of the scene now, or None."""

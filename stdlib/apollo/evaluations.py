@@ -68,10 +68,11 @@ def time_not_seen(target: Key, memory, robot, now: float, part: str = "") -> flo
 
 @evaluation
 def presented(target: Key, memory, robot) -> bool:
-    """This cup is held by a person, at most 0.70 m from the robot's right shoulder."""
+    """This cup is held by a person (not by the robot's grasp), at most 0.70 m from the robot's
+    right shoulder."""
     cup = memory.pull(target)
-    if cup is None or getattr(cup, "held", None) != "person":
-        return False
+    if cup is None or getattr(cup, "held", None) != "person" or robot.held_cup == getattr(cup, "color", None):
+        return False  # (a detection older than the grasp still says "person")
     return norm(sub(cup.position, robot.shoulder("right"))) <= PRESENTED_REACH
 
 

@@ -21,7 +21,7 @@ def _near(a, b, within: float) -> bool:
 class PersonDetection(Leaf):
     """Push one scheme per person the skeleton tracker sees, id = the person's name."""
 
-    frequency = 15.0
+    frequency = 30.0
     out: SchemeType = "person"
 
     def tick(self) -> None:
@@ -113,7 +113,7 @@ class Mirror(Leaf):
         goal = add(shoulder, mirror_offset(person.shoulder, person.elbow, person.hand, shoulder))
         people = [p for p in (self.memory.pull(k) for k in self.memory.keys(self.target.type)) if p is not None]
         goal = within_reach(clear_with_cup(robot, goal, people), shoulder)
-        robot.reach("right", goal, DOWN, 0.15)
+        robot.reach("right", goal, DOWN, 0.03)
 
 
 def clear_with_cup(robot, goal, people):

@@ -154,7 +154,7 @@ class ApolloBackend(Backend):
                 on_step()
 
     def summary_hints(self):
-        from .summary import ApolloSummary
+        from ..summary import ApolloSummary
 
         return ApolloSummary()
 

@@ -234,7 +234,7 @@ class ApolloDriver:
         self.target[side] = np.clip(q, arm["lower"], arm["upper"])
         self._goal[side] = None  # the next IK goal starts from where the hand is
 
-    def reach(self, side: str, position, approach=None, weight: float = 1.0, iterations: int = 6) -> float:
+    def reach(self, side: str, position, approach=None, weight: float = 1.0, iterations: int = 10) -> float:
         """Track ``position`` (approach axis along ``approach``, that error weighted ``weight``
         times the default) by IK, warm-started; the desired state becomes the solution. The
         remaining error (m), ``inf`` for a bad position."""

@@ -37,7 +37,6 @@ class ArmIK:
         self._jacr = np.zeros((3, model.nv))
         self._eye3 = np.eye(3) * DAMPING ** 2
         self._eye6 = np.eye(6) * DAMPING ** 2
-        self._eye7 = np.eye(7)
         self.iterations = 0  # total, for the benchmark
 
     def forward(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -55,30 +54,37 @@ class ArmIK:
         m, d = self.model, self.data
         q = np.clip(np.asarray(q0, dtype=float), self.lower, self.upper)
         target = np.asarray(position, dtype=float)
+        firm = approach is not None and weight >= 0.1 * ROT_WEIGHT  # else a preference: stop on position
         if approach is not None:
-            approach = np.asarray(approach, dtype=float)
+            ax, ay, az = (float(v) for v in approach)
         error = np.inf
+        site, dadr = self.site, self.dadr
         for _ in range(iterations):
             d.qpos[self.qadr] = q
             mujoco.mj_kinematics(m, d)
             mujoco.mj_comPos(m, d)
-            e = target - d.site_xpos[self.site]
-            if approach is not None:
-                z = d.site_xmat[self.site].reshape(3, 3)[:, 2]
-                e = np.concatenate((e, weight * np.cross(z, approach)))
+            e = target - d.site_xpos[site]
             error = float(np.sqrt(e @ e))
+            if approach is not None:
+                z = d.site_xmat[site]
+                zx, zy, zz = z[2], z[5], z[8]
+                w = weight * np.array((zy * az - zz * ay, zz * ax - zx * az, zx * ay - zy * ax))
+                e = np.concatenate((e, w))
+                if firm:
+                    error = float(np.sqrt(e @ e))
             if error < tolerance:
                 break
             self.iterations += 1
-            mujoco.mj_jacSite(m, d, self._jacp, self._jacr if approach is not None else None, self.site)
+            mujoco.mj_jacSite(m, d, self._jacp, self._jacr if approach is not None else None, site)
             if approach is not None:
-                jac = np.vstack((self._jacp[:, self.dadr], weight * self._jacr[:, self.dadr]))
+                jac = np.concatenate((self._jacp[:, dadr], weight * self._jacr[:, dadr]))
                 eye = self._eye6
             else:
-                jac = self._jacp[:, self.dadr]
+                jac = self._jacp[:, dadr]
                 eye = self._eye3
-            pinv = jac.T @ np.linalg.inv(jac @ jac.T + eye)
-            dq = pinv @ e + (self._eye7 - pinv @ jac) @ (NULL_GAIN * (self.home - q))
+            # Damped least squares with a null-space pull n towards home: dq = J+ (e - J n) + n.
+            n = NULL_GAIN * (self.home - q)
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + eye, e - jac @ n) + n
             step = float(np.max(np.abs(dq)))
             if step > MAX_STEP:
                 dq *= MAX_STEP / step

@@ -26,6 +26,7 @@ RAISE_SECONDS = 2.5       # hand from the side to the presentation point (the pa
 LOWER_SECONDS = 1.5
 POINT_SECONDS = 1.0
 WAVE_RAMP = 1.5
+WAVE_RADIUS = 0.5       # m, shoulder to the waving hand
 HOLD_OFFSET = (0.08, 0.045)  # m: a person's hand holds a cup this far behind and below its centre
 REACTION = 1.0          # s: a person sees the cup placed, then lowers the arm
 
@@ -151,13 +152,13 @@ class Timeline:
     # ------------------------------------------------------------------ helpers
 
     def _wave(self, p: Person, t: float) -> np.ndarray:
-        """The left hand waving slowly between shoulder and head height (hand <= 0.3 m/s)."""
-        w1, w2 = 2 * math.pi / 5.0, 2 * math.pi / 3.7
+        """The left hand waving slowly between shoulder and head height (hand <= 0.3 m/s): on a
+        sphere of 0.5 m around the shoulder, swinging between out to the side and forward."""
         a, b = self.wave_phase
-        out = 0.30 + 0.12 * math.sin(w1 * t + a)
-        up = 0.10 + 0.07 * math.sin(w2 * t + b)
-        fwd = 0.16 + 0.05 * math.sin(0.5 * w1 * t + b)
-        return p.shoulder("left") + fwd * p.forward + out * p.left + up * UP
+        azimuth = 0.6 + 0.35 * math.sin(2 * math.pi / 5.0 * t + a)
+        elevation = 0.22 + 0.12 * math.sin(2 * math.pi / 3.7 * t + b)
+        horizontal = math.cos(azimuth) * p.left + math.sin(azimuth) * p.forward
+        return p.shoulder("left") + WAVE_RADIUS * (math.cos(elevation) * horizontal + math.sin(elevation) * UP)
 
     def _presentation(self, t: float) -> np.ndarray:
         w = self.wobble

@@ -265,6 +265,11 @@ class NaoBackend(Backend):
             if on_step is not None:
                 on_step()
 
+    def summary_hints(self):
+        from ..summary import NaoSummary
+
+        return NaoSummary()
+
     # ------------------------------------------------------------------ pictures
 
     def frame(self, width: int, height: int):

@@ -1,0 +1,177 @@
+"""The MuJoCo Apollo's parts: the generated model, the controller under switching, the IK, grasps,
+options, the vocabulary's examples, and ``playful run --sim apollo``."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from playful.sim import SimError, create
+
+REPO = Path(__file__).parent.parent
+EXAMPLES = REPO / "examples" / "apollo"
+
+
+@pytest.fixture(scope="module")
+def sim():
+    return create("apollo", seed=2, options={"scenario": "handover"})
+
+
+def test_the_model_is_generated_with_the_kuka_lwr_iv_kinematics(sim):
+    m, d = sim.driver.model, sim.driver.data
+    import mujoco
+
+    for side in "rl":
+        ranges = [m.joint(f"{side}_a{i}").range for i in range(1, 8)]
+        assert [round(math.degrees(hi)) for _, hi in ranges] == [170, 120, 170, 120, 170, 120, 170]
+        assert [round(float(m.actuator(f"{side}_a{i}").forcerange[1])) for i in range(1, 8)] == \
+            [176, 176, 100, 100, 100, 38, 38]
+        mujoco.mj_forward(m, d)
+        shoulder, elbow, wrist = (d.xpos[m.body(f"{side}_link{k}").id] for k in (2, 4, 6))
+        flange = d.xpos[m.body(f"{side}_hand").id]
+        assert np.linalg.norm(elbow - shoulder) == pytest.approx(0.40, abs=1e-6)
+        assert np.linalg.norm(wrist - elbow) == pytest.approx(0.39, abs=1e-6)
+        assert np.linalg.norm(flange - wrist) == pytest.approx(0.078, abs=1e-6)
+    # Two arms of 7, two heads joints, 3 two-link fingers per hand; one free cup here.
+    assert m.nu == 2 * (7 + 6) + 2
+    assert m.nmocap == 8
+    assert all(m.geom_type[g] != mujoco.mjtGeom.mjGEOM_MESH for g in range(m.ngeom))
+
+
+def test_the_head_camera_sees_60_by_45_degrees(sim):
+    cam = sim.perception.camera
+    assert math.degrees(2 * math.atan(cam.tan_y)) == pytest.approx(45.0)
+    assert math.degrees(2 * math.atan(cam.tan_x)) == pytest.approx(60.0, abs=0.5)
+
+
+def test_the_controller_stays_stable_when_the_desired_state_jumps_every_tick():
+    sim = create("apollo", seed=0, options={"scenario": "mirror"})
+    sim.check_period(50)
+    d = sim.driver
+    rng = np.random.default_rng(0)
+    home = d.target["right"].copy()
+    fastest = worst = 0.0
+    for k in range(250):  # 5 s, a different target every tick (+-0.3 rad)
+        d.set_arm("right", home + rng.uniform(-0.3, 0.3, 7))
+        sim.step(0.02)
+        qd = d.data.qvel[d.arms["right"]["dadr"]]
+        assert np.all(np.isfinite(qd))
+        fastest = max(fastest, float(np.max(np.abs(qd))))
+        worst = max(worst, float(np.max(np.abs(d.arm_q("right") - d.desired["right"]))))
+    assert fastest < 5.0 and worst < 0.3, (fastest, worst)
+    d.set_arm("right", home)
+    for _ in range(100):
+        sim.step(0.02)
+    assert np.max(np.abs(d.arm_q("right") - home)) < 0.01
+
+
+def test_an_arm_nobody_commands_holds_its_last_desired_state():
+    sim = create("apollo", seed=0, options={"scenario": "mirror"})
+    sim.check_period(50)
+    left = sim.driver.arm_q("left")
+    for _ in range(100):
+        sim.step(0.02)
+    assert np.max(np.abs(sim.driver.arm_q("left") - left)) < 1e-3
+
+
+@pytest.mark.parametrize("target", [(0.55, -0.10, 1.30), (0.50, -0.25, 1.00), (0.60, -0.38, 1.00)])
+def test_ik_reaches_cups_from_above(sim, target):
+    from playful.sim.apollo.driver import HOME
+
+    ik = sim.driver.ik["right"]
+    q, err = ik.solve(HOME["right"], target, (0.0, 0.0, -1.0), iterations=60)
+    pos, rot = ik.forward(q)
+    assert err < 0.005 and np.linalg.norm(pos - target) < 0.005
+    assert rot[:, 2] @ np.array((0, 0, -1.0)) > 0.99
+
+
+def test_a_hand_closed_on_nothing_says_so_and_grasps_nothing():
+    sim = create("apollo", seed=0, options={"scenario": "mirror"})
+    sim.check_period(50)
+    robot = sim.robot
+    robot.close_hand()
+    for _ in range(30):
+        sim.step(0.02)
+    assert robot.hand_closed and robot.closed_on_nothing() and not robot.holding
+    robot.open_hand()
+    sim.step(0.02)
+    assert not robot.closed_on_nothing()
+
+
+def test_a_released_cup_falls():
+    sim = create("apollo", seed=1, options={"scenario": "handover"})
+    sim.check_period(50)
+    d = sim.driver
+    d._weld(d.grasp_weld["red"], d.arms["right"]["hand_body"], d.cup_body["red"])  # a grasp where it is
+    d.held = "red"
+    d.timeline.people[0].holds.clear()
+    for _ in range(10):
+        sim.step(0.02)
+    z0 = d.cup_position("red")[2]
+    assert sim.robot.release() == "red" and not sim.robot.holding
+    for _ in range(25):
+        sim.step(0.02)
+    assert d.cup_position("red")[2] < z0 - 0.1
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"scenario": "two_cups", "cups": "1"}, "scenario=two_cups uses 2 cups"),
+    ({"scenario": "dance"}, "expected one of full, mirror, handover, two_cups"),
+    ({"people": "3"}, "expected a value from 1 to 2"),
+    ({"balls": "2"}, "unknown --sim-option 'balls' for the 'apollo' simulation"),
+])
+def test_bad_options_are_clear_errors(options, message):
+    with pytest.raises(SimError, match=message):
+        create("apollo", options=options)
+
+
+def test_a_sample_has_the_fields_of_spec_11(sim):
+    s = sim.sample()
+    assert set(s) == {"robot", "people", "cups", "place"}
+    assert set(s["robot"]) == {"head_pan", "head_tilt", "camera", "gaze", "right_hand", "right_shoulder",
+                               "left_hand", "hand_closed", "holding"}
+    assert set(s["people"][0]) == {"name", "head", "shoulder", "elbow", "hand", "right_hand"}
+    assert set(s["cups"][0]) == {"color", "x", "y", "z", "upright", "held", "presented"}
+
+
+def test_the_examples_check_and_the_extension_adds_at_most_six_lines():
+    for name in ("interaction.play", "extended.play"):
+        done = subprocess.run([sys.executable, "-m", "playful.cli.playc", "check", str(EXAMPLES / name)],
+                              capture_output=True, text=True, cwd=REPO)
+        assert done.returncode == 0, done.stdout + done.stderr
+        assert "PF302" in done.stdout + done.stderr  # constant-priority targeted arm leaves: expected
+    base = (EXAMPLES / "interaction.play").read_text().splitlines()
+    extended = (EXAMPLES / "extended.play").read_text().splitlines()
+    added = list(extended)
+    for line in base:
+        added.remove(line)
+    assert 1 <= len(added) <= 6 and len(extended) == len(base) + len(added)
+
+
+def test_the_vocabulary_leaves_are_small():
+    import ast
+
+    tree = ast.parse((REPO / "stdlib" / "apollo" / "leaves.py").read_text())
+    sizes = [node.end_lineno - node.lineno + 1 for node in tree.body if isinstance(node, ast.ClassDef)]
+    assert len(sizes) == 10 and max(sizes) <= 72 and sum(sizes) / len(sizes) <= 30
+
+
+@pytest.mark.slow
+def test_playful_run_sim_apollo_prints_what_the_robot_did(tmp_path):
+    trace = tmp_path / "t.jsonl"
+    done = subprocess.run([sys.executable, "-m", "playful.cli.playful", "run", str(EXAMPLES / "interaction.play"),
+                           "--sim", "apollo", "--sim-option", "scenario=handover", "--fast", "--duration", "8",
+                           "--seed", "1", "--trace", str(trace)], capture_output=True, text=True, cwd=REPO)
+    assert done.returncode == 0, done.stderr
+    assert "--sim apollo --seed 1: 8.0 s of engine time" in done.stderr
+    assert "red cup grasped at" in done.stderr and "contacts: none" in done.stderr
+    import json
+
+    events = [json.loads(line) for line in trace.read_text().splitlines()]
+    assert any(e["ev"] == "grasped" for e in events)
+    assert sum(e["ev"] == "sample" for e in events) == 80
