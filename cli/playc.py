@@ -12,8 +12,8 @@ import click
 
 from playful import __version__
 
-from .common import (EXIT_FAILED, EXIT_OK, EXIT_USAGE, FORMATS, default_format, guarded, plural, run_console,
-                     use_color)
+from .checking import STATISTICS_FORMATS, report, run_check
+from .common import EXIT_FAILED, EXIT_OK, EXIT_USAGE, FORMATS, default_format, guarded, run_console, use_color
 
 CHECK_HELP = """Check Playful scripts: parse, resolve, type-check; print diagnostics.
 
@@ -89,70 +89,7 @@ def main() -> None:
 
 
 def _report(results, fmt: str, stream, statistics: bool = False) -> None:
-    from playful.diagnostics.render import render
-    from playful.source import SourceMap
-
-    # one pyproject.toml's problems are every program's: said once
-    diagnostics = list(dict.fromkeys(d for r in results for d in r.diagnostics))
-    if statistics:
-        stream.write(_statistics(diagnostics, fmt))
-        return
-    merged = SourceMap()
-    for r in results:
-        for source in r.sources:
-            merged.add(source)
-    if fmt == "text":
-        if diagnostics:
-            stream.write(render(diagnostics, merged, "text", color=use_color(stream)))
-        errors = sum(d.is_error for d in diagnostics)
-        warnings = len(diagnostics) - errors
-        files = plural(len(results), "file")
-        if diagnostics:
-            stream.write(f"{plural(errors, 'error')}, {plural(warnings, 'warning')} in {files}\n")
-        else:
-            stream.write(f"no problems in {files}\n")
-    elif fmt in ("github",) and not diagnostics:
-        return
-    else:
-        stream.write(render(diagnostics, merged, fmt))
-
-
-def _statistics(diagnostics, fmt: str) -> str:
-    """How many diagnostics of each code, most frequent first (``--statistics``)."""
-    from collections import Counter
-
-    counts = Counter(d.code for d in diagnostics)
-    rows = sorted(counts.items(), key=lambda item: (-item[1], item[0]))
-    if fmt == "json":
-        import json
-
-        from playful.diagnostics.codes import REGISTRY
-
-        return json.dumps([{"code": code, "name": REGISTRY[code].name, "count": count,
-                            "severity": REGISTRY[code].severity.value} for code, count in rows],
-                          indent=2) + "\n"
-    from playful.diagnostics.codes import REGISTRY
-
-    width = max((len(str(count)) for _, count in rows), default=1)
-    lines = [f"{count:>{width}}  {code}  {REGISTRY[code].name} ({REGISTRY[code].severity.value})"
-             for code, count in rows]
-    return "".join(line + "\n" for line in lines) or "no problems\n"
-
-
-def _check_each(files, imports, unused_noqa: bool = False):
-    """Check each file; unreadable files are reported and make the exit code 2."""
-    from playful.check import SourceReadError
-    from playful.pipeline import check_file
-
-    results, unreadable = [], False
-    for name in files:
-        try:
-            results.append(check_file(Path(name), display=name, imports=tuple(imports),
-                                      unused_noqa=unused_noqa))
-        except SourceReadError as exc:
-            click.echo(f"playc: {exc}", err=True)
-            unreadable = True
-    return results, unreadable
+    report(results, fmt, stream, statistics, color=fmt == "text" and use_color(stream))
 
 
 @main.command("check", help=CHECK_HELP)
@@ -168,13 +105,9 @@ def _check_each(files, imports, unused_noqa: bool = False):
 @guarded
 def check_command(files, imports, fmt, warnings_as_errors, unused_noqa, statistics) -> None:
     fmt = fmt or default_format()
-    if statistics and fmt not in ("text", "json"):
+    if statistics and fmt not in STATISTICS_FORMATS:
         raise click.UsageError("--statistics prints text or json, not " + fmt)
-    results, unreadable = _check_each(files, imports, unused_noqa)
-    if results:
-        _report(results, fmt, sys.stdout, statistics)
-    failed = any(r.failed(warnings_as_errors) for r in results)
-    sys.exit(EXIT_USAGE if unreadable else EXIT_FAILED if failed else EXIT_OK)
+    sys.exit(run_check(files, imports, fmt, warnings_as_errors, unused_noqa, statistics))
 
 
 @main.command("compile", help=COMPILE_HELP)
@@ -306,7 +239,7 @@ main.add_command(fmt_command)
 
 
 def console() -> None:
-    """The ``playc`` console script."""
+    """The ``playc`` console script (see :func:`playful.cli.checking.console`)."""
     run_console(main)
 
 

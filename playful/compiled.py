@@ -9,8 +9,9 @@ call with the same arguments reuses the IR only when every answer still holds,
 so an edited include, a changed ``pyproject.toml`` or a new module that would
 shadow a vocabulary all compile afresh. Warnings are kept and shown again.
 
-``playc`` always checks afresh. ``PLAYFUL_NO_CACHE=1`` turns the cache off; a
-cache that cannot be read or written only costs the time it would have saved.
+``playc compile`` always compiles afresh (``playc check`` keeps its output:
+:mod:`.checked`). ``PLAYFUL_NO_CACHE=1`` turns the cache off; a cache that
+cannot be read or written only costs the time it would have saved.
 """
 
 from __future__ import annotations
@@ -124,17 +125,18 @@ def store(target: Path | None, observations: fs.Observations, loaded: Compiled) 
     }
     try:
         if fs.write_cache_file(target, json.dumps(entry, separators=(",", ":")).encode("utf-8")):
-            _prune(target.parent)
+            prune(target.parent)
     except (OSError, ValueError, TypeError):
         pass
 
 
-def _prune(folder: Path) -> None:
+def prune(folder: Path, keep: int = MAX_ENTRIES) -> None:
+    """Drop all but the ``keep`` newest entries of a cache folder."""
     entries = [e for e in os.scandir(folder) if e.name.endswith(".json")]
-    if len(entries) <= MAX_ENTRIES:
+    if len(entries) <= keep:
         return
     entries.sort(key=lambda e: e.stat().st_mtime_ns)
-    for old in entries[:-MAX_ENTRIES]:
+    for old in entries[:-keep]:
         Path(old.path).unlink(missing_ok=True)
 
 

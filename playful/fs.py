@@ -81,11 +81,12 @@ def read_bytes(path: Path) -> bytes:
         _note("bytes", path, None)
         raise
     if _observed.get() is not None:
-        _note("bytes", path, _digest(data))
+        _note("bytes", path, digest(data))
     return data
 
 
-def _digest(data: bytes) -> str:
+def digest(data: bytes) -> str:
+    """The sha256 of ``data``, in hex: a file's "bytes" answer."""
     return hashlib.sha256(data).hexdigest()
 
 
@@ -112,7 +113,7 @@ def _answer(question: str, path: Path) -> str | bool | None:
     if question == "real":
         return str(path.resolve())
     try:
-        return _digest(path.read_bytes())
+        return digest(path.read_bytes())
     except OSError:
         return None
 

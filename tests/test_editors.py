@@ -161,7 +161,7 @@ def test_pre_commit_hook_runs_playc_check_on_play_files():
     assert not files.search("chase.play.bak")
     # `entry` names a console script the package installs
     pyproject = (REPO / "pyproject.toml").read_text("utf-8")
-    assert re.search(r'^playc = "playful\.cli\.playc:console"$', pyproject, re.MULTILINE)
+    assert re.search(r'^playc = "playful\.cli\.(playc|checking):console"$', pyproject, re.MULTILINE)
 
 
 def _run_playc(args, env_extra, tmp_path):
