@@ -130,8 +130,9 @@ def store(target: Path | None, observations: fs.Observations, loaded: Compiled) 
         pass
 
 
-def prune(folder: Path, keep: int = MAX_ENTRIES) -> None:
-    """Drop all but the ``keep`` newest entries of a cache folder."""
+def prune(folder: Path, keep: int | None = None) -> None:
+    """Drop all but the ``keep`` (default :data:`MAX_ENTRIES`) newest entries of a cache folder."""
+    keep = MAX_ENTRIES if keep is None else keep
     entries = [e for e in os.scandir(folder) if e.name.endswith(".json")]
     if len(entries) <= keep:
         return

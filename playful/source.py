@@ -9,6 +9,7 @@ displayed or serialised.
 from __future__ import annotations
 
 import bisect
+import functools
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import NamedTuple
@@ -19,6 +20,7 @@ from . import fs
 SCRIPT_SUFFIX = ".play"
 
 
+@functools.lru_cache(maxsize=1024)  # asked once per diagnostic shown, of a few paths
 def is_script_name(path: str | Path) -> bool:
     """Whether ``path`` names a Playful script (``.play``, SPEC §14): the only files
     ``include`` reads and the only files whose lines diagnostics show."""

@@ -29,8 +29,13 @@ class Machine:
         return self.states[0]
 
 
-def state_target(scope: Scope, name: str) -> list[ast.Statement]:
-    return [s for s in scope.statements if s.node.text == name]
+def siblings_by_name(scope: Scope) -> dict[str, list[ast.Statement]]:
+    """The statements of a body by node name, in declaration order (one pass: a switch's
+    target is then found in constant time, however many states the machine has)."""
+    named: dict[str, list[ast.Statement]] = {}
+    for statement in scope.statements:
+        named.setdefault(statement.node.text, []).append(statement)
+    return named
 
 
 def find_machines(ctx: Context) -> dict[int, Machine]:
@@ -50,6 +55,7 @@ def find_machines(ctx: Context) -> dict[int, Machine]:
 def _machine(ctx: Context, scope: Scope) -> Machine | None:
     machine = Machine(scope)
     members: set[int] = set()
+    named: dict[str, list[ast.Statement]] | None = None
     for statement in scope.statements:
         if not statement.transitions:
             continue
@@ -59,8 +65,9 @@ def _machine(ctx: Context, scope: Scope) -> Machine | None:
             continue
         members.add(id(statement))
         targets = machine.edges.setdefault(id(statement), [])
+        named = siblings_by_name(scope) if named is None else named
         for transition in statement.transitions:
-            target = _target(ctx, scope, transition)
+            target = _target(ctx, scope, named, transition)
             if target is not None:
                 members.add(id(target))
                 targets.append(target)
@@ -72,9 +79,10 @@ def _machine(ctx: Context, scope: Scope) -> Machine | None:
     return machine
 
 
-def _target(ctx: Context, scope: Scope, transition: ast.SwitchTo) -> ast.Statement | None:
+def _target(ctx: Context, scope: Scope, named: dict[str, list[ast.Statement]],
+            transition: ast.SwitchTo) -> ast.Statement | None:
     name = transition.target.text
-    candidates = state_target(scope, name)
+    candidates = named.get(name, ())
     if not candidates:
         siblings = {s.node.text for s in scope.statements if s.targeting is None}
         suggestion = closest(name, siblings)

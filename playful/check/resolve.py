@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from ..diagnostics import codes
 from ..diagnostics.model import label
-from ..suggest import closest
+from ..suggest import Pool, Suggester
 from ..syntax import ast
 from ..vocab.model import EvaluationInfo, LeafInfo
 from .context import DEFINITION_SCOPE, Context, Scope
@@ -20,19 +20,20 @@ EVALUATION_KINDS = (EVALUATION, BUILTIN)
 
 
 def resolve(ctx: Context) -> None:
-    node_names = [n for n, s in ctx.names.items() if s.kind in NODE_KINDS]
-    evaluation_names = [n for n, s in ctx.names.items() if s.kind in EVALUATION_KINDS]
+    node_names = Pool(n for n, s in ctx.names.items() if s.kind in NODE_KINDS)
+    evaluation_names = Pool(n for n, s in ctx.names.items() if s.kind in EVALUATION_KINDS)
+    suggest = Suggester()
     for scope in ctx.scopes:
         for statement in scope.statements:
-            _resolve_node(ctx, statement, node_names)
-            _resolve_expressions(ctx, scope, statement, evaluation_names)
+            _resolve_node(ctx, statement, node_names, suggest)
+            _resolve_expressions(ctx, scope, statement, evaluation_names, suggest)
             _resolve_config_values(ctx, scope, statement)
-            _check_config_keys(ctx, statement)
+            _check_config_keys(ctx, statement, suggest)
     _recursion(ctx)
     _unused_definitions(ctx)
 
 
-def _resolve_node(ctx: Context, statement: ast.Statement, node_names: list[str]) -> None:
+def _resolve_node(ctx: Context, statement: ast.Statement, node_names: Pool, suggest: Suggester) -> None:
     name = statement.node.text
     symbol = ctx.names.get(name)
     if symbol is not None and symbol.kind in NODE_KINDS:
@@ -43,7 +44,7 @@ def _resolve_node(ctx: Context, statement: ast.Statement, node_names: list[str])
     if symbol is not None:  # an evaluation used as a node
         ctx.report(codes.PF101, statement.node.span, name=name, hint="not-a-node", kind=symbol.kind)
         return
-    suggestion = closest(name, node_names)
+    suggestion = suggest.closest(name, node_names)
     if suggestion is None and _left_unknown(ctx, name, statement.node.span):
         return
     hint = "did-you-mean" if suggestion else ("no-vocabulary" if len(ctx.vocabularies) <= 1 else None)
@@ -61,7 +62,7 @@ def _left_unknown(ctx: Context, name: str, span) -> bool:
 
 
 def _resolve_expressions(ctx: Context, scope: Scope, statement: ast.Statement,
-                         evaluation_names: list[str]) -> None:
+                         evaluation_names: Pool, suggest: Suggester) -> None:
     for root in ast.statement_expressions(statement):
         for node in ast.walk_expr(root):
             if not isinstance(node, ast.Ref):
@@ -79,7 +80,7 @@ def _resolve_expressions(ctx: Context, scope: Scope, statement: ast.Statement,
                 ctx.report(codes.PF102, node.name.span, name=name, hint="not-an-evaluation",
                            kind=symbol.kind)
                 continue
-            suggestion = closest(name, [*evaluation_names, *scope.params])
+            suggestion = suggest.closest(name, evaluation_names, Pool(scope.params))
             if suggestion is None and _left_unknown(ctx, name, node.name.span):
                 continue
             ctx.report(codes.PF102, node.name.span, name=name,
@@ -113,7 +114,7 @@ def receivers(ctx: Context, statement: ast.Statement, key: str) -> list:
     return found
 
 
-def _check_config_keys(ctx: Context, statement: ast.Statement) -> None:
+def _check_config_keys(ctx: Context, statement: ast.Statement, suggest: Suggester) -> None:
     if id(statement) not in ctx.node_symbol:
         return  # an unknown node is PF101 already; its keys cannot be judged
     seen: dict[str, ast.ConfigItem] = {}
@@ -127,7 +128,7 @@ def _check_config_keys(ctx: Context, statement: ast.Statement) -> None:
         seen[key] = item
         if receivers(ctx, statement, key):
             continue
-        suggestion = None if key == "target" else closest(key, _known_keys(ctx, statement))
+        suggestion = None if key == "target" else suggest.closest(key, Pool(_known_keys(ctx, statement)))
         hint = "target" if key == "target" else ("did-you-mean" if suggestion else None)
         ctx.report(codes.PF105, item.key.span, key=key, node=statement.node.text, hint=hint,
                    suggestion=suggestion)

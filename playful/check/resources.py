@@ -62,6 +62,7 @@ class _Analysis:
         self.machines = machines
         self.claims_memo: dict[str, Claims] = {}
         self.reported: set[tuple[int, int]] = set()
+        self.segments: dict[int, dict[int, str]] = {}  # id(scope) -> _segments(scope)
 
     # -- what a subtree claims
     def statement_claims(self, statement: ast.Statement) -> Claims:
@@ -108,22 +109,27 @@ class _Analysis:
         the same resource at a priority it can share; one PF301 per such pair of
         children, naming every resource they share. Near-linear in the children.
         """
-        by_resource: dict[str, dict[float, list[int]]] = {}
+        by_resource: dict[str, dict[float, _Bucket]] = {}
         children = scope.statements
         claims = [self.statement_claims(s) for s in children]
         for j, later in enumerate(children):
             values = constant_priorities(later)
             if values is None or not claims[j]:
                 continue
+            machine = self.machines.get(id(later))
             shared: dict[int, list[str]] = {}
             for resource in sorted(claims[j]):
                 buckets = by_resource.setdefault(resource, {})
-                earlier = sorted({i for v in values for i in buckets.get(v, ())})
-                first = next((i for i in earlier if self.co_active(children[i], later)), None)
+                found = [b.first_co_active(machine) for b in map(buckets.get, values) if b is not None]
+                first = min((i for i in found if i is not None), default=None)
                 if first is not None:
                     shared.setdefault(first, []).append(resource)
                 for v in values:
-                    buckets.setdefault(v, []).append(j)
+                    bucket = buckets.get(v)
+                    if bucket is None:
+                        buckets[v] = _Bucket(j, machine)
+                    else:
+                        bucket.add(j, machine)
             for i, resources in shared.items():
                 self.report_conflict(children[i], later, claims[i], claims[j], resources)
 
@@ -153,6 +159,13 @@ class _Analysis:
             resource=names, hint="distinct",
             labels=(label("other-leaf", first.node.span, leaf=first_name, resources=names),))
 
+    def segment(self, scope: Scope, statement: ast.Statement) -> str:
+        """A statement's path segment: its name, a later sibling of the same name with ``#N``."""
+        segments = self.segments.get(id(scope))
+        if segments is None:
+            segments = self.segments[id(scope)] = _segments(scope)
+        return segments[id(statement)]
+
     def path(self, scope: Scope, child: ast.Statement, leaf: ast.Statement) -> str:
         """The path of ``leaf`` from ``scope`` through its ``child`` (SPEC §8's form: names
         joined by '/', a later sibling of the same name with ``#N``)."""
@@ -161,7 +174,7 @@ class _Analysis:
         seen: set[str] = set()
         while todo:
             body, statement, above = todo.pop()
-            here = above + [_segment(body, statement)]
+            here = above + [self.segment(body, statement)]
             if statement is leaf:
                 return "/".join(here)
             below = self.ctx.child_scope(statement)
@@ -229,10 +242,37 @@ class _Analysis:
         return False
 
 
-def _segment(scope: Scope, statement: ast.Statement) -> str:
-    name = statement.node.text
-    nth = sum(1 for s in scope.statements[:scope.statements.index(statement)] if s.node.text == name)
-    return name if nth == 0 else f"{name}#{nth + 1}"
+def _segments(scope: Scope) -> dict[int, str]:
+    """id(statement) -> its path segment, for every statement of a body (one pass)."""
+    segments: dict[int, str] = {}
+    seen: dict[str, int] = {}
+    for statement in scope.statements:
+        name = statement.node.text
+        nth = seen[name] = seen.get(name, 0) + 1
+        segments[id(statement)] = name if nth == 1 else f"{name}#{nth}"
+    return segments
+
+
+class _Bucket:
+    """The children of one body claiming one resource at one priority value, in order, kept
+    as the two that can matter: the first, and the first of another machine than the first's.
+    A later child conflicts with the first earlier one that is co-active with it, that is,
+    not a state of its own machine (:meth:`_Analysis.co_active`)."""
+
+    __slots__ = ("first", "machine", "other")
+
+    def __init__(self, index: int, machine: Machine | None) -> None:
+        self.first, self.machine, self.other = index, machine, None
+
+    def add(self, index: int, machine: Machine | None) -> None:
+        if self.other is None and machine is not self.machine:
+            self.other = index
+
+    def first_co_active(self, machine: Machine | None) -> int | None:
+        """The first child here that a child of ``machine`` (None: of no machine) can run beside."""
+        if self.machine is None or self.machine is not machine:
+            return self.first
+        return self.other
 
 
 def check_resources(ctx: Context, machines: dict[int, Machine]) -> None:
