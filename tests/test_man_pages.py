@@ -163,8 +163,10 @@ def test_the_wheel_installs_the_pages(tmp_path):
                              "-q", "-w", str(tmp_path / "dist"), str(source)],
                             capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr[-2000:]
-    [wheel] = (tmp_path / "dist").glob("playful-*.whl")
+    # the distribution's name is playful-toolchain (playful on PyPI is another project)
+    [wheel] = (tmp_path / "dist").glob("playful_toolchain-*.whl")
     names = zipfile.ZipFile(wheel).namelist()
+    assert "playful/stdlib/ball_tracking.play" in names
     data = {n.split(".data/data/", 1)[1] for n in names if ".data/data/" in n}
     assert {"share/man/man1/playc.1", "share/man/man1/playful.1", "share/man/man5/playful.5"} <= data
     assert {"playful/man/playc.1", "playful/man/playful.1", "playful/man/playful.5"} <= set(names)
