@@ -154,3 +154,14 @@ def test_the_same_seed_gives_the_same_trace():
                 imports=("apollo",))
     assert a.events == b.events
     assert a.samples != c.samples
+
+
+def test_the_mirror_follows_whoever_is_closest():
+    r = run_sim(EXAMPLES / "interaction.play", 26.0, seed=0, options={"scenario": "mirror", "people": "2"},
+                sim="apollo", imports=("apollo",))
+    def nearest(sample):
+        return min(sample["people"], key=lambda p: math.hypot(p["head"][0], p["head"][1]))["name"]
+    assert nearest(r.samples[10]) == "anna" and nearest(r.samples[-1]) == "ben"
+    assert "mirror[person:anna]" in r.running_at(10.0) and "mirror[person:ben]" not in r.running_at(10.0)
+    assert "mirror[person:ben]" in r.running_at(25.5)
+    assert [e for e in r.events if e["ev"] == "contact"] == []

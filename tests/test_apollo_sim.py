@@ -175,3 +175,17 @@ def test_playful_run_sim_apollo_prints_what_the_robot_did(tmp_path):
     events = [json.loads(line) for line in trace.read_text().splitlines()]
     assert any(e["ev"] == "grasped" for e in events)
     assert sum(e["ev"] == "sample" for e in events) == 80
+
+
+def test_rendered_rgbd_perception_finds_the_cup_where_it_is():
+    sim = create("apollo", seed=0, options={"scenario": "handover", "perception": "render", "noise": "0"})
+    sim.check_period(50)
+    for _ in range(150):  # the cup held out in front of the robot
+        sim.step(0.02)
+    seen = {c.color: c for c in sim.robot.cups()}
+    assert set(seen) == {"red"} and seen["red"].held == "person"
+    assert np.linalg.norm(np.subtract(seen["red"].position, sim.driver.cup_position("red"))) < 0.04
+    rgb, depth = sim.robot.camera_image()
+    assert rgb.shape == (120, 168, 3) and depth.shape == (120, 168)
+    assert 0.5 < float(np.median(depth)) < 3.5  # metres: the person and the table, not the clip planes
+    sim.close()

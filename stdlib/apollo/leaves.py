@@ -172,11 +172,21 @@ class Place(Leaf):
     frequency = 50.0
     lift: float = 0.15
     carry_height: float = 0.12
+    smoothing: int = 6      # detections of the place averaged
     target: Key
 
     def start(self) -> None:
         self._phase = "carry"
         self._top = None
+        self._recent, self._stamp = [], None
+
+    def _average(self, place):
+        """The mean of the last detections of the place (a pointing gesture is noisy)."""
+        if place.time_stamp != self._stamp:
+            self._stamp = place.time_stamp
+            self._recent = (self._recent + [place.position])[-self.smoothing:]
+        n = len(self._recent)
+        return tuple(sum(p[i] for p in self._recent) / n for i in range(3))
 
     def tick(self) -> None:
         robot = self.robot
@@ -187,7 +197,7 @@ class Place(Leaf):
         if place is None or not robot.holding:
             return
         offset = robot.held_offset()
-        x, y, z = place.position
+        x, y, z = self._average(place)
         standing = sub((x, y, z + robot.cup_half_height + 0.004), offset)
         hand = robot.hand_position("right")
         if self._phase == "carry":

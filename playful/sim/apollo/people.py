@@ -25,6 +25,7 @@ MIRROR_SECONDS = 15.0
 RAISE_SECONDS = 2.5       # hand from the side to the presentation point (the part starts it at 0.3 s)
 LOWER_SECONDS = 1.5
 POINT_SECONDS = 1.0
+POINT_STRETCH = 0.72      # shoulder-to-hand distance of a pointing arm, fraction of its length
 WAVE_RAMP = 1.5
 WAVE_RADIUS = 0.5       # m, shoulder to the waving hand
 HOLD_OFFSET = (0.08, 0.045)  # m: a person's hand holds a cup this far behind and below its centre
@@ -116,10 +117,12 @@ class Timeline:
         base = np.array((math.sqrt(d * d - y * y), y))
         self.people.append(Person(names[0], base, facing(base)))
         if len(names) > 1:
-            r, bearing = rng.uniform(1.6, 2.0), math.radians(rng.uniform(50, 62))
+            # Far: in the camera's view while it looks at the first person; near: at the table's
+            # left end, clear of it and of the robot's left arm.
+            r, bearing = rng.uniform(1.6, 2.0), math.radians(rng.uniform(16, 22))
             far = np.array((r * math.cos(bearing), r * math.sin(bearing)))
-            d2 = rng.uniform(0.62, 0.78)
-            near = np.array((0.12, math.sqrt(d2 * d2 - 0.12 ** 2)))
+            d2 = rng.uniform(0.76, 0.79)
+            near = np.array((math.sqrt(d2 * d2 - 0.71 ** 2), 0.71))
             self.people.append(Person(names[1], far, facing(far)))
             self.second = (far, near)
         # Draws made now, whatever happens later (same seed, same choices).
@@ -167,10 +170,14 @@ class Timeline:
 
     def _choose_spot(self, cup_positions: list[np.ndarray]) -> np.ndarray:
         for u, v in self.spot_draws:
-            spot = np.array((0.46 + 0.15 * u, -0.40 + 0.28 * v, scene.TABLE_TOP))
+            spot = np.array((0.45 + 0.13 * u, -0.40 + 0.28 * v, scene.TABLE_TOP))
             if all(math.hypot(*(spot[:2] - c[:2])) >= 0.25 for c in cup_positions):
                 return spot
         return np.array((0.55, -0.38, scene.TABLE_TOP))
+
+    def pointer(self) -> str | None:
+        """The name of the person holding a pointing gesture now, or None."""
+        return self.people[0].name if self.spot is not None else None
 
     # ------------------------------------------------------------------ the script
 
@@ -217,8 +224,7 @@ class Timeline:
         elif part == "swap":
             self._swap(anna, tp, t, world)
         elif part == "done_pointing":
-            s = anna.shoulder("left")
-            start = s + 0.98 * (scene.PERSON_UPPER + scene.PERSON_FORE) * self._unit(self.pointing_at - s)
+            start = self._aim(anna)
             anna.left_target = start + smooth(tp / POINT_SECONDS) * (anna.rest_hand("left") - start)
 
     def _start(self, part: str, t: float) -> None:
@@ -255,9 +261,7 @@ class Timeline:
         anna.right_target = start + smooth(tp / LOWER_SECONDS) * (anna.rest_hand("right") - start)
 
     def _point(self, anna: Person, tp: float, world) -> None:
-        s = anna.shoulder("left")
-        reach = 0.98 * (scene.PERSON_UPPER + scene.PERSON_FORE)
-        aim = s + reach * self._unit(self.pointing_at - s)
+        aim = self._aim(anna)
         rest = anna.rest_hand("left")
         anna.left_target = rest + smooth(tp / POINT_SECONDS) * (aim - rest)
         self.spot = self.pointing_at.copy() if tp >= POINT_SECONDS else None
@@ -268,6 +272,14 @@ class Timeline:
                 self.spot = None
                 self._start("done_pointing", self.part_start + tp + REACTION)
                 return
+
+    def _aim(self, anna: Person) -> np.ndarray:
+        """The pointing hand: on the line from the shoulder to the spot, the arm 0.72 stretched and
+        the hand at least 0.22 m short of the spot (clear of the robot's hand placing a cup there)."""
+        s = anna.shoulder("left")
+        to_spot = self.pointing_at - s
+        reach = min(POINT_STRETCH * (scene.PERSON_UPPER + scene.PERSON_FORE), float(np.linalg.norm(to_spot)) - 0.22)
+        return s + reach * self._unit(to_spot)
 
     def _swap(self, anna: Person, tp: float, t: float, world) -> None:
         """The second cup goes from the left hand to the right one in front of the belly, then is

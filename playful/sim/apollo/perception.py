@@ -10,9 +10,9 @@ Two modes, as for nao:
   placed by the depth image; the people's skeletons still come from the skeleton tracker
   (geometric), as an RGB-D camera's tracker would give them.
 
-Pointing: a person whose seen left arm is stretched (shoulder to hand at least 90% of the arm's
-length) and points down and forward has the spot where the line from the shoulder through the
-hand meets the table top, if it lies on the table.
+Pointing: while a person holds a pointing gesture, and their left arm (as seen) is stretched out
+(shoulder to hand at least 65% of the arm's length) and points down and forward, the spot is where
+the line from the shoulder through the hand meets the table top, if it lies on the table.
 """
 
 from __future__ import annotations
@@ -53,11 +53,11 @@ def _t(p) -> tuple[float, float, float]:
 
 def pointed_spot(shoulder, hand) -> tuple[float, float, float] | None:
     """Where the line from ``shoulder`` through ``hand`` meets the table top, if the arm is
-    stretched, points down and forward and the spot is on the table; else None."""
+    stretched out, points down and forward and the spot is on the table; else None."""
     s, h = np.asarray(shoulder, float), np.asarray(hand, float)
     v = h - s
     length = float(np.linalg.norm(v))
-    if length < 0.9 * (scene.PERSON_UPPER + scene.PERSON_FORE) or v[2] > -0.1 * length:
+    if length < 0.65 * (scene.PERSON_UPPER + scene.PERSON_FORE) or v[2] > -0.1 * length:
         return None
     if math.hypot(v[0], v[1]) < 0.3 * length:
         return None
@@ -161,8 +161,12 @@ class Perception:
         return out
 
     def pointings(self) -> dict[str, tuple[float, float, float] | None]:
-        """Per person seen now: the spot they point at on the table, or None."""
-        return self._cached("pointing", lambda: {p.name: pointed_spot(p.shoulder, p.hand) for p in self.people()})
+        """Per person seen now: the spot they point at on the table, or None. The gesture is
+        recognised while the person holds it (the timeline's ground truth); the spot comes from
+        the seen shoulder and hand."""
+        pointer = self.driver.timeline.pointer()
+        return self._cached("pointing", lambda: {
+            p.name: pointed_spot(p.shoulder, p.hand) if p.name == pointer else None for p in self.people()})
 
     def cups(self) -> list[CupSighting]:
         return self._cached("cups", self._cups)
@@ -233,8 +237,12 @@ class RenderPerception(Perception):
         self._thread = threading.get_ident()
         self._rgb = np.zeros((height, width, 3), dtype=np.uint8)
         self._depth = np.zeros((height, width), dtype=np.float32)
+        # The depth buffer is reversed-Z (MuJoCo's renderer reads 0 at the far plane): undo the
+        # perspective projection as mujoco.Renderer does.
         extent = m.stat.extent
-        self._near, self._far = m.vis.map.znear * extent, m.vis.map.zfar * extent
+        near, far = m.vis.map.znear * extent, m.vis.map.zfar * extent
+        c, d = -(far + near) / (far - near), -2.0 * far * near / (far - near)
+        self._depth_c, self._depth_d = -0.5 * c - 0.5, -0.5 * d
 
     def image(self) -> tuple[np.ndarray, np.ndarray]:
         """The head camera's RGB image and depth (metres along the optical axis), rendered once."""
@@ -247,8 +255,7 @@ class RenderPerception(Perception):
         mujoco.mjr_render(viewport, r.scene, r._mjr_context)
         mujoco.mjr_readPixels(self._rgb, self._depth, viewport, r._mjr_context)
         self.frames += 1
-        near, far = self._near, self._far
-        depth = near / (1.0 - self._depth * (1.0 - near / far))
+        depth = self._depth_d / (self._depth.astype(np.float64) + self._depth_c)
         return np.flipud(self._rgb), np.flipud(depth)
 
     def _cups(self) -> list[CupSighting]:

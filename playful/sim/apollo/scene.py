@@ -39,7 +39,7 @@ ARM_JOINTS = 7
 # ---------------------------------------------------------------- the room
 TABLE_TOP = 0.95                 # m above the floor
 TABLE_X = (0.28, 0.75)           # front (robot side) and far edge
-TABLE_Y = (-0.55, 0.55)
+TABLE_Y = (-0.50, 0.50)
 SHOULDER = {"right": (0.0, -0.24, 1.27), "left": (0.0, 0.24, 1.27)}
 NECK = (0.0, 0.0, 1.37)          # pan axis; the tilt axis 0.04 m above it
 CAMERA_OFFSET = (0.07, 0.0, 0.03)  # from the tilt axis
