@@ -187,5 +187,7 @@ def test_rendered_rgbd_perception_finds_the_cup_where_it_is():
     assert np.linalg.norm(np.subtract(seen["red"].position, sim.driver.cup_position("red"))) < 0.04
     rgb, depth = sim.robot.camera_image()
     assert rgb.shape == (120, 168, 3) and depth.shape == (120, 168)
-    assert 0.5 < float(np.median(depth)) < 3.5  # metres: the person and the table, not the clip planes
+    red = (rgb[:, :, 0] > 2 * rgb[:, :, 1].astype(int)) & (rgb[:, :, 0] > 60)
+    along = -(sim.driver.camera_frame()[1].T @ (sim.driver.cup_position("red") - sim.driver.camera_frame()[0]))[2]
+    assert float(np.median(depth[red])) == pytest.approx(along - 0.03, abs=0.03)  # metres, to its near side
     sim.close()
