@@ -18,7 +18,19 @@ script, building the model and creating the renderer. RTF = engine seconds / wal
 the table shows the median over the seeds and the worst. Camera frames: images processed
 per engine second. Targets (2-core machine): >= 30x geometric, >= 10x render.
 
-    .venv/bin/python bench/sim_bench.py [--duration 60] [--seeds 0 1 2] [--kick-table]
+    .venv/bin/python bench/sim_bench.py [--duration 60] [--seeds 0 1 2] [--kick-table] [--apollo]
+
+``--apollo`` measures ``playful run --sim apollo`` instead: ``examples/apollo/interaction.play``,
+scenario ``full``, lock-step, 50 Hz engine, 2 ms physics, for ``--duration`` seconds (default
+36: mirror, handover and place), beside raw ``mj_step`` of the same model in the same run:
+
+- "physics in run": the wall time spent inside ``mj_step`` during the run;
+- "overhead": everything else (engine, leaves, controller, IK, perception, people, samples)
+  as a ratio of that physics time (target <= 1.0x headless geometric);
+- "raw mj_step": the same model stepped alone, as many steps, from the same start, arms held
+  at home (what the physics costs without anything around it);
+- RTF = engine seconds / wall seconds of the run (targets: >= 10x geometric; with the RGB-D
+  head camera rendered at 15 Hz, >= 4x).
 
 ``--kick-table`` re-measures the kick calibration (swing speed -> roll distance) that
 ``playful/sim/nao/driver.py`` ships as ``KICK_TABLE``.
@@ -84,6 +96,71 @@ def bench(duration: float, seeds: list[int]) -> int:
     return 0
 
 
+APOLLO_TARGETS = {"geometric": 10.0, "render": 4.0}
+
+
+def apollo_run(mode: str, seed: int, duration: float) -> dict:
+    from playful.sim import configure_gl, create
+
+    configure_gl()  # before mujoco is imported: headless EGL
+    import mujoco
+
+    from playful.sim.session import SimSession
+    from playful.testing import Scenario
+
+    backend = create("apollo", seed=seed, options={"perception": mode})
+    driver = backend.driver
+    start_state = (driver.data.qpos.copy(), driver.data.ctrl.copy(), driver.data.eq_active.copy(),
+                   driver.data.mocap_pos.copy(), driver.data.mocap_quat.copy())
+    scenario = Scenario(REPO / "examples" / "apollo" / "interaction.play", imports=("apollo",), robot=backend.robot)
+    engine = scenario.engine(duration)
+    session = SimSession(engine, backend)
+    t0 = time.perf_counter()
+    engine.run()
+    run = time.perf_counter() - t0
+    physics = driver.physics_seconds
+    steps = driver.ticks * backend.check_period(engine.frequency)
+    grasped = next((e["t"] for e in engine.trace.events if e["ev"] == "grasped"), None)
+    released = next((e["t"] for e in engine.trace.events if e["ev"] == "released"), None)
+    frames = backend.perception.renders
+    backend.set_event_sink(None)
+    session.finish()
+    # Raw mj_step of the same model, as many steps, from the same start.
+    m = driver.model
+    d = mujoco.MjData(m)
+    qpos, ctrl, eq, mpos, mquat = start_state
+    d.qpos[:], d.ctrl[:], d.eq_active[:], d.mocap_pos[:], d.mocap_quat[:] = qpos, ctrl, eq, mpos, mquat
+    mujoco.mj_forward(m, d)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        mujoco.mj_step(m, d)
+    raw = time.perf_counter() - t0
+    return {"run": run, "physics": physics, "raw": raw, "grasped": grasped, "released": released,
+            "frames": frames / duration}
+
+
+def apollo_bench(duration: float, seeds: list[int]) -> int:
+    print(f"interaction.play on the MuJoCo Apollo (scenario full), {duration:g} s of engine time per run, "
+          f"seeds {seeds}, 50 Hz engine, 2 ms physics; medians over the seeds\n")
+    header = ("perception", "RTF", "physics in run (s)", "raw mj_step (s)", "raw mj_step RTF", "overhead / physics",
+              "RGB-D images/s", "grasped, released at (s)", "target", "verdict")
+    print("| " + " | ".join(header) + " |")
+    print("|" + "|".join("---" for _ in header) + "|")
+    for mode in ("geometric", "render"):
+        results = [apollo_run(mode, seed, duration) for seed in seeds]
+        rtf = statistics.median(duration / r["run"] for r in results)
+        physics = statistics.median(r["physics"] for r in results)
+        raw = statistics.median(r["raw"] for r in results)
+        overhead = statistics.median((r["run"] - r["physics"]) / r["physics"] for r in results)
+        events = "; ".join(f"{r['grasped'] or '-'}, {r['released'] or '-'}" for r in results)
+        target = APOLLO_TARGETS[mode]
+        verdict = "ok" if rtf >= target and (mode == "render" or overhead <= 1.0) else "MISSED"
+        goal = f">= {target:g}x" + (", overhead <= 1.0x" if mode == "geometric" else "")
+        print(f"| {mode} | {rtf:.1f}x | {physics:.2f} | {raw:.2f} | {duration / raw:.1f}x | {overhead:.2f}x | "
+              f"{statistics.median(r['frames'] for r in results):.1f} | {events} | {goal} | {verdict} |")
+    return 0
+
+
 def kick_table() -> int:
     from playful.sim import configure_gl
 
@@ -118,9 +195,13 @@ def main() -> int:
     parser.add_argument("--duration", type=float, default=60.0)
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--kick-table", action="store_true")
+    parser.add_argument("--apollo", action="store_true", help="the Apollo simulation instead of the Nao")
     args = parser.parse_args()
     if args.kick_table:
         return kick_table()
+    if args.apollo:
+        seeds = args.seeds
+        return apollo_bench(args.duration if "--duration" in sys.argv else 36.0, seeds)
     return bench(args.duration, args.seeds)
 
 

@@ -72,6 +72,7 @@ def keep_clear(point, people, table_top: float):
     (their schemes)."""
     p = tuple(point)
     for _ in range(3):
+        start = p
         for person in people:
             for a, b, radius in _SEGMENTS:
                 q = _closest_on_segment(p, getattr(person, a), getattr(person, b))
@@ -83,4 +84,6 @@ def keep_clear(point, people, table_top: float):
                     p = add(q, scale(away, need / max(d, 1e-6)))
         if p[2] < table_top + TABLE_CLEARANCE:
             p = (p[0], p[1], table_top + TABLE_CLEARANCE)
+        if p == start:
+            break
     return p

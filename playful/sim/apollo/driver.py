@@ -20,6 +20,7 @@ holding it lets go. Releasing it deactivates the weld; the cup falls physically.
 from __future__ import annotations
 
 import math
+import time
 
 import mujoco
 import numpy as np
@@ -43,6 +44,7 @@ ENCLOSE_RADIAL = 0.03  # m: a cup's axis this close to the grasp point, ...
 ENCLOSE_AXIAL = 0.035  # ... and its centre this close along the approach axis, is enclosed
 CARTESIAN_SPEED = 0.8  # m/s: the fastest an IK goal moves
 RESEED_ERROR = 0.01   # m: an IK error above this tries again from the home posture (twice a second at most)
+SETTLED_TICKS = 5     # an arm at rest at its target refreshes its feed-forward every this many periods
 WITHDRAW = 0.14       # m: ``place``'s open hand counts as holding until it rose this much
 
 
@@ -64,6 +66,7 @@ class ApolloDriver:
         self.names = people
         self.time = 0.0
         self.ticks = 0
+        self.physics_seconds = 0.0  # wall time inside mj_step (for the benchmark; never in a trace)
         self.events = None  # sink(ev, **fields)
         self.arms = {}
         for side in ("right", "left"):
@@ -89,6 +92,7 @@ class ApolloDriver:
         self._reseed_at = {side: 0.0 for side in self.arms}
         self._goal: dict[str, np.ndarray | None] = {}
         self._goal_time: dict[str, float] = {}
+        self._settled: dict[str, int] = {}
         self.closure = {side: 0.0 for side in self.arms}
         self.closure_target = {side: 0.0 for side in self.arms}
         self.head_pan_act, self.head_tilt_act = m.actuator("head_pan").id, m.actuator("head_tilt").id
@@ -233,8 +237,9 @@ class ApolloDriver:
             return
         self.target[side] = np.clip(q, arm["lower"], arm["upper"])
         self._goal[side] = None  # the next IK goal starts from where the hand is
+        self._settled[side] = 0
 
-    def reach(self, side: str, position, approach=None, weight: float = 1.0, iterations: int = 10) -> float:
+    def reach(self, side: str, position, approach=None, weight: float = 1.0, iterations: int = 5) -> float:
         """Track ``position`` (approach axis along ``approach``, that error weighted ``weight``
         times the default) by IK, warm-started; the desired state becomes the solution. The
         remaining error (m), ``inf`` for a bad position."""
@@ -242,6 +247,7 @@ class ApolloDriver:
         if math.isfinite(err):
             arm = self.arms[side]
             self.target[side] = np.clip(q, arm["lower"], arm["upper"])
+            self._settled[side] = 0
         return err
 
     def solve_ik(self, side: str, position, approach=None, weight: float = 1.0,
@@ -321,8 +327,10 @@ class ApolloDriver:
         self.timeline.update(self.time, self)
         self._pose_people()
         self._sync_person_welds()
+        start = time.perf_counter()
         for _ in range(steps):
             mujoco.mj_step(m, d)
+        self.physics_seconds += time.perf_counter() - start
         self.ticks += 1
         self._contacts()
 
@@ -331,6 +339,9 @@ class ApolloDriver:
         lim = self.vmax * period
         for side, arm in self.arms.items():
             old = self.desired[side]
+            if self._settled.get(side, 0) > 0:  # holding still: bias and command as they were
+                self._settled[side] -= 1
+                continue
             delta = self.target[side] - old
             # One factor for all joints: the desired state moves straight towards the target.
             over = float(np.max(np.abs(delta) / lim))
@@ -341,14 +352,18 @@ class ApolloDriver:
             # Inverse-dynamics feed-forward: gravity and Coriolis now, and the damping term's
             # desired velocity (the actuator's bias only sees -Kd qd).
             d.qfrc_applied[dadr] = d.qfrc_bias[dadr] + arm["kd"] * ((new - old) / period)
+            if not np.any(delta) and float(np.max(np.abs(d.qvel[dadr]))) < 1e-3:
+                self._settled[side] = SETTLED_TICKS
 
     def _hand_commands(self, period: float) -> None:
         d = self.data
         for side, arm in self.arms.items():
             c = self.closure[side]
+            if c == self.closure_target[side] and self.ticks:
+                continue
             c += max(-HAND_SPEED * period, min(HAND_SPEED * period, self.closure_target[side] - c))
             self.closure[side] = c
-            d.ctrl[arm["fingers"]] = np.tile((-0.45 + 0.5 * c, 0.15 * c), 3)
+            d.ctrl[arm["fingers"]] = (-0.45 + 0.5 * c, 0.15 * c) * 3
 
     def _enclosed(self) -> str | None:
         """The cup the right hand's fingers enclose now, if any."""
@@ -423,6 +438,8 @@ class ApolloDriver:
         quat = np.zeros(4)
         for person in self.timeline.people:
             pts = person.pose()
+            if not person.moved:
+                continue
             base = person.base
             yaw = person.yaw
             mid = self.mocap

@@ -40,19 +40,25 @@ def smooth(u: float) -> float:
 
 def elbow_of(shoulder: np.ndarray, hand: np.ndarray, bend: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(elbow, hand) of a two-link arm reaching for ``hand``: the elbow bends towards ``bend``; a
-    hand out of reach is pulled back onto the reachable sphere."""
+    hand out of reach is pulled back onto the reachable sphere. (Plain floats: numpy's per-call
+    cost would dominate on three-vectors.)"""
     l1, l2 = scene.PERSON_UPPER, scene.PERSON_FORE
-    v = hand - shoulder
-    d = float(np.linalg.norm(v))
-    u = v / d if d > 1e-9 else -UP
+    sx, sy, sz = float(shoulder[0]), float(shoulder[1]), float(shoulder[2])
+    vx, vy, vz = float(hand[0]) - sx, float(hand[1]) - sy, float(hand[2]) - sz
+    d = math.sqrt(vx * vx + vy * vy + vz * vz)
+    ux, uy, uz = (vx / d, vy / d, vz / d) if d > 1e-9 else (0.0, 0.0, -1.0)
     d = min(max(d, abs(l1 - l2) + 0.02), l1 + l2 - 1e-4)
-    hand = shoulder + d * u
     a = (l1 * l1 - l2 * l2 + d * d) / (2 * d)
     h = math.sqrt(max(0.0, l1 * l1 - a * a))
-    b = bend - (bend @ u) * u
-    nb = float(np.linalg.norm(b))
-    b = b / nb if nb > 1e-9 else np.cross(u, UP) / max(1e-9, float(np.linalg.norm(np.cross(u, UP))))
-    return shoulder + a * u + h * b, hand
+    bx, by, bz = float(bend[0]), float(bend[1]), float(bend[2])
+    k = bx * ux + by * uy + bz * uz
+    bx, by, bz = bx - k * ux, by - k * uy, bz - k * uz
+    nb = math.sqrt(bx * bx + by * by + bz * bz)
+    if nb < 1e-9:  # bending straight along the arm: any perpendicular
+        bx, by, bz, nb = uy, -ux, 0.0, max(1e-9, math.hypot(ux, uy))
+    bx, by, bz = bx / nb, by / nb, bz / nb
+    elbow = np.array((sx + a * ux + h * bx, sy + a * uy + h * by, sz + a * uz + h * bz))
+    return elbow, np.array((sx + d * ux, sy + d * uy, sz + d * uz))
 
 
 @dataclass
@@ -66,6 +72,8 @@ class Person:
     right_target: np.ndarray = field(default_factory=lambda: np.zeros(3))
     holds: dict[str, str] = field(default_factory=dict)   # "l_hand"/"r_hand" -> cup colour
     points: dict[str, np.ndarray] = field(default_factory=dict)  # computed by pose()
+    moved: bool = True
+    _key: tuple = ()
 
     @property
     def forward(self) -> np.ndarray:
@@ -86,7 +94,13 @@ class Person:
         return self.shoulder(side) + 0.06 * self.forward + s * 0.05 * self.left - 0.56 * UP
 
     def pose(self) -> dict[str, np.ndarray]:
-        """The key points: head, both shoulders, elbows and hands."""
+        """The key points: head, both shoulders, elbows and hands (``moved``: since the last call)."""
+        key = (float(self.base[0]), float(self.base[1]), self.yaw, *map(float, self.left_target),
+               *map(float, self.right_target))
+        self.moved = key != self._key
+        if not self.moved:
+            return self.points
+        self._key = key
         out = {"head": np.array((self.base[0], self.base[1], scene.PERSON_HEAD_HEIGHT))}
         for side, target, key in (("left", self.left_target, ""), ("right", self.right_target, "right_")):
             shoulder = self.shoulder(side)

@@ -77,13 +77,25 @@ class Camera:
         self.width, self.height = width, height
         self.tan_y = math.tan(math.radians(scene.CAMERA_FOVY / 2))
         self.tan_x = self.tan_y * width / height
+        self._frame = None
 
     def frame(self) -> tuple[np.ndarray, np.ndarray]:
-        return self.driver.camera_frame()
+        """Optical centre and rotation now (read once per engine tick)."""
+        tick = self.driver.ticks
+        if self._frame is None or self._frame[0] != tick:
+            c, r = self.driver.camera_frame()
+            self._frame = (tick, c, r, tuple(map(float, c)), tuple(map(float, r.T.reshape(9))))
+        return self._frame[1], self._frame[2]
 
-    def local(self, point) -> np.ndarray:
-        c, r = self.frame()
-        return r.T @ (np.asarray(point, float) - c)
+    def local(self, point) -> tuple[float, float, float]:
+        """A world point in the camera frame (x right, y up, z backwards). Plain floats: this runs
+        for every gaze evaluation, where numpy's per-call cost would dominate."""
+        self.frame()
+        cx, cy, cz = self._frame[3]
+        r = self._frame[4]
+        dx, dy, dz = float(point[0]) - cx, float(point[1]) - cy, float(point[2]) - cz
+        return (r[0] * dx + r[1] * dy + r[2] * dz, r[3] * dx + r[4] * dy + r[5] * dz,
+                r[6] * dx + r[7] * dy + r[8] * dz)
 
     def in_view(self, point) -> bool:
         x, y, z = self.local(point)
@@ -114,7 +126,8 @@ class Perception:
         self.rng = rng
         self.noise = noise
         self.camera = Camera(driver, width, height)
-        self.frames = 0
+        self.frames = 0   # perception frames processed (skeletons and cup detections)
+        self.renders = 0  # RGB-D images rendered
         self._cache: dict[str, tuple[int, object]] = {}
         m = driver.model
         self.person_geoms = {n: {m.geom(f"{n}_{p}").id for p in scene.PERSON_PARTS} for n in driver.names}
@@ -152,7 +165,8 @@ class Perception:
             pts = person.points
             geoms = self.person_geoms[person.name]
             keys = ("head", "shoulder", "elbow", "hand", "right_hand")
-            noisy = {k: self._noisy(pts[k]) for k in keys}  # drawn whether seen or not: runs stay comparable
+            draws = self.noise * self.rng.normal(0.0, 1.0, (len(keys), 3))  # whether seen or not: runs stay comparable
+            noisy = {k: pts[k] + draws[i] for i, k in enumerate(keys)}
             if not any(self.visible(pts[k], geoms) for k in ("head", "hand", "right_hand", "shoulder")):
                 continue
             head = noisy["head"]
@@ -184,6 +198,7 @@ class GeometricPerception(Perception):
     mode = "geometric"
 
     def _cups(self) -> list[CupSighting]:
+        self.frames += 1
         d = self.driver
         out = []
         for c in d.cups:
@@ -254,11 +269,12 @@ class RenderPerception(Perception):
         viewport = mujoco.MjrRect(0, 0, self.camera.width, self.camera.height)
         mujoco.mjr_render(viewport, r.scene, r._mjr_context)
         mujoco.mjr_readPixels(self._rgb, self._depth, viewport, r._mjr_context)
-        self.frames += 1
+        self.renders += 1
         depth = self._depth_d / (self._depth.astype(np.float64) + self._depth_c)
         return np.flipud(self._rgb), np.flipud(depth)
 
     def _cups(self) -> list[CupSighting]:
+        self.frames += 1
         rgb, depth = self.image()
         channels = rgb.astype(np.int16)
         c, rot = self.camera.frame()
