@@ -131,15 +131,17 @@ def list_command(memory, type_name, as_json) -> None:
 @guarded
 @_connection
 def watch_command(memory, type_name, count) -> None:
-    """Print each change from the network as it comes (put, delete, writer lost) until Ctrl-C."""
+    """Print each change from the network as it comes until Ctrl-C: put, delete, and writer lost
+    (a writer gone, with the keys it had written last)."""
     from playful.remote import DELETE, LOST, PUT
 
     seen = threading.Event()
     shown = [0]
     lock = threading.Lock()
 
-    def show(update) -> None:
-        if update.key is not None and type_name and update.key.type != type_name:
+    def show(update, keys) -> None:
+        keys = [k for k in keys if not type_name or k.type == type_name]
+        if not keys:  # another type's, or a writer that had written nothing (of that type)
             return
         if update.kind == PUT:
             line = f"put {update.key} {json.dumps(json.loads(update.payload)['scheme'], sort_keys=True)}"
@@ -147,7 +149,8 @@ def watch_command(memory, type_name, count) -> None:
             line = f"delete {update.key}"
         else:
             assert update.kind == LOST
-            line = f"writer lost {update.writer}"
+            kept = "deleted" if memory.replica.on_writer_lost == "delete" else "kept"
+            line = f"writer lost {update.writer}: {', '.join(map(str, keys))} {kept}"
         with lock:
             click.echo(line)
             sys.stdout.flush()

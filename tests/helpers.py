@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import socket
 from pathlib import Path
 
 from playful.syntax import ast, dump, parse_text
@@ -41,3 +42,10 @@ def golden(path: Path, text: str) -> None:
         path.write_text(text, "utf-8")
     assert path.exists(), f"missing golden {path}; run with PLAYFUL_UPDATE_GOLDEN=1"
     assert text == path.read_text("utf-8")
+
+
+def free_endpoint() -> str:
+    """A zenoh endpoint on a free TCP port of 127.0.0.1 (``tcp/127.0.0.1:PORT``)."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return f"tcp/127.0.0.1:{s.getsockname()[1]}"

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import json
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -14,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from helpers import DATA
+from helpers import DATA, free_endpoint
 
 from playful import remote
 from playful.api import Key
@@ -23,12 +22,6 @@ pytestmark = pytest.mark.slow
 
 GREET = DATA / "remote" / "greet.play"
 ANNOUNCE = DATA / "remote" / "announce.play"
-
-
-def free_endpoint() -> str:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return f"tcp/127.0.0.1:{s.getsockname()[1]}"
 
 
 class Run:
@@ -175,6 +168,11 @@ def test_two_engines_share_one_memory(tmp_path, runs):
     # bob, pushed by the first engine, is greeted by the second; its greeting noticed by the first
     second.wait(has("start", path="greet[person:bob]"), "greet of bob")
     first.wait(has("start", path="noticed[greeted:bob]"), "noticed of greeted:bob")
+    # a writer connected to the first engine reaches the second through it, from its first push
+    with remote.connect(connect=[here]) as memory:
+        memory.push("person", {"name": "Cy"}, id="cy")
+    second.wait(has("start", path="greet[person:cy]"), "greet of cy")
+    first.wait(has("start", path="noticed[greeted:cy]"), "noticed of greeted:cy")
     assert first.stop() == 0 and second.stop() == 0
 
 
@@ -216,3 +214,40 @@ def test_malformed_input_is_dropped_with_one_warning_per_writer(tmp_path, runs):
     assert engine.stop() == 0
     assert "8 malformed inputs dropped" in engine.stderr()
     assert not any(e["ev"] == "fault" for e in engine.events())
+
+
+def playful_memory(*args: str, timeout: float = 30) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "playful.cli.playful", "memory", *args],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_playful_memory_lists_watches_pushes_and_deletes(tmp_path):
+    here = free_endpoint()
+    with remote.connect(listen=[here]) as memory:
+        memory.push("person", {"name": "Ann", "pos": [1, 2]}, id="a/1")
+        listed = playful_memory("list", "--json", "--connect", here)
+        assert listed.returncode == 0, listed.stderr
+        assert json.loads(listed.stdout) == {"type": "person", "id": "a/1", "writer": memory.writer,
+                                             "scheme": {"name": "Ann", "pos": [1, 2]}}
+        with open(tmp_path / "watch.out", "w") as out:
+            watch = subprocess.Popen([sys.executable, "-m", "playful.cli.playful", "memory", "watch", "person",
+                                      "--count", "3", "--connect", here], stdout=out, stderr=subprocess.PIPE,
+                                     text=True)
+        try:
+            assert "watching playful/default/memory" in watch.stderr.readline()
+            pushed = playful_memory("push", "person", "bo", '{"name": "Bo"}', "--connect", here)
+            assert pushed.returncode == 0 and "pushed person:bo" in pushed.stderr
+            poll(lambda: Key("person", "bo") in memory, "person:bo pushed from the shell")
+            assert memory.pull(Key("person", "bo")).name == "Bo"
+            deleted = playful_memory("delete", "person:a/1", "--connect", here)
+            assert deleted.returncode == 0, deleted.stderr
+            poll(lambda: Key("person", "a/1") not in memory, "person:a/1 deleted from the shell")
+            assert watch.wait(timeout=30) == 0
+        finally:
+            if watch.poll() is None:
+                watch.kill()
+                watch.wait()
+        lines = (tmp_path / "watch.out").read_text().splitlines()
+        # the push's process left before the delete's began
+        assert lines[0] == 'put person:bo {"name": "Bo"}' and lines[2] == "delete person:a/1", lines
+        assert lines[1].startswith("writer lost ") and lines[1].endswith(": person:bo kept"), lines

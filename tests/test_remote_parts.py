@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import socket
 import subprocess
 import sys
 import time
@@ -15,19 +14,13 @@ from types import SimpleNamespace
 
 import pytest
 
-from helpers import DATA
+from helpers import DATA, free_endpoint
 
 from playful.api import Key
 from playful.remote.codec import MAX_VALUE_BYTES, ValueProblem, decode, encode, scheme_fields
 from playful.remote.keys import KeyProblem, KeySpace
 from playful.remote.session import RemoteError
 from playful.remote.settings import resolve
-
-
-def free_endpoint() -> str:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return f"tcp/127.0.0.1:{s.getsockname()[1]}"
 
 
 def test_ids_are_percent_encoded_into_one_chunk_and_decoded_back():

@@ -16,6 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from helpers import free_endpoint
+
 from playful.sim.nao import NaoBackend
 from playful.sim.nao.camera_stream import decode_frame, detect
 
@@ -48,8 +50,6 @@ def test_a_published_frame_is_detected_as_the_render_perception_detects_it():
 
 @pytest.mark.slow
 def test_algorithm2_follows_a_ball_detected_in_another_process(tmp_path):
-    from test_remote_memory import free_endpoint
-
     here = free_endpoint()
     trace = tmp_path / "t.jsonl"
     with open(tmp_path / "run.err", "w") as err:

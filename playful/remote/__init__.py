@@ -78,16 +78,18 @@ class RemoteMemory(Memory):
         """The writer of the key's current value."""
         return self.replica.writer_of(key)
 
-    def listen(self, callback: Callable[[Update], None]) -> None:
-        """Call ``callback(update)`` (on zenoh's threads) after each change from the network."""
+    def listen(self, callback: Callable[[Update, list[Key]], None]) -> None:
+        """Call ``callback(update, keys)`` (on zenoh's threads) after each change from the network;
+        ``keys``: the key put or deleted, or for a writer lost the keys it had written last."""
         self._listeners.append(callback)
 
     def _arrived(self, update: Update) -> None:
         with self._applying:
+            keys = self.replica.written_by(update.writer) if update.kind == LOST else [update.key]
             self.replica.apply(update)
             self.take_events()
         for callback in list(self._listeners):
-            callback(update)
+            callback(update, keys)
 
     def close(self) -> None:
         """Leave the system (the others see this writer go)."""

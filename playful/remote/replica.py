@@ -204,7 +204,7 @@ class Replica:
         self.stats.lost += 1
         delete = self.on_writer_lost == "delete"
         with self._lock:
-            keys = [k for k, w in self._last_writer.items() if w == writer]
+            keys = [k for k, w in self._last_writer.items() if w == writer]  # as written_by, locked once
             if delete:
                 for key in keys:
                     del self._last_writer[key]
@@ -301,6 +301,11 @@ class Replica:
             pass
 
     # ------------------------------------------------------------------ reading
+
+    def written_by(self, writer: str) -> list[Key]:
+        """The keys whose current value ``writer`` wrote."""
+        with self._lock:
+            return [k for k, w in self._last_writer.items() if w == writer]
 
     def writer_of(self, key: Key) -> str | None:
         """The writer of a key's current value."""

@@ -36,9 +36,12 @@ def check_endpoint(endpoint: str, option: str = "endpoint") -> str:
 
 def make_config(listen=(), connect=(), config_file: str | Path | None = None):
     """A zenoh ``Config``: the file's (zenoh's defaults without one), then the endpoints given.
-    Naming endpoints turns multicast scouting off: the topology is the one given. Connecting
-    must succeed within :data:`CONNECT_TIMEOUT_MS` (a ``connect`` endpoint nobody listens on is
-    an error, not a silent wait)."""
+    Naming endpoints turns multicast scouting off: the topology is the one given, in which a
+    process that listens is a zenoh router and one that only connects is a client (unless the
+    file names a mode), so everything reaches everyone through the listeners from the first
+    message on (peers would each need a direct link to every other first). Connecting must
+    succeed within :data:`CONNECT_TIMEOUT_MS` (a ``connect`` endpoint nobody listens on is an
+    error, not a silent wait)."""
     import zenoh
 
     for e in listen:
@@ -58,6 +61,8 @@ def make_config(listen=(), connect=(), config_file: str | Path | None = None):
     try:
         if listen or connect:
             config.insert_json5("scouting/multicast/enabled", "false")
+            if config.get_json("mode") in (None, "null"):
+                config.insert_json5("mode", '"router"' if listen else '"client"')
         if listen:
             config.insert_json5("listen/endpoints", json.dumps(list(listen)))
         if connect:
