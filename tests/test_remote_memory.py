@@ -229,10 +229,10 @@ def test_playful_memory_lists_watches_pushes_and_deletes(tmp_path):
         assert listed.returncode == 0, listed.stderr
         assert json.loads(listed.stdout) == {"type": "person", "id": "a/1", "writer": memory.writer,
                                              "scheme": {"name": "Ann", "pos": [1, 2]}}
-        with open(tmp_path / "watch.out", "w") as out:
+        out = tmp_path / "watch.out"
+        with open(out, "w") as stdout:
             watch = subprocess.Popen([sys.executable, "-m", "playful.cli.playful", "memory", "watch", "person",
-                                      "--count", "3", "--connect", here], stdout=out, stderr=subprocess.PIPE,
-                                     text=True)
+                                      "--connect", here], stdout=stdout, stderr=subprocess.PIPE, text=True)
         try:
             assert "watching playful/default/memory" in watch.stderr.readline()
             pushed = playful_memory("push", "person", "bo", '{"name": "Bo"}', "--connect", here)
@@ -242,12 +242,15 @@ def test_playful_memory_lists_watches_pushes_and_deletes(tmp_path):
             deleted = playful_memory("delete", "person:a/1", "--connect", here)
             assert deleted.returncode == 0, deleted.stderr
             poll(lambda: Key("person", "a/1") not in memory, "person:a/1 deleted from the shell")
+            poll(lambda: "delete person:a/1" in out.read_text(), "the delete in the watch")
+            watch.send_signal(signal.SIGINT)
             assert watch.wait(timeout=30) == 0
         finally:
             if watch.poll() is None:
                 watch.kill()
                 watch.wait()
-        lines = (tmp_path / "watch.out").read_text().splitlines()
-        # the push's process left before the delete's began
-        assert lines[0] == 'put person:bo {"name": "Bo"}' and lines[2] == "delete person:a/1", lines
-        assert lines[1].startswith("writer lost ") and lines[1].endswith(": person:bo kept"), lines
+    lines = out.read_text().splitlines()
+    changes = [line for line in lines if not line.startswith("writer lost ")]
+    assert changes == ['put person:bo {"name": "Bo"}', "delete person:a/1"], lines
+    # the push's process left: when the watch heard of it after its put, it names the key
+    assert all(line.endswith(": person:bo kept") for line in lines if line.startswith("writer lost ")), lines

@@ -208,3 +208,22 @@ def test_a_remote_push_is_applied_at_a_tick_boundary_stamped_with_engine_time():
             assert other.replica.stats.puts == 1  # greeted:ann only: person:ann never came back
     finally:
         memory.close()
+
+
+def test_a_put_heard_after_its_writer_was_lost_is_deleted_already_under_delete():
+    from playful.engine.memory import Memory
+    from playful.remote.codec import decode, encode
+    from playful.remote.replica import LOST, PUT, Replica, Update
+    from playful.remote.session import open_session
+
+    session = open_session([free_endpoint()], [])
+    try:
+        for policy, kept in (("delete", False), ("keep", True)):
+            store = Memory(lambda: 0.0)
+            replica = Replica(session, "default", store, lambda update: None, on_writer_lost=policy)
+            payload = encode({"a": 1}, "w9")
+            replica.apply(Update(LOST, None, "w9"))
+            replica.apply(Update(PUT, Key("x", "1"), "w9", decode(payload), payload))
+            assert (Key("x", "1") in store) is kept
+    finally:
+        session.close()

@@ -73,6 +73,7 @@ class Replica:
         self._joining: list[Update] | None = None
         self._declared: list[Any] = []
         self._here = threading.local()      # .applying: this thread applies a remote change
+        self._gone: set[str] = set()        # writers lost (a zenoh session id never comes back)
         self._closed = False
 
     # ------------------------------------------------------------------ set-up
@@ -183,6 +184,8 @@ class Replica:
         store, stats = self.store, self.stats
         if update.kind == PUT:
             key = update.key
+            if update.writer in self._gone and self.on_writer_lost == "delete":
+                return  # its put came after its liveliness token went: it is deleted already
             store.push(key.type, update.value.scheme, key.id)
             with self._lock:
                 self._payloads[key] = update.payload
@@ -202,6 +205,7 @@ class Replica:
     def _writer_lost(self, writer: str) -> None:
         """A writer's liveliness token went away: its keys are deleted or kept, per the policy."""
         self.stats.lost += 1
+        self._gone.add(writer)
         delete = self.on_writer_lost == "delete"
         with self._lock:
             keys = [k for k, w in self._last_writer.items() if w == writer]  # as written_by, locked once

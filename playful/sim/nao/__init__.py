@@ -203,6 +203,7 @@ class NaoBackend(Backend):
                                                   cameras=values["cameras"])
         self.battery = Battery(values["battery"], values["battery_drain"], values["battery_charge"])
         self.robot = MujocoNao(driver, self.perception, self.battery)
+        self._camera_stream = self.perception if isinstance(self.perception, CameraStream) else None
         self._steps: int | None = None
         self._k = 0
         self._frequency = None
@@ -221,8 +222,8 @@ class NaoBackend(Backend):
         self.driver.events = sink
 
     def attach(self, engine) -> None:
-        if isinstance(self.perception, CameraStream):
-            self.perception.connect(frame_publisher(engine.memory))
+        if self._camera_stream is not None:
+            self._camera_stream.connect(frame_publisher(engine.memory))
 
     def step(self, seconds: float) -> None:
         steps = self._steps
@@ -235,8 +236,8 @@ class NaoBackend(Backend):
             self._events("battery_empty")
         if self.battery.empty:
             self.driver.set_walk(0.0, 0.0, 0.0)
-        if isinstance(self.perception, CameraStream):
-            self.perception.after_step(self.driver.time)
+        if self._camera_stream is not None:
+            self._camera_stream.after_step(self.driver.time)
 
     def sample(self) -> dict[str, Any]:
         d = self.driver
