@@ -8,7 +8,6 @@ random spacing, wrapping, indentation and comments.
 
 from __future__ import annotations
 
-import json
 import tempfile
 from pathlib import Path
 
@@ -18,6 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from playful.cli import playc
+from playful.ir.identity import ir_sha256
 from playful.pipeline import check_file, compile_file
 from playful.syntax import dump, parse_text
 from playful.syntax.fmt import format_text
@@ -26,27 +26,15 @@ from helpers import PAPER
 
 REPO = Path(__file__).parent.parent
 SCRIPTS = sorted([*PAPER.glob("*.play"), *(REPO / "examples").glob("*.play")])
-NOT_MEANING = {"span", "statement_span", "sources", "generator"}
-
-
 def meaning(path: Path) -> str:
-    """What a script means: its IR without spans and sources, else AST and diagnostics."""
+    """What a script means: its IR's identity (SPEC §12: the IR less its sources and
+    spans), else its AST and diagnostics."""
     compiled = compile_file(path, display=path.name, imports=("nao",))
     if compiled.ir is not None:
-        from playful.ir.serialize import dump as dump_ir
-
-        return json.dumps(_without(json.loads(dump_ir(compiled.ir))), sort_keys=True)
+        return ir_sha256(compiled.ir)
     module, _ = parse_text(path.read_text("utf-8"), path.name)
     result = check_file(path, display=path.name, imports=("nao",))
     return dump.module(module) + "\n" + "\n".join(f"{d.code} {d.message}" for d in result.diagnostics)
-
-
-def _without(value):
-    if isinstance(value, dict):
-        return {k: _without(v) for k, v in value.items() if k not in NOT_MEANING}
-    if isinstance(value, list):
-        return [_without(v) for v in value]
-    return value
 
 
 def comments(text: str) -> list[str]:

@@ -7,14 +7,11 @@ Nothing here speaks LSP: a :class:`Fix` is a title, the diagnostic it answers, a
 from __future__ import annotations
 
 import difflib
-import re
 from dataclasses import dataclass
 
+from ..check import noqa
 from ..diagnostics.model import Diagnostic
 from .analysis import Analysis
-
-_NOQA = re.compile(r"#\s*noqa(?P<colon>:\s*(?P<codes>[A-Za-z][\w-]*(?:\s*,\s*[A-Za-z][\w-]*)*))?\s*$",
-                   re.IGNORECASE)
 
 
 @dataclass(frozen=True, slots=True)
@@ -62,17 +59,13 @@ def _noqa(analysis: Analysis, d: Diagnostic) -> tuple[int, int, str] | None:
     if not source.is_script:
         return None
     line, _ = source.line_col(d.span.start)
+    existing = noqa.suppressions(analysis.root.module, analysis.result.sources).get(line)
+    if existing is not None:
+        if existing.codes is None:
+            return None  # a bare noqa suppresses every code already
+        at = max(span.end for span in [*existing.codes.values(), *(s for _, s in existing.unknown)])
+        return at, at, f", {d.code}"
     line_start = source.offset_of(line, 1)
     line_end = line_start + len(source.line_text(line))
-    for comment in analysis.root.module.comments:
-        if not line_start <= comment.span.start < line_end:
-            continue
-        match = _NOQA.search(comment.text)
-        if match is None:
-            break
-        if match.group("colon") is None:
-            return None  # a bare noqa suppresses every code already
-        at = comment.span.start + match.end("codes")
-        return at, at, f", {d.code}"
     content_end = line_start + len(source.line_text(line).rstrip())
     return content_end, line_end, f"  # noqa: {d.code}"
