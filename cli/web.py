@@ -112,9 +112,8 @@ class LiveWeb:
         if self.server is None:
             return
         self.server.run_over = True
-        with self.history.lock:
-            self.history.finished = True
-            self.history.version += 1
+        self.history.finished = True
+        self.history.touch()
         try:
             if reason != "interrupt":
                 print("playful: the run has ended; its view is served until Ctrl-C", file=sys.stderr)

@@ -207,7 +207,7 @@ def test_pause_step_resume_and_push_are_traced_and_replay_exactly(script, tmp_pa
     # writer's push at tick 0 and the page's at tick 1 both spawn at tick 1; writer re-creates red at 0.5
     assert [(e["t"], e["key"]) for e in spawned] == [(0.02, "ball:red"), (0.02, "ball:blue"), (0.52, "ball:red")]
     assert any(e["ev"] == "despawn" and e["key"] == "ball:red" and e["t"] == 0.02 for e in events)
-    assert history.head.memory["ball:blue"]["scheme"] == {"x": 1}  # the page's values, untraced
+    assert history.state_at(None).memory["ball:blue"]["scheme"] == {"x": 1}  # the page's values, untraced
     assert not any(e["ev"] in ("eval", "push") for e in events)
     second = tmp_path / "replayed.jsonl"
     with TraceFile(second) as out:

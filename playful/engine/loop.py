@@ -122,7 +122,10 @@ class Engine:
         if options.trace_values or options.observers:
             from .values import record_values
 
-            self.values = record_values(self, trace.event if options.trace_values else trace.note)
+            if options.trace_values:
+                self.values = record_values(self, trace.event)
+            else:  # values for the listeners only: sampled at the rate a live view draws
+                self.values = record_values(self, trace.note, sampled=True)
 
     @property
     def running(self) -> set[LeafInstance]:

@@ -28,7 +28,7 @@ def blocked_by(engine, leaf):
 
 def _values(engine, inst) -> dict:
     recorder = engine.values
-    return recorder.last.get(inst.path, {}) if recorder is not None else {}
+    return recorder.values_of(inst) if recorder is not None else {}
 
 
 def _priority(engine, inst) -> str:

@@ -6,7 +6,13 @@ instance ``path``, ``key``), ``fault`` (``path``, ``error``), ``active``/
 ``inactive`` (a composite statement instance's activation changed),
 ``blocked``/``unblocked`` (an active leaf denied a resource: ``resource``, ``by``),
 ``initial`` (a machine's first state, ``path``, ``state``), ``sample`` (a
-sim's ground truth), and a first ``run`` record with the run's settings. Nothing in a lock-step trace varies between runs.
+sim's ground truth), ``command`` (a web view's pause, step, resume, push or delete, at the
+tick it applied), with ``--trace-values`` ``eval``, ``push`` and ``delete``
+(:mod:`.values`), and a first ``run`` record with the run's settings, ``script`` and
+``ir_sha256``. Nothing in a lock-step trace varies between runs.
+
+Listeners (:meth:`Trace.listen`, a live web view) get every event as a record, and the
+values only they want (:meth:`Trace.note`); without one, nothing is added to the event path.
 
 Written as it goes (SPEC §14): events wait in memory as whole lines and are written by
 :meth:`Trace.flush` — when 512 are waiting, by the engine at the end of every second of
@@ -67,14 +73,18 @@ class Trace:
     def listen(self, listener: Callable[[dict[str, Any]], None]) -> None:
         """Call ``listener(record)`` with every event from now on, and with every
         :meth:`note`. The first listener wraps :meth:`event`; without one it is untouched."""
-        self.listeners.append(listener)
-        if len(self.listeners) > 1:
+        listeners = self.listeners
+        listeners.append(listener)
+        if len(listeners) > 1:
             return
         write = self.event
 
         def event(ev: str, **fields: Any) -> None:
-            write(ev, **fields)
-            self.note(ev, **fields)
+            if self.stream is not None or self.keep:
+                write(ev, **fields)
+            record = {"t": self.now, "ev": ev, **fields}
+            for listener in listeners:
+                listener(record)
 
         self.event = event
 

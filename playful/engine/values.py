@@ -10,13 +10,14 @@ evaluated and give no event (the IR says them).
 Nothing here is on the engine's path unless asked for: :func:`record_values` wraps the
 compiled clauses and the memory's ``push``/``delete`` of one engine, and only then.
 Values go to ``emit`` (the trace's ``event`` to record them, or its ``note`` to tell
-only its listeners) and stay readable in :attr:`ValueRecorder.last`.
+only its listeners) and stay readable through :meth:`ValueRecorder.values_of`.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+import time
 from typing import Any, Callable
 
 from ..api import Key
@@ -73,44 +74,61 @@ def _scalar(value: Any) -> Any:
 class ValueRecorder:
     """Records one engine's clause values and memory changes into ``emit(ev, **fields)``.
 
-    ``last``: statement instance path -> {clause: its latest value}."""
+    :meth:`values_of` gives a statement instance's latest values, {clause: value}."""
 
     def __init__(self, emit: Callable[..., None]) -> None:
         self.emit = emit
-        self.last: dict[str, dict[str, Any]] = {}
-        self._owner: dict[str, Any] = {}  # path -> the instance the values belong to
+        self._by_inst: dict[Any, dict[str, Any]] = {}  # statement instance -> clause -> raw value
+        self._prune_at = 4096
+
+    @property
+    def last(self) -> dict[str, dict[str, Any]]:
+        """Instance path -> {clause: its latest value (as JSON)}."""
+        return {inst.path: {c: _scalar(v) for c, v in values.items()} for inst, values in self._by_inst.items()}
+
+    def values_of(self, inst) -> dict[str, Any]:
+        return {c: _scalar(v) for c, v in self._by_inst.get(inst, {}).items()}
 
     def note(self, inst, clause: str, value: Any) -> None:
-        path = inst.path
-        values = self.last.get(path)
-        if values is None or self._owner.get(path) is not inst:  # a new instance at this path
-            values = self.last[path] = {}
-            self._owner[path] = inst
-        value = _scalar(value)
-        previous = values.get(clause, _UNSEEN)
-        if previous is _UNSEEN or previous != value or type(previous) is not type(value):
-            values[clause] = value
-            self.emit("eval", path=path, clause=clause, value=value)
+        values = self._by_inst.get(inst)
+        if values is None:
+            values = self._by_inst[inst] = {}
+            if len(self._by_inst) > self._prune_at:
+                self._prune()
+        old = values.get(clause, _UNSEEN)
+        if old is value or (old == value and type(old) is type(value)):
+            return  # the common case: no change
+        values[clause] = value
+        self.emit("eval", path=inst.path, clause=clause, value=_scalar(value))
+
+    def _prune(self) -> None:
+        """Forget despawned instances (no longer in their slot); in place, as closures hold it."""
+        by_inst = self._by_inst
+        for inst in [i for i in by_inst if i not in i.composite.slots[i.statement.index].instances]:
+            del by_inst[inst]
+        self._prune_at = max(4096, 2 * len(by_inst))
 
     def clause(self, fn: Callable[[Any], Any], clause: str) -> Callable[[Any], Any]:
+        note, by_inst = self.note, self._by_inst
+
         def recorded(inst):
             value = fn(inst)
-            self.note(inst, clause, value)
+            values = by_inst.get(inst)
+            if values is None or values.get(clause, _UNSEEN) is not value:  # else: the same bool
+                note(inst, clause, value)
             return value
         return recorded
 
     def condition(self, fn: Callable[[Any], Any], clause: str) -> Callable[[Any], Any]:
         """A priority clause's ``if``: a False one is the clause's value ``false``."""
+        note = self.note
+
         def recorded(inst):
             holds = fn(inst)
             if not holds:
-                self.note(inst, clause, False)
+                note(inst, clause, False)
             return holds
         return recorded
-
-    def forget(self, path: str) -> None:
-        self.last.pop(path, None)
-        self._owner.pop(path, None)
 
     # -- memory
     def wrap_memory(self, memory) -> None:
@@ -143,19 +161,59 @@ def _bodies(root: Composite):
         stack.extend(s.definition for s in body.statements if s.definition is not None)
 
 
-def record_values(engine, emit: Callable[..., None]) -> ValueRecorder:
-    """Wrap ``engine``'s compiled clauses and memory so their values go to ``emit``."""
+SAMPLE_EVERY = 0.1  # wall seconds between the ticks whose values a live view samples
+
+
+class _Sampler:
+    """Installs the recording clauses for one tick every :data:`SAMPLE_EVERY` wall seconds
+    (a ``before_tick`` hook), the plain ones otherwise: a live page sees values at the rate
+    it is drawn, and the engine pays for recording on those ticks only."""
+
+    def __init__(self, swaps) -> None:
+        self.swaps = swaps      # (statement, plain clauses, recording clauses)
+        self.armed = False
+        self.next = 0.0
+
+    def __call__(self, engine) -> None:
+        now = time.perf_counter()
+        if now >= self.next:
+            self.next = now + SAMPLE_EVERY
+            if not self.armed:
+                self._install(2)
+                self.armed = True
+        elif self.armed:
+            self._install(1)
+            self.armed = False
+
+    def _install(self, which: int) -> None:
+        for swap in self.swaps:
+            statement = swap[0]
+            statement.whenever, statement.priorities, statement.transitions = swap[which]
+
+
+def record_values(engine, emit: Callable[..., None], sampled: bool = False) -> ValueRecorder:
+    """Wrap ``engine``'s compiled clauses and memory so their values go to ``emit``; with
+    ``sampled``, clause values only on one tick every :data:`SAMPLE_EVERY` wall seconds
+    (for a live view that does not write them to the trace)."""
     recorder = ValueRecorder(emit)
+    swaps = []
     for body in _bodies(engine.root):
         for statement in body.statements:
-            if statement.whenever is not None:
-                statement.whenever = recorder.clause(statement.whenever, "whenever")
+            plain = (statement.whenever, statement.priorities, statement.transitions)
+            whenever = recorder.clause(statement.whenever, "whenever") if statement.whenever is not None else None
+            priorities = statement.priorities
             if statement.constant_priority is None:
-                statement.priorities = [
+                priorities = [
                     (recorder.condition(condition, f"priority#{n}") if condition is not None else None,
                      recorder.clause(value, f"priority#{n}"))
                     for n, (condition, value) in enumerate(statement.priorities, 1)]
-            statement.transitions = [(target, recorder.clause(condition, f"switch#{n}"))
-                                     for n, (target, condition) in enumerate(statement.transitions, 1)]
+            transitions = [(target, recorder.clause(condition, f"switch#{n}"))
+                           for n, (target, condition) in enumerate(statement.transitions, 1)]
+            swaps.append((statement, plain, (whenever, priorities, transitions)))
+    if sampled:
+        engine.before_tick.append(_Sampler(swaps))
+    else:
+        for statement, _, (whenever, priorities, transitions) in swaps:
+            statement.whenever, statement.priorities, statement.transitions = whenever, priorities, transitions
     recorder.wrap_memory(engine.memory)
     return recorder

@@ -55,10 +55,13 @@ def _node_style(graph, node: str, data: dict[str, Any]) -> dict[str, str]:
 
 
 def _snapshot_style(graph, snapshot, node: str, data: dict[str, Any], label: str) -> dict[str, str]:
-    from .why import inactive_reason, is_on, priority
+    from .why import inactive_reason, is_on, priority, tree_index
 
-    reason = inactive_reason(graph, snapshot, node)
-    value = priority(snapshot, node) if is_on(graph, snapshot, node) else None
+    index = graph.graph.get("index")
+    if index is None:
+        index = graph.graph["index"] = tree_index(graph)
+    reason = inactive_reason(index, snapshot, node)
+    value = priority(snapshot, node) if is_on(index, snapshot, node) else None
     if value is not None:
         label += _escape(f"\npriority = {value:g}")
     if reason is not None and node not in snapshot.faulted:

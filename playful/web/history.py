@@ -14,12 +14,14 @@ from __future__ import annotations
 import bisect
 import json
 import threading
+from collections import deque
 from pathlib import Path
 from typing import Any, Iterator
 
 from ..graph.snapshot import Replay, TraceError, _event_problem
 
 CHECKPOINT_EVERY = 2048
+_LANE_EVENTS = frozenset(("start", "stop", "blocked", "unblocked", "switch", "fault", "command", "initial"))
 MAX_MARKS = 20_000  # switches/faults/commands kept for the timeline
 
 
@@ -61,42 +63,91 @@ class Lane:
     __slots__ = ("running", "blocked")
 
     def __init__(self) -> None:
-        self.running: list[list] = []
-        self.blocked: list[list] = []
+        self.running = Intervals()
+        self.blocked = Intervals()
+
+
+class Intervals(list):
+    """[start, end] pairs in time order, with their starts (to bisect) kept alongside."""
+
+    __slots__ = ("starts",)
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.starts: list[float] = []
+
+    def open(self, t: float) -> None:
+        self.append([t, None])
+        self.starts.append(t)
 
 
 class History:
-    """Every event of one run, applied in order (thread-safe: one writer, many readers)."""
+    """Every event of one run, applied in order. A live engine's thread only queues its
+    events (:meth:`add`, cheap); readers apply what is queued (:meth:`catch_up`) before they
+    read, under :attr:`lock`."""
 
     def __init__(self, source=None) -> None:
         self.source = source if source is not None else MemoryEvents()
         self.head = Replay()
-        self.lock = threading.RLock()
+        self.lock = threading.Lock()
         self.checkpoints: list[tuple[float, int, Replay]] = [(0.0, 0, Replay())]
         self.count = 0
-        self.version = 0          # changes whenever an event is added
+        self._version = 0
+        self._queue: deque[dict[str, Any]] = deque()
         self.lanes: dict[str, Lane] = {}
         self.marks: list[dict[str, Any]] = []   # switch, fault, command events
-        self.end = 0.0
+        self._end = 0.0
         self.finished = False     # the run has ended (or the trace is complete)
         self.error: str | None = None
 
+    @property
+    def version(self) -> int:
+        """Changes whenever an event is added (applied or not yet)."""
+        return self._version + len(self._queue)
+
+    def touch(self) -> None:
+        """Say that something else changed (the run ended): readers redraw."""
+        self._version += 1
+
+    @property
+    def end(self) -> float:
+        self.catch_up()
+        return self._end
+
     # -- writing
-    def add(self, event: dict[str, Any], position: int | None = None, next_position: int | None = None) -> None:
-        """Apply one event; ``position`` is where it is in a file source (a live run's
-        events are kept by :class:`MemoryEvents`)."""
+    def add(self, event: dict[str, Any]) -> None:
+        """Queue one event of a live run (kept by :class:`MemoryEvents`); any thread."""
+        self._queue.append(event)
+
+    def add_at(self, event: dict[str, Any], position: int) -> None:
+        """Apply one event found at ``position`` of a file source."""
         with self.lock:
-            if position is None:
-                position = self.source.add(event)
-                next_position = position + 1
-            if self.count and self.count % CHECKPOINT_EVERY == 0:
-                self.checkpoints.append((self.head.t, position, self.head.copy()))
-            self.head.apply(event)
+            self._apply(event, position)
+        self._version += 1
+
+    def catch_up(self) -> None:
+        """Apply the queued events, in order."""
+        queue = self._queue
+        if not queue:
+            return
+        with self.lock:
+            add = self.source.add
+            while queue:
+                event = queue.popleft()
+                self._apply(event, add(event))
+                self._version += 1
+
+    def _apply(self, event: dict[str, Any], position: int) -> None:
+        count = self.count
+        if count and not count % CHECKPOINT_EVERY:
+            self.checkpoints.append((self.head.t, position, self.head.copy()))
+        self.head.apply(event)
+        if event["ev"] in _LANE_EVENTS:
             self._lanes(event)
-            self.count += 1
-            self.version += 1
-            if event["t"] > self.end:
-                self.end = event["t"]
+        self.count = count + 1
+        t = event["t"]
+        if t > self._end:
+            self._end = t
 
     def _lanes(self, e: dict[str, Any]) -> None:
         ev = e["ev"]
@@ -107,12 +158,12 @@ class History:
             t = e["t"]
             if ev == "start":
                 _close(lane.blocked, t)
-                lane.running.append([t, None])
+                lane.running.open(t)
             elif ev == "stop":
                 _close(lane.running, t)
             elif ev == "blocked":
                 if not lane.blocked or lane.blocked[-1][1] is not None:
-                    lane.blocked.append([t, None])
+                    lane.blocked.open(t)
             else:
                 _close(lane.blocked, t)
         elif ev in ("switch", "fault", "command", "initial") and len(self.marks) < MAX_MARKS:
@@ -121,8 +172,9 @@ class History:
     # -- reading
     def state_at(self, t: float | None = None) -> Replay:
         """The state at engine time ``t`` (None: now, the last event's)."""
+        self.catch_up()
         with self.lock:
-            if t is None or t >= self.end:
+            if t is None or t >= self._end:
                 return self.head.copy()
             times = [c[0] for c in self.checkpoints]
             index = max(0, bisect.bisect_right(times, t - 1e-9) - 1)
@@ -140,16 +192,18 @@ class History:
 
     def timeline(self, t0: float, t1: float, width: int = 1000) -> dict[str, Any]:
         """The lanes between ``t0`` and ``t1``, intervals shorter than a pixel merged."""
+        # Read without the lock: the writer only appends intervals and closes the last one.
         step = max((t1 - t0) / max(width, 1), 1e-9)
-        with self.lock:
-            end = self.end
-            lanes = {path: (list(lane.running), list(lane.blocked)) for path, lane in self.lanes.items()}
-            marks = [m for m in self.marks if t0 - 1e-9 <= m["t"] <= t1 + 1e-9]
+        end = self.end  # caught up
+        lanes = sorted(self.lanes.items())
+        marks = self.marks
+        first = bisect.bisect_left([m["t"] for m in marks], t0 - 1e-9) if len(marks) < 4096 else 0
+        shown = [m for m in marks[first:] if t0 - 1e-9 <= m["t"] <= t1 + 1e-9][:2000]
         return {"t0": t0, "t1": t1, "end": end,
-                "lanes": [{"path": path, "running": _window(running, t0, t1, step, end),
-                           "blocked": _window(blocked, t0, t1, step, end)}
-                          for path, (running, blocked) in sorted(lanes.items())],
-                "marks": marks[:2000]}
+                "lanes": [{"path": path, "running": _window(lane.running, t0, t1, step, end),
+                           "blocked": _window(lane.blocked, t0, t1, step, end)}
+                          for path, lane in lanes],
+                "marks": shown}
 
 
 def _close(intervals: list[list], t: float) -> None:
@@ -157,12 +211,13 @@ def _close(intervals: list[list], t: float) -> None:
         intervals[-1][1] = t
 
 
-def _window(intervals: list[list], t0: float, t1: float, step: float, end: float) -> list[list[float]]:
+def _window(intervals: Intervals, t0: float, t1: float, step: float, end: float) -> list[list[float]]:
     """Intervals overlapping [t0, t1], clipped, and merged where a gap is under ``step``."""
-    starts = [iv[0] for iv in intervals]
-    first = max(0, bisect.bisect_right(starts, t0) - 1)
+    count = len(intervals.starts)
+    first = max(0, bisect.bisect_right(intervals.starts, t0, 0, count) - 1)
     out: list[list[float]] = []
-    for start, stop in intervals[first:]:
+    for i in range(first, count):
+        start, stop = intervals[i]
         if start > t1:
             break
         stop = end if stop is None else stop
@@ -203,10 +258,9 @@ def index_file(path: Path, history: History, follow: threading.Event | None = No
                 problem = _event_problem(event)
                 if problem is not None:
                     raise TraceError(f"{path}:{number}: {problem}")
-                history.add(event, start, position)
+                history.add_at(event, start)
                 continue
             if follow is None or follow.wait(poll):
                 break
-    with history.lock:
-        history.finished = True
-        history.version += 1
+    history.finished = True
+    history.touch()

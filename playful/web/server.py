@@ -26,6 +26,7 @@ from .view import state_message
 
 UPDATES_PER_SECOND = 10
 TIMELINE_EVERY = 1.0  # seconds between timeline refreshes while events come
+DUTY = 0.04           # at most this share of the time goes to making one page's messages
 
 
 class AddressError(ValueError):
@@ -225,15 +226,15 @@ class WebServer:
         now = self.current_time()
         at = now if t is None or t >= now else max(0.0, t)
         replay = self.history.state_at(None if t is None or t >= now else at)
-        keys = replay.snapshot(at).keys
-        drawn = self.drawer.draw(keys, collapsed)
+        snapshot = replay.snapshot(at)
+        drawn = self.drawer.draw(snapshot.keys, collapsed)
         tree = None
         if drawn["shape"] != shape:
             tree = {"type": "tree", "svg": drawn["svg"], "ids": drawn["ids"], "nodes": drawn["nodes"],
                     "hidden": drawn["hidden"], "shape": drawn["shape"]}
         paused = bool(self.control is not None and self.control.paused and not self.run_over)
         tick = self.tick() if self.tick is not None and t is None else None
-        state = state_message(replay, at, drawn, frequency=self.frequency, end=max(now, self.history.end),
+        state = state_message(replay, snapshot, drawn, frequency=self.frequency, end=max(now, self.history.end),
                               live=self.live and not self.run_over, paused=paused, tick=tick)
         state["follow"] = t is None
         state["shape"] = drawn["shape"]
@@ -318,13 +319,28 @@ class _Client:
             return
         await self.ws.send_str(_dumps({"type": "ack", **fields}))
 
+    def state_text(self):
+        """(the tree message or None, the state message as JSON text), off the event loop."""
+        tree, state = self.server.compose(self.seek, tuple(self.collapsed), self.shape)
+        if tree is not None:
+            self.shape = tree["shape"]
+        return tree, _dumps(state)
+
+    def timeline_text(self, t0: float, t1: float) -> str:
+        timeline = self.server.history.timeline(t0, t1, self.width)
+        timeline["type"] = "timeline"
+        timeline["follow"] = self.window is None
+        return _dumps(timeline)
+
     async def write_loop(self) -> None:
         loop = asyncio.get_running_loop()
         server = self.server
         period = 1.0 / UPDATES_PER_SECOND
+        timeline_every = TIMELINE_EVERY
         try:
             while not self.ws.closed:
                 began = time.perf_counter()
+                cost = 0.0
                 version = (server.history.version, server.tick() if server.tick else 0, server.run_over,
                            server.control.paused if server.control else False,
                            server.camera.version if server.camera else 0)
@@ -334,24 +350,26 @@ class _Client:
                 if self.dirty or (self.seek is None and version != self.sent_version):
                     self.dirty = False
                     self.sent_version = version
-                    tree, state = await loop.run_in_executor(None, server.compose, self.seek,
-                                                             tuple(self.collapsed), self.shape)
+                    started = time.perf_counter()
+                    tree, text = await loop.run_in_executor(None, self.state_text)
+                    if tree is None:  # a new shape's layout is rare and not the engine's to bear
+                        cost += time.perf_counter() - started
                     if tree is not None:
-                        self.shape = tree["shape"]
                         await self.ws.send_str(_dumps(tree))
-                    await self.ws.send_str(_dumps(state))
+                    await self.ws.send_str(text)
                 now = time.perf_counter()
                 if self.timeline_wanted or (server.history.version != self.timeline_version
-                                            and now - self.timeline_at >= TIMELINE_EVERY):
+                                            and now - self.timeline_at >= timeline_every):
                     self.timeline_wanted = False
                     self.timeline_version = server.history.version
                     self.timeline_at = now
                     end = max(server.current_time(), server.history.end)
                     t0, t1 = self.window if self.window is not None else (0.0, max(end, 1e-3))
-                    timeline = await loop.run_in_executor(None, server.history.timeline, t0, t1, self.width)
-                    timeline["type"] = "timeline"
-                    timeline["follow"] = self.window is None
-                    await self.ws.send_str(_dumps(timeline))
-                await asyncio.sleep(max(0.0, period - (time.perf_counter() - began)))
+                    text = await loop.run_in_executor(None, self.timeline_text, t0, t1)
+                    spent = time.perf_counter() - now
+                    timeline_every = max(TIMELINE_EVERY, spent / DUTY)
+                    await self.ws.send_str(text)
+                # A big tree's messages cost the engine (the GIL): keep them to DUTY of the time.
+                await asyncio.sleep(min(max(period - (time.perf_counter() - began), cost / DUTY - cost, 0.0), 2.0))
         except (ConnectionError, RuntimeError, asyncio.CancelledError):
             return

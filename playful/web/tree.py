@@ -13,7 +13,7 @@ from typing import Any
 from ..graph import build_graph, to_dot
 from ..graph.dot import BLUE, DARK_BLUE, FADED, GREEN, ORANGE, RED, choose_rankdir
 from ..graph.model import Snapshot
-from ..graph.why import parent_of
+from ..graph.why import tree_index
 
 PALETTE = {"blue": BLUE, "dark_blue": DARK_BLUE, "faded": FADED, "green": GREEN, "orange": ORANGE,
            "red": RED, "leaf_fill": "#dbeafe", "blocked_fill": "#fde8c8", "blocked_text": "#7b4a06"}
@@ -73,13 +73,17 @@ class TreeDrawer:
             svg = _layout(dot, ".svg").decode("utf-8")
         except RenderError as exc:
             svg = f'<svg xmlns="http://www.w3.org/2000/svg"><text x="10" y="20">{exc}</text></svg>'
+        index = tree_index(graph)
         nodes = {}
         for node, data in graph.nodes(data=True):
             nodes[node] = {"kind": data["kind"], "label": data["label"], "key": data.get("key"),
-                           "resources": list(data.get("resources") or ()), "parent": parent_of(graph, node),
+                           "resources": list(data.get("resources") or ()), "parent": index[node].parent,
                            "state": bool(data.get("state")), "children": len(tree_edges(graph, node))}
+        resources = [(node, tuple(data["resources"])) for node, data in graph.nodes(data=True)
+                     if data.get("resources")]
         result = {"svg": svg, "ids": {f"n{i}": node for i, node in enumerate(graph.nodes)},
-                  "nodes": nodes, "hidden": hidden, "shape": repr(shape), "graph": graph}
+                  "nodes": nodes, "hidden": hidden, "shape": repr(shape), "index": index,
+                  "resources": resources}
         with self._lock:
             if len(self._cache) > 64:
                 self._cache.clear()

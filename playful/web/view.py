@@ -7,20 +7,7 @@ import math
 from typing import Any
 
 from ..graph.snapshot import Replay
-from ..graph.why import inactive_reason, is_on, priority
-
-
-def node_status(graph, snapshot, node: str) -> str:
-    if node in snapshot.faulted:
-        return "faulted"
-    kind = graph.nodes[node]["kind"]
-    if kind == "root":
-        return "active"
-    if kind == "leaf":
-        if node in snapshot.running:
-            return "running"
-        return "blocked" if node in snapshot.blocked else "inactive"
-    return "active" if node in snapshot.active else "inactive"
+from ..graph.why import inactive_reason, priority
 
 
 def _json_number(value: Any) -> Any:
@@ -29,29 +16,41 @@ def _json_number(value: Any) -> Any:
     return value
 
 
-def state_message(replay: Replay, t: float, drawn: dict[str, Any], *, frequency: float,
+def state_message(replay: Replay, snapshot, drawn: dict[str, Any], *, frequency: float,
                   end: float, live: bool, paused: bool, tick: int | None = None) -> dict[str, Any]:
-    """The ``state`` message for the page at engine time ``t``."""
-    snapshot = replay.snapshot(t)
-    graph = drawn["graph"]
+    """The ``state`` message for the page at the snapshot's time (``snapshot``: the replay's,
+    ``drawn``: the tree drawn by :class:`~.tree.TreeDrawer`, with its index)."""
+    t = snapshot.t
+    index = drawn["index"]
+    running, blocked, active, faulted = snapshot.running, snapshot.blocked, snapshot.active, snapshot.faulted
+    values = snapshot.values
     status, reasons, priorities = {}, {}, {}
-    for node in graph.nodes:
-        status[node] = node_status(graph, snapshot, node)
-        if node == "":
-            continue
-        reason = inactive_reason(graph, snapshot, node)
-        if reason is not None:
-            reasons[node] = reason
-        if is_on(graph, snapshot, node):
+    for node, info in index.items():
+        kind = info.kind
+        if node in faulted:
+            state = "faulted"
+        elif kind == "leaf":
+            state = "running" if node in running else "blocked" if node in blocked else "inactive"
+        elif kind == "root" or node in active:
+            state = "active"
+        else:
+            state = "inactive"
+        status[node] = state
+        if state == "inactive":
+            reason = inactive_reason(index, snapshot, node)
+            if reason is not None:
+                reasons[node] = reason
+        elif node in values and state != "faulted":
             value = priority(snapshot, node)
             if value is not None:
                 priorities[node] = _json_number(value)
     holders: dict[str, str | None] = {}
-    for node, data in graph.nodes(data=True):
-        for resource in data.get("resources") or ():
-            holders.setdefault(resource, None)
-            if node in snapshot.running:
+    for node, resources in drawn["resources"]:
+        for resource in resources:
+            if node in running:
                 holders[resource] = node
+            else:
+                holders.setdefault(resource, None)
     memory = []
     for key, held in replay.memory.items():
         type_name, _, ident = key.partition(":")
@@ -65,10 +64,9 @@ def state_message(replay: Replay, t: float, drawn: dict[str, Any], *, frequency:
     return {
         "type": "state", "t": t, "end": end, "live": live, "paused": paused,
         "tick": tick if tick is not None else int(round(t * frequency)),
-        "running": sorted(snapshot.running), "status": status,
-        "blocked": {p: list(why) for p, why in snapshot.blocked.items()},
+        "running": sorted(running), "status": status,
+        "blocked": {p: list(why) for p, why in blocked.items()},
         "reasons": reasons, "priorities": priorities, "states": snapshot.states,
-        "values": {p: {c: _json_number(v) for c, v in values.items()} for p, values in snapshot.values.items()},
         "memory": memory, "holders": holders,
         "since": {p: since for p, since in snapshot.since.items()},
     }

@@ -129,8 +129,6 @@
     if (state.reasons[path]) lines.push(`inactive: ${state.reasons[path]}`);
     const b = state.blocked[path];
     if (b) lines.push(`blocked: ${b[0]} (held by ${b[1]})`);
-    const values = state.values[path];
-    if (values) for (const c in values) lines.push(`${c} = ${JSON.stringify(values[c])}`);
     if (state.states[path]) lines.push(`machine state: ${state.states[path]}`);
     if (info.kind === "composite" && info.children) lines.push(collapsed.has(path) ? "click: expand" : "click: collapse");
     const box = $("info");
@@ -146,7 +144,7 @@
     text($("tick"), String(s.tick));
     const mode = $("mode");
     if (s.live) { text(mode, s.paused ? "paused" : "live"); mode.className = "badge " + (s.paused ? "paused" : "live"); }
-    else { text(mode, hello && hello.live ? "run ended" : (s.finished ? "replay" : "replay (following)")); mode.className = "badge replay"; }
+    else { text(mode, hello && hello.live ? "run ended" : "replay"); mode.className = "badge replay"; }
     $("controls").hidden = !(hello && hello.commands && s.live);
     $("push-form").hidden = !(hello && hello.commands && s.live);
     if (!dragging) {
