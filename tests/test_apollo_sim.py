@@ -191,3 +191,50 @@ def test_rendered_rgbd_perception_finds_the_cup_where_it_is():
     along = -(sim.driver.camera_frame()[1].T @ (sim.driver.cup_position("red") - sim.driver.camera_frame()[0]))[2]
     assert float(np.median(depth[red])) == pytest.approx(along - 0.03, abs=0.03)  # metres, to its near side
     sim.close()
+
+
+@pytest.mark.slow
+def test_a_recording_follows_the_scene_marks_the_target_and_shows_the_head_camera(tmp_path):
+    from PIL import Image
+
+    video = tmp_path / "run.gif"
+    done = subprocess.run([sys.executable, "-m", "playful.cli.playful", "run", str(EXAMPLES / "interaction.play"),
+                           "--sim", "apollo", "--sim-option", "scenario=handover", "--fast", "--duration", "3",
+                           "--sim-option", "record_size=320x240", "--sim-option", "record_fps=5",
+                           "--sim-option", "record_shadows=false", "--record", str(video)],
+                          capture_output=True, text=True, cwd=REPO)
+    assert done.returncode == 0, done.stderr
+    image = Image.open(video)
+    assert image.n_frames >= 10
+    image.seek(8)
+    frame = np.asarray(image.convert("RGB"))
+    assert frame.shape == (240, 320, 3)
+    inset = frame[240 - 8 - 60:240 - 8, 320 - 8 - 80:320 - 8]  # the head camera, 1/4 of the size
+    border = frame[240 - 8 - 60 - 2, 320 - 8 - 80:320 - 8]
+    assert border.min() > 200 and inset.std() > 10
+
+
+def test_the_targets_of_running_leaves_are_marked_in_the_frame():
+    from playful.sim.recording import targets
+    from playful.testing import Scenario
+
+    sim = create("apollo", seed=0, options={"scenario": "handover"})
+    engine = Scenario(EXAMPLES / "interaction.play", imports=("apollo",), robot=sim.robot).engine(4.0)
+    from playful.sim.session import SimSession
+
+    SimSession(engine, sim)
+    engine.run()
+    marks = targets(engine)
+    kinds = {kind for _, kind in marks}
+    assert kinds == {"gaze", "body"}  # look_at holds the head, grasp the arm: both target the cup or the person
+    camera = None
+    plain = sim.frame(160, 120)
+    camera = sim._frame[1]
+    lookat = camera.lookat.copy()
+    camera.lookat[:] = lookat
+    again = sim.frame(160, 120)
+    camera.lookat[:] = lookat
+    marked = sim.frame(160, 120, marks=[(tuple(sim.driver.cup_position("red")), "gaze")])
+    changed = np.abs(marked.astype(int) - again.astype(int)).sum(axis=2) > 30
+    assert 20 < changed.sum() < 0.2 * changed.size and plain.shape == (120, 160, 3)
+    sim.close()

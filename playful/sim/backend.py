@@ -10,7 +10,7 @@ the backend to
 
 and, at the end (or on Ctrl-C), ``safe_posture(on_step=...)`` (``on_step`` is called after each
 period it steps, so that a recording sees the robot settle). Optional parts: ``frame()`` (a
-third-person image, for ``--record``), ``viewer_target()`` (model and data for an
+third-person image, for ``--record``), ``head_camera()`` (the robot's view), ``viewer_target()`` (model and data for an
 interactive viewer), ``summary_hints()`` (what the run summary reports for this robot). A new
 simulator — or a bridge to a real robot — implements this class; the vocabulary only ever talks
 to ``robot``.
@@ -74,8 +74,15 @@ class Backend(ABC):
         or None."""
         return None
 
-    def frame(self, width: int, height: int) -> Any:
-        """A third-person RGB image (H x W x 3 uint8) of the scene now, or None."""
+    def frame(self, width: int, height: int, marks=()) -> Any:
+        """A third-person RGB image (H x W x 3 uint8) of the scene now, from a camera that follows
+        the robot, with ``marks`` ((world point, kind) pairs, see
+        :func:`playful.sim.recording.targets`) drawn; or None."""
+        return None
+
+    def head_camera(self, width: int, height: int) -> Any:
+        """The robot's head camera view now (H x W x 3 uint8: the video's inset, the web view's
+        picture); or None."""
         return None
 
     def viewer_target(self) -> tuple[Any, Any] | None:

@@ -2,8 +2,10 @@
 
 MP4 (H.264) goes through the ffmpeg executable that the ``imageio-ffmpeg`` wheel ships;
 where no encoder is available, the same path with a ``.gif`` suffix is written instead
-(Pillow), and the user is told. Each frame carries a caption: engine time, battery, the
-leaves running.
+(Pillow), and the user is told. Each frame is the simulation's following camera
+(``backend.frame``) with what the running leaves target marked (a translucent sphere: cyan for
+the head's target, orange for the body's), an inset of the robot's head camera
+(``backend.head_camera``) and a caption: engine time, the robot's state, the leaves running.
 """
 
 from __future__ import annotations
@@ -15,6 +17,60 @@ from typing import Any
 import numpy as np
 
 SUFFIXES = (".mp4", ".gif")  # what --record writes: MP4 (H.264), or a GIF
+MARK_RGBA = {"gaze": (0.1, 0.85, 1.0, 0.35), "body": (1.0, 0.55, 0.1, 0.35)}
+MARK_RADIUS = 0.09  # m
+
+
+def targets(engine) -> list[tuple[tuple[float, float, float], str]]:
+    """(world point, kind) of what the running leaves that move something target: a scheme's
+    attribute named by the leaf's ``part`` parameter, else its ``position``, else its ``head``;
+    kind ``gaze`` for a leaf holding the head, ``body`` otherwise."""
+    out: list[tuple[tuple[float, float, float], str]] = []
+    memory = getattr(engine, "memory", None)
+    for leaf in getattr(engine, "running_order", ()):
+        key = getattr(leaf.statement, "key", None)
+        if key is None or not leaf.resources or memory is None:
+            continue
+        scheme = memory.pull(key)
+        part = (leaf.params or {}).get("part") or ""
+        point = getattr(scheme, part, None) if part else None
+        point = point if point is not None else getattr(scheme, "position", None)
+        point = point if point is not None else getattr(scheme, "head", None)
+        try:
+            point = tuple(float(v) for v in point[:3])
+        except (TypeError, ValueError, IndexError):
+            continue
+        mark = (point, "gaze" if "head" in leaf.resources else "body")
+        if mark not in out:
+            out.append(mark)
+    return out
+
+
+def add_marks(scene, marks) -> None:
+    """Translucent spheres at the marked points, added to a MuJoCo ``MjvScene`` after
+    ``update_scene`` (they are drawn, not simulated)."""
+    import mujoco
+
+    eye = np.eye(3).reshape(9)
+    size = np.array((MARK_RADIUS, 0.0, 0.0))
+    for point, kind in marks:
+        if scene.ngeom >= scene.maxgeom:
+            return
+        mujoco.mjv_initGeom(scene.geoms[scene.ngeom], mujoco.mjtGeom.mjGEOM_SPHERE, size,
+                            np.asarray(point, dtype=float), eye, np.asarray(MARK_RGBA[kind], dtype=np.float32))
+        scene.ngeom += 1
+
+
+def paste_inset(frame: np.ndarray, inset: np.ndarray, margin: int = 8, border: int = 2) -> np.ndarray:
+    """``frame`` with ``inset`` in its bottom-right corner, framed in white."""
+    out = np.array(frame, copy=True)
+    h, w = inset.shape[:2]
+    y0, x0 = out.shape[0] - h - margin, out.shape[1] - w - margin
+    if y0 - border < 0 or x0 - border < 0:
+        return out
+    out[y0 - border:y0 + h + border, x0 - border:x0 + w + border] = 255
+    out[y0:y0 + h, x0:x0 + w] = inset[:, :, :3]
+    return out
 
 
 def suffix_problem(path: str | Path) -> str | None:
@@ -75,9 +131,12 @@ class Recorder:
     def add(self, backend, engine, t: float, final: bool = False) -> None:
         if self.failed:
             return
-        frame = backend.frame(self.width, self.height)
+        frame = backend.frame(self.width, self.height, marks=() if final else targets(engine))
         if frame is None:
             return
+        inset = backend.head_camera(self.width // 4, self.height // 4)
+        if inset is not None:
+            frame = paste_inset(frame, inset)
         if self.caption:
             frame = self._captioned(frame, backend, engine, t, final)
         self.frames += 1
@@ -119,6 +178,9 @@ class Recorder:
         posture = getattr(robot, "posture", None)
         if posture:
             line1 += f"   {posture}"
+        status = getattr(robot, "status", None)
+        if status:
+            line1 += f"   {status}"
         image = Image.fromarray(frame)
         draw = ImageDraw.Draw(image, "RGBA")
         size = self._font.size if hasattr(self._font, "size") else 12

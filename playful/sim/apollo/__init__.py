@@ -160,14 +160,72 @@ class ApolloBackend(Backend):
 
     # ------------------------------------------------------------------ pictures
 
+    def frame(self, width: int, height: int, marks=()):
+        """The scene from the front left of the table, following the robot's right hand and the
+        person it faces, with ``marks`` drawn."""
+        import mujoco
+
+        from ..recording import add_marks
+
+        d = self.driver
+        if self._frame is None or self._frame[0].width != width or self._frame[0].height != height:
+            self._close_frame()
+            renderer = self._renderer(height, width)
+            renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = int(self.settings.get("record_shadows", True))
+            camera = mujoco.MjvCamera()
+            camera.type = mujoco.mjtCamera.mjCAMERA_FREE
+            camera.azimuth, camera.elevation, camera.distance = 245.0, -18.0, 2.6
+            camera.lookat[:] = self._framing()
+            self._frame = (renderer, camera)
+        renderer, camera = self._frame
+        camera.lookat[:] += 0.05 * (self._framing() - camera.lookat)
+        renderer.update_scene(d.data, camera=camera)
+        add_marks(renderer.scene, marks)
+        return renderer.render()
+
+    def _framing(self) -> np.ndarray:
+        """Between the table's middle, the robot's right hand and the closest person's hands."""
+        d = self.driver
+        points = [np.array((0.45, 0.0, 1.1)), d.hand_position("right")]
+        person = min(d.timeline.people, key=lambda p: math.hypot(*p.base))
+        points += [person.points["hand"], person.points["right_hand"]]
+        centre = np.mean(points, axis=0)
+        return 0.5 * centre + 0.5 * np.array((0.5, -0.05, 1.15))
+
+    def head_camera(self, width: int, height: int):
+        """The head camera's RGB image now (the video's inset, the web view's picture)."""
+        renderer = getattr(self, "_head", None)
+        if renderer is None or renderer.width != width or renderer.height != height:
+            if renderer is not None:
+                renderer.close()
+            renderer = self._head = self._renderer(height, width)
+        renderer.update_scene(self.driver.data, camera=self.driver.camera)
+        return renderer.render()
+
+    def _renderer(self, height: int, width: int):
+        import mujoco
+
+        self.driver.model.vis.quality.offsamples = 0  # MSAA doubles the cost of a frame in software GL
+        try:
+            return mujoco.Renderer(self.driver.model, height, width)
+        except Exception as exc:
+            raise SimError(f"--record needs headless OpenGL (MUJOCO_GL=egl or osmesa): {exc}") from None
+
     def viewer_target(self):
         return self.driver.model, self.driver.data
 
+    def _close_frame(self) -> None:
+        if self._frame is not None:
+            self._frame[0].close()
+            self._frame = None
+
     def close(self) -> None:
         self.perception.close()
-        if self._frame is not None:
-            self._frame.close()
-            self._frame = None
+        self._close_frame()
+        head = getattr(self, "_head", None)
+        if head is not None:
+            head.close()
+            self._head = None
 
 
 __all__ = ["ApolloBackend", "OPTIONS", "SCENARIOS", "settings"]

@@ -88,6 +88,14 @@ class MujocoApollo:
         return self._driver.holding
 
     @property
+    def status(self) -> str:
+        """A few words for a video caption: what the right hand does."""
+        d = self._driver
+        if d.held is not None:
+            return f"holding the {d.held} cup"
+        return "hand closed" if d.hand_closed("right") else ""
+
+    @property
     def held_cup(self) -> str | None:
         return self._driver.held
 

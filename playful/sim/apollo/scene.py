@@ -253,6 +253,8 @@ def build(cups=("red",), people=("anna",), timestep: float = 0.002, gains=DEFAUL
     <texture name="floor" type="2d" builtin="checker" rgb1="0.56 0.56 0.54" rgb2="0.48 0.48 0.47"
              width="512" height="512"/>
     <material name="floor" texture="floor" texrepeat="6 6" reflectance="0"/>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.62 0.68 0.74" rgb2="0.92 0.93 0.94"
+             width="64" height="64"/>
   </asset>
   <default>
     <default class="arm">

@@ -273,8 +273,10 @@ class NaoBackend(Backend):
 
     # ------------------------------------------------------------------ pictures
 
-    def frame(self, width: int, height: int):
+    def frame(self, width: int, height: int, marks=()):
         import mujoco
+
+        from ..recording import add_marks
 
         m, d = self.driver.model, self.driver.data
         if self._frame is None or self._frame[0].width != width or self._frame[0].height != height:
@@ -299,6 +301,7 @@ class NaoBackend(Backend):
         camera.lookat[:] += 0.06 * (np.asarray(centre) - camera.lookat)
         camera.distance += 0.06 * (distance - camera.distance)
         renderer.update_scene(d, camera=camera)
+        add_marks(renderer.scene, marks)
         return renderer.render()
 
     def head_camera(self, width: int, height: int):
