@@ -23,7 +23,7 @@ from typing import Any, Callable
 
 from .options import SimError
 
-__all__ = ["Backend", "NullBackend", "SimError", "check_period"]
+__all__ = ["Backend", "NullBackend", "SimError", "check_period", "settle"]
 
 
 def check_period(frequency: float, timestep: float) -> int:
@@ -38,6 +38,18 @@ def check_period(frequency: float, timestep: float) -> int:
             f"step {timestep:g} s; choose --frequency among {', '.join(str(g) for g in good)} "
             f"or another --sim-option timestep=...")
     return whole
+
+
+def settle(step: Callable[[], None], settled: Callable[[], bool], max_seconds: float, period: float,
+           on_step: Callable[[], None] | None = None) -> None:
+    """``step()`` (one engine period of ``period`` seconds) until ``settled()`` or ``max_seconds``
+    have passed, calling ``on_step()`` after each: the loop of every ``safe_posture``."""
+    t = 0.0
+    while t < max_seconds and not settled():
+        step()
+        t += period
+        if on_step is not None:
+            on_step()
 
 
 class Backend(ABC):

@@ -19,7 +19,7 @@ from .. import configure_gl
 
 configure_gl()  # before the driver imports mujoco, which picks its GL backend once, at import
 
-from ..backend import Backend  # noqa: E402 - after configure_gl, on purpose
+from ..backend import Backend, settle  # noqa: E402 - after configure_gl, on purpose
 from ..options import Option, SimError, bounded, choice, parse_bool, parse_options, parse_size  # noqa: E402
 from . import scene  # noqa: E402
 from .driver import HOME, ApolloDriver  # noqa: E402
@@ -143,15 +143,12 @@ class ApolloBackend(Backend):
         d.set_head(0.0, 0.3)
         period = 1.0 / self._frequency if self._frequency else 0.02
         steps = self._steps or max(1, round(period / self.timestep))
-        t = 0.0
-        while t < max_seconds:
-            settled = all(np.max(np.abs(d.desired[s] - HOME[s])) < 1e-9 for s in ("right", "left"))
-            if settled and np.max(np.abs(d.data.qvel[d.arms["right"]["dadr"]])) < 0.02:
-                break
-            d.step(period, steps)
-            t += period
-            if on_step is not None:
-                on_step()
+
+        def settled() -> bool:
+            return all(np.max(np.abs(d.desired[s] - HOME[s])) < 1e-9 for s in ("right", "left")) and \
+                np.max(np.abs(d.data.qvel[d.arms["right"]["dadr"]])) < 0.02
+
+        settle(lambda: d.step(period, steps), settled, max_seconds, period, on_step)
 
     def summary_hints(self):
         from ..summary import ApolloSummary

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from ..rendering import sensor_renderer
 from . import scene
 
 MAX_RANGE = 3.0  # m
@@ -231,24 +232,8 @@ class RenderPerception(Perception):
     def __init__(self, driver, rng, noise: float = 0.005, width: int = 168, height: int = 120) -> None:
         super().__init__(driver, rng, noise, width, height)
         m = driver.model
-        quality = m.vis.quality
-        saved = quality.offsamples, quality.numslices, quality.numstacks
-        quality.offsamples, quality.numslices, quality.numstacks = 0, 12, 8
-        try:
-            self.renderer = mujoco.Renderer(m, height, width)
-        except Exception as exc:  # no OpenGL
-            from ..options import SimError
-
-            raise SimError(f"perception=render needs headless OpenGL (MUJOCO_GL=egl or osmesa): {exc}") from None
-        finally:
-            quality.offsamples, quality.numslices, quality.numstacks = saved
-        flags = self.renderer.scene.flags
-        for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION,
-                     mujoco.mjtRndFlag.mjRND_SKYBOX, mujoco.mjtRndFlag.mjRND_HAZE):
-            flags[flag] = 0
-        self.option = mujoco.MjvOption()
-        self.option.flags[mujoco.mjtVisFlag.mjVIS_TEXTURE] = 0
-        self.option.geomgroup[:] = (1, 1, 1, 0, 0, 0)
+        self.renderer, self.option = sensor_renderer(m, width, height)
+        self.option.geomgroup[:] = (1, 1, 1, 0, 0, 0)  # the hidden colliders are not seen
         self._thread = threading.get_ident()
         self._rgb = np.zeros((height, width, 3), dtype=np.uint8)
         self._depth = np.zeros((height, width), dtype=np.float32)

@@ -18,7 +18,7 @@ from .. import configure_gl
 
 configure_gl()  # before the driver imports mujoco, which picks its GL backend once, at import
 
-from ..backend import Backend  # noqa: E402 - after configure_gl, on purpose
+from ..backend import Backend, settle  # noqa: E402 - after configure_gl, on purpose
 from ..options import Option, SimError, bounded, choice, parse_bool, parse_floats, parse_options, parse_size
 from . import scene  # noqa: E402
 from .driver import NaoDriver  # noqa: E402
@@ -259,12 +259,8 @@ class NaoBackend(Backend):
         d.go_posture("sit")
         period = 1.0 / self._frequency if self._frequency else 0.02
         steps = self._steps or max(1, round(period / self.timestep))
-        t = 0.0
-        while t < max_seconds and not (d.sitting and not np.any(np.abs(d.walk.velocity) > 1e-6)):
-            d.step(period, steps)
-            t += period
-            if on_step is not None:
-                on_step()
+        settle(lambda: d.step(period, steps), lambda: d.sitting and not np.any(np.abs(d.walk.velocity) > 1e-6),
+               max_seconds, period, on_step)
 
     def summary_hints(self):
         from ..summary import NaoSummary

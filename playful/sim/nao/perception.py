@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from ..rendering import sensor_renderer
 from . import scene
 
 MAX_RANGE = 4.0
@@ -263,28 +264,9 @@ class RenderPerception(Perception):
 
     def __init__(self, driver, **kwargs) -> None:
         super().__init__(driver, **kwargs)
-        m = driver.model
         camera = self.cameras[0]
-        # Read when the GL context is made: MSAA off, coarser spheres and capsules (at 160x120
-        # a ball is at most a few dozen pixels wide; 12x8 facets cost half of MuJoCo's 28x16).
-        quality = m.vis.quality
-        saved = quality.offsamples, quality.numslices, quality.numstacks
-        quality.offsamples, quality.numslices, quality.numstacks = 0, 12, 8
-        try:
-            self.renderer = mujoco.Renderer(m, camera.height, camera.width)
-        except Exception as exc:  # no OpenGL
-            from ..options import SimError
-
-            raise SimError(f"perception=render needs headless OpenGL (MUJOCO_GL=egl or osmesa): {exc}") from None
-        finally:
-            quality.offsamples, quality.numslices, quality.numstacks = saved
-        flags = self.renderer.scene.flags
-        for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION,
-                     mujoco.mjtRndFlag.mjRND_SKYBOX, mujoco.mjtRndFlag.mjRND_HAZE):
-            flags[flag] = 0
+        self.renderer, self.option = sensor_renderer(driver.model, camera.width, camera.height)
         self._thread = threading.get_ident()
-        self.option = mujoco.MjvOption()
-        self.option.flags[mujoco.mjtVisFlag.mjVIS_TEXTURE] = 0  # plain floor: cheaper, segments alike
 
     def image(self, camera: CameraModel) -> np.ndarray:
         if threading.get_ident() != self._thread:
