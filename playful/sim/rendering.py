@@ -11,6 +11,15 @@ import mujoco
 
 from .options import SimError
 
+#: Chromaticity tests per colour (balls, cups) on int16 r, g, b planes: the rest of a scene is kept
+#: unsaturated or of other hues, so ratios suffice.
+COLOR_MASKS = {
+    "red": lambda r, g, b: (r > 50) & (r > 2 * g) & (r > 2 * b),
+    "green": lambda r, g, b: (g > 40) & (g > 2 * r) & (g > 2 * b),
+    "blue": lambda r, g, b: (b > 50) & (b > 2 * r) & (2 * b > 3 * g),
+    "yellow": lambda r, g, b: (r > 60) & (g > 50) & (2 * b < g) & (2 * b < r) & (4 * g > 3 * r),
+}
+
 
 def sensor_renderer(model, width: int, height: int) -> tuple[mujoco.Renderer, mujoco.MjvOption]:
     """(renderer, scene option) for ``width`` x ``height`` images; a :class:`SimError` without OpenGL."""

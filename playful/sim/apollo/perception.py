@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from ..rendering import sensor_renderer
+from ..rendering import COLOR_MASKS, sensor_renderer
 from . import scene
 
 MAX_RANGE = 3.0  # m
@@ -212,16 +212,6 @@ class GeometricPerception(Perception):
         return out
 
 
-#: Chromaticity tests per cup colour on int16 r, g, b planes (the room, robot and people are kept
-#: unsaturated or of other hues).
-_MASKS = {
-    "red": lambda r, g, b: (r > 60) & (r > 2 * g) & (r > 2 * b),
-    "green": lambda r, g, b: (g > 50) & (g > 2 * r) & (g > 2 * b),
-    "blue": lambda r, g, b: (b > 60) & (b > 2 * r) & (2 * b > 3 * g),
-    "yellow": lambda r, g, b: (r > 70) & (g > 60) & (2 * b < g) & (2 * b < r) & (4 * g > 3 * r),
-}
-
-
 class RenderPerception(Perception):
     """Cups from the rendered RGB-D head camera (colour blobs placed by depth); people from the
     skeleton tracker."""
@@ -266,7 +256,7 @@ class RenderPerception(Perception):
         cam = self.camera
         out = []
         for color in self.driver.cups:
-            mask = _MASKS[color](channels[:, :, 0], channels[:, :, 1], channels[:, :, 2])
+            mask = COLOR_MASKS[color](channels[:, :, 0], channels[:, :, 1], channels[:, :, 2])
             rows, cols = np.nonzero(mask)
             if rows.size < self.MIN_PIXELS:
                 continue

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from ..rendering import sensor_renderer
+from ..rendering import COLOR_MASKS, sensor_renderer
 from . import scene
 
 MAX_RANGE = 4.0
@@ -209,16 +209,6 @@ class GeometricPerception(Perception):
         return out
 
 
-#: Chromaticity thresholds per ball colour, on int16 r, g, b planes (robot, floor, walls and
-#: obstacles are kept unsaturated, so ratios suffice).
-_MASKS = {
-    "red": lambda r, g, b: (r > 50) & (r > 2 * g) & (r > 2 * b),
-    "green": lambda r, g, b: (g > 40) & (g > 2 * r) & (g > 2 * b),
-    "blue": lambda r, g, b: (b > 50) & (b > 2 * r) & (2 * b > 3 * g),
-    "yellow": lambda r, g, b: (r > 60) & (g > 50) & (2 * b < g) & (2 * b < r) & (4 * g > 3 * r),
-}
-
-
 def _blob_centre(rows: np.ndarray, cols: np.ndarray, width: int, height: int) -> tuple[float, float] | None:
     """(u, v) of a ball's centre from its pixels. A blob cut by the image border is completed
     as a disc (its radius from the uncut extent); None when that centre lies outside the
@@ -246,7 +236,7 @@ def blobs(image: np.ndarray, colors) -> list[tuple[str, float, float]]:
     height, width = image.shape[:2]
     out = []
     for color in colors:
-        mask = _MASKS[color](channels[:, :, 0], channels[:, :, 1], channels[:, :, 2])
+        mask = COLOR_MASKS[color](channels[:, :, 0], channels[:, :, 1], channels[:, :, 2])
         rows, cols = np.nonzero(mask)
         if rows.size < RenderPerception.MIN_PIXELS:
             continue
