@@ -51,6 +51,7 @@ def main() -> None:
     playful view TRACE    serve the web view of a trace (live runs: playful run --web)
     playful trace summary|timeline TRACE   what a trace says: per leaf, per state; a picture
     playful memory …      inspect and change a memory shared over zenoh
+    playful sweep FILE --sim NAME --seeds A-B   one lock-step run per seed, rows and aggregates
     """
 
 
@@ -222,6 +223,10 @@ main.add_command(view_command)
 from .trace import trace_group  # noqa: E402 - playful trace summary|timeline, in its own module
 
 main.add_command(trace_group)
+
+from .sweep import sweep_command  # noqa: E402 - playful sweep, in its own module
+
+main.add_command(sweep_command)
 
 __all__ = ["main", "EXIT_OK", "EXIT_FAILED", "EXIT_USAGE", "EXIT_FAULT_STOP"]
 

@@ -1,0 +1,123 @@
+"""``playful sweep FILE --sim NAME --seeds A-B``: one lock-step run per seed, rows and aggregates."""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import click
+
+from .common import EXIT_FAILED, EXIT_OK, EXIT_USAGE, guarded
+
+SWEEP_HELP = """Run FILE once per seed, lock-step (--fast is implied), and aggregate.
+
+Each seed's row — {"seed", "summary", "rtf", "wall_s"} — goes to --out as one
+JSON line; `summary` (what was reached when, the switches, the faults, how the
+run ended) is the same whether the seed ran alone (--workers 0), in local
+worker processes (the default: one per CPU) or on a Dask cluster (--dask
+ADDRESS, a scheduler such as tcp://host:8786). The aggregates are printed: per
+target, how many runs reached it and the quantiles of the time to reach it;
+the faults; the switches. Exit 0 iff every run exited 0.
+
+\b
+Examples:
+  playful sweep examples/algorithm2.play --sim nao --seeds 1-20 --duration 30 --out rows.jsonl
+  playful sweep examples/multiple_balls.play --sim nao --sim-option balls=2 --seeds 1-100 \\
+      --duration 40 --dask tcp://scheduler:8786
+"""
+
+
+def _seeds(ctx, param, value):
+    from playful.sweep import parse_seeds
+
+    try:
+        return parse_seeds(value)
+    except ValueError as exc:
+        raise click.BadParameter(str(exc)) from None
+
+
+@click.command("sweep", help=SWEEP_HELP)
+@click.argument("file", metavar="FILE")
+@click.option("--sim", metavar="NAME", required=True, help="Simulation backend (e.g. nao); implies --import NAME.")
+@click.option("--seeds", callback=_seeds, required=True, metavar="A-B",
+              help="The seeds: a range A-B (inclusive), a list A,B,C, or both (1-8,20).")
+@click.option("--duration", type=float, required=True, metavar="SECONDS", help="Engine seconds of each run.")
+@click.option("--workers", type=click.IntRange(0, 512), default=None, metavar="N",
+              help="Local worker processes; 0 runs every seed in this process [default: one per CPU].")
+@click.option("--dask", "dask_address", default=None, metavar="ADDRESS",
+              help="Run on the Dask scheduler at ADDRESS (needs dask.distributed: pip install 'playful[dask]').")
+@click.option("--out", type=click.Path(dir_okay=False), default=None, metavar="FILE.jsonl",
+              help="Write one JSON line per seed.")
+@click.option("--traces", type=click.Path(file_okay=False), default=None, metavar="DIR",
+              help="Also write each run's trace, DIR/seed_N.jsonl.")
+@click.option("-I", "--import", "imports", multiple=True, metavar="VOCAB",
+              help="Vocabulary visible to a .play script, as if it said `import VOCAB` (repeatable).")
+@click.option("--frequency", type=float, default=50.0, show_default=True, metavar="HZ", help="Engine tick rate.")
+@click.option("--sim-option", "sim_options", multiple=True, metavar="KEY=VALUE",
+              help="A simulation setting, e.g. balls=2 (repeatable).")
+@click.option("--perception", default=None, metavar="MODE", help="Alias of --sim-option perception=MODE.")
+@click.option("--on-fault", type=click.Choice(("isolate", "stop")), default="isolate", show_default=True,
+              help="As for `playful run`: stop ends a run at its first fault (that run exits 3).")
+@guarded
+def sweep_command(file, sim, seeds, duration, workers, dask_address, out, traces, imports, frequency,
+                  sim_options, perception, on_fault) -> None:
+    sys.exit(sweep(file, sim, seeds, duration, workers, dask_address, out, traces, imports, frequency,
+                   sim_options, perception, on_fault))
+
+
+def _fail(message: str, code: int) -> int:
+    print(f"playful: {message}", file=sys.stderr)
+    return code
+
+
+def sweep(file, sim, seeds, duration, workers, dask_address, out, traces, imports, frequency, sim_options,
+          perception, on_fault) -> int:
+    import math
+
+    from playful.cli.playful import MAX_FREQUENCY, _sim_options
+    from playful.output import OutputError, output_target, write_output
+    from playful.sweep import SweepError, SweepSpec, aggregate_table, check, progress_line, row_line, run_all
+
+    if workers is not None and dask_address:
+        return _fail("--workers and --dask exclude each other", EXIT_USAGE)
+    for name, value in (("--duration", duration), ("--frequency", frequency)):
+        if not math.isfinite(value) or value <= 0 or (name == "--frequency" and value > MAX_FREQUENCY):
+            return _fail(f"{name} {value:g} is not a finite positive number{' up to 1e6' if name == '--frequency' else ''}",
+                         EXIT_USAGE)
+    options = _sim_options(sim_options)
+    if perception:
+        options["perception"] = perception
+    if out:
+        try:
+            output_target(Path(out))
+        except OutputError as exc:
+            return _fail(f"cannot write {out}: {exc}", EXIT_USAGE)
+    spec = SweepSpec(file=str(Path(file).resolve()), display=file,
+                     imports=tuple(imports) + ((sim,) if sim not in ("none", "null") else ()), sim=sim,
+                     duration=duration, frequency=frequency, sim_options=options, on_fault=on_fault,
+                     traces=str(Path(traces).resolve()) if traces else None)
+    try:
+        loaded = check(spec)
+    except SweepError as exc:
+        return _fail(str(exc), EXIT_FAILED)
+    if loaded.ir is None:
+        from playful.diagnostics.render import render
+
+        sys.stderr.write(render(loaded.diagnostics, loaded.sources, "text"))
+        return _fail(f"{file} has errors; nothing was run", EXIT_FAILED)
+    where = (f"on the Dask cluster at {dask_address}" if dask_address else
+             "in this process" if workers == 0 else f"in {workers or os.cpu_count() or 1} worker processes")
+    print(f"playful: sweeping {len(seeds)} seed{'s' if len(seeds) != 1 else ''} {where}", file=sys.stderr)
+    try:
+        rows = run_all(spec, seeds, workers=os.cpu_count() or 1 if workers is None else workers,
+                       dask=dask_address, on_row=lambda row: print(progress_line(row), file=sys.stderr, flush=True))
+    except SweepError as exc:
+        return _fail(str(exc), EXIT_FAILED)
+    if out:
+        try:
+            write_output(Path(out), "".join(row_line(row) + "\n" for row in rows).encode("utf-8"), durable=False)
+        except OutputError as exc:
+            return _fail(f"cannot write {out}: {exc}", EXIT_FAILED)
+    print(aggregate_table(rows))
+    return EXIT_OK if all(row["summary"].get("exit") == 0 for row in rows) else EXIT_FAILED

@@ -1,0 +1,111 @@
+"""``playful sweep`` (SPEC §15): one lock-step run per seed; the same rows alone, in a local
+pool and on a Dask LocalCluster; aggregates."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from playful.cli import playful
+from playful.sweep import SweepSpec, aggregate_table, aggregates, parse_seeds, quantile, run_all
+
+REPO = Path(__file__).parent.parent
+ALGORITHM2 = REPO / "examples" / "algorithm2.play"
+SPEC = SweepSpec(str(ALGORITHM2), imports=("nao",), sim="nao", duration=12.0, sim_options={"balls": "2"})
+SEEDS = list(range(1, 9))
+
+
+def test_seeds_parse():
+    assert parse_seeds("1-4,9,3") == [1, 2, 3, 4, 9]
+    assert parse_seeds("7") == [7]
+    for bad, message in (("4-2", "empty range"), ("x", "not a seed"), ("", "no seed"), ("0-100000", "100,000")):
+        with pytest.raises(ValueError, match=message):
+            parse_seeds(bad)
+
+
+def test_quantiles_interpolate_as_numpy_does():
+    assert quantile([1.0, 2.0, 3.0, 4.0], 0.5) == 2.5 and quantile([3.0], 0.9) == 3.0
+    assert quantile([10.0, 0.0, 5.0], 0.9) == pytest.approx(9.0)
+
+
+@pytest.fixture(scope="module")
+def alone():
+    return run_all(SPEC, SEEDS, workers=0)
+
+
+@pytest.mark.slow
+def test_eight_seeds_give_identical_rows_alone_in_a_pool_and_on_a_cluster(alone):
+    from distributed import LocalCluster
+
+    pooled = run_all(SPEC, SEEDS, workers=2)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        clustered = run_all(SPEC, SEEDS, dask=cluster.scheduler_address)
+    for rows in (alone, pooled, clustered):
+        assert [row["seed"] for row in rows] == SEEDS
+        assert all(set(row) == {"seed", "summary", "rtf", "wall_s"} for row in rows)
+    assert [r["summary"] for r in pooled] == [r["summary"] for r in alone]
+    assert [r["summary"] for r in clustered] == [r["summary"] for r in alone]
+    # the seeds differ, and something happened in them
+    assert len({json.dumps(r["summary"], sort_keys=True) for r in alone}) == len(SEEDS)
+    assert any(r["summary"]["reached"] for r in alone)
+
+
+@pytest.mark.slow
+def test_aggregates_count_what_the_rows_say(alone):
+    agg = aggregates(alone)
+    assert agg["runs"] == 8 and agg["failed"] == 0
+    for color in ("red", "green"):
+        times = [r["summary"]["reached"][color] for r in alone if color in r["summary"]["reached"]]
+        target = agg["targets"][color]
+        assert target["reached"] == len(times) and target["rate"] == len(times) / 8
+        if times:
+            assert target["max"] == max(times) and min(times) <= target["p50"] <= target["p90"] <= max(times)
+    table = aggregate_table(alone)
+    assert table.splitlines()[0] == "8 runs, 8 exited 0"
+    assert f"{agg['targets']['red']['reached']:>4}/8" in table
+
+
+@pytest.mark.slow
+def test_the_command_writes_rows_and_prints_aggregates(tmp_path, alone):
+    out = tmp_path / "rows.jsonl"
+    result = CliRunner().invoke(playful.main, ["sweep", str(ALGORITHM2), "--sim", "nao", "--seeds", "1-3",
+                                               "--duration", "12", "--sim-option", "balls=2", "--workers", "0",
+                                               "--out", str(out), "--traces", str(tmp_path / "traces")])
+    assert result.exit_code == 0, result.output
+    rows = [json.loads(line) for line in out.read_text().splitlines()]
+    assert [r["summary"] for r in rows] == [r["summary"] for r in alone[:3]]
+    assert "3 runs, 3 exited 0" in result.output and "seed 2:" in result.output
+    assert sorted(p.name for p in (tmp_path / "traces").iterdir()) == ["seed_1.jsonl", "seed_2.jsonl", "seed_3.jsonl"]
+    first = json.loads((tmp_path / "traces" / "seed_2.jsonl").read_text().splitlines()[0])
+    assert (first["seed"], first["sim_options"]) == (2, {"balls": "2"})
+
+
+def test_a_run_that_faults_under_on_fault_stop_makes_the_sweep_exit_1(tmp_path):
+    vocab = tmp_path / "bad.py"
+    vocab.write_text("from playful import Leaf\n\nclass boom(Leaf):\n    def tick(self):\n"
+                     "        raise RuntimeError('no')\n")
+    script = tmp_path / "s.play"
+    script.write_text('import "bad.py"\nboom\n')
+    result = CliRunner().invoke(playful.main, ["sweep", str(script), "--sim", "none", "--seeds", "1-2",
+                                               "--duration", "1", "--workers", "0", "--on-fault", "stop"])
+    assert result.exit_code == 1, result.output
+    assert "2 runs, 0 exited 0" in result.output and "faults: 2 (in 2 runs)" in result.output
+
+
+def test_usage_errors(tmp_path):
+    def sweep(*args):
+        return CliRunner().invoke(playful.main, ["sweep", str(ALGORITHM2), "--sim", "nao", *args])
+
+    assert sweep("--seeds", "3-1", "--duration", "1").exit_code == 2
+    result = sweep("--seeds", "1", "--duration", "1", "--workers", "2", "--dask", "tcp://x:1")
+    assert result.exit_code == 2 and "exclude each other" in result.output
+    result = sweep("--seeds", "1", "--duration", "nan")
+    assert result.exit_code == 2 and "finite positive" in result.output
+    result = CliRunner().invoke(playful.main, ["sweep", str(ALGORITHM2), "--sim", "none", "--seeds", "1",
+                                               "--duration", "1"])
+    assert result.exit_code == 1 and "has errors; nothing was run" in result.output  # no nao vocabulary
+    result = sweep("--seeds", "1", "--duration", "1", "--sim-option", "balls=9", "--workers", "0")
+    assert result.exit_code == 1 and "balls=9" in result.output
