@@ -133,6 +133,10 @@ def _sim_options(values) -> dict[str, str]:
 @click.option("--format", "fmt", type=click.Choice(FORMATS), default=None,
               help="Diagnostics format on stderr; text and github as each happens, json and sarif "
                    "as one document when the run ends [default: text; github when GITHUB_ACTIONS=true].")
+@click.option("--watch", is_flag=True,
+              help="Re-check the program when a file it came from is saved; a good save replaces the "
+                   "tree at the next tick (memory and unchanged running leaves kept), a broken one "
+                   "prints its diagnostics and the old tree keeps running.")
 @click.option("--coverage", "coverage_path", type=click.Path(dir_okay=False), default=None, metavar="OUT",
               help="Write per statement the engine seconds it was active and running: LCOV for "
                    "OUT.info or OUT.lcov, JSON records otherwise.")
@@ -147,7 +151,7 @@ def _sim_options(values) -> dict[str, str]:
 @guarded
 def run_command(file, imports, sim, fast, duration, frequency, trace_path, seed, sim_options,
                 perception, record, viewer, monitor, on_fault, fmt, coverage_path, trace_values, web,
-                commands_path, memory) -> None:
+                commands_path, memory, watch) -> None:
     from playful.cli.run import RunRequest, execute
 
     _check_timing(fast, duration, frequency)
@@ -160,7 +164,7 @@ def run_command(file, imports, sim, fast, duration, frequency, trace_path, seed,
         sim_options=options, record=record, viewer=viewer, monitor=monitor, on_fault=on_fault,
         diagnostics_format=fmt or default_format(), color=use_color(sys.stderr),
         coverage_path=coverage_path, trace_values=trace_values, web=web, commands_path=commands_path,
-        memory=memory)
+        memory=memory, watch=watch)
     sys.exit(execute(request))
 
 

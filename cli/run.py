@@ -31,6 +31,7 @@ class RunRequest:
     diagnostics_format: str = "text"
     color: bool = False
     coverage_path: str | None = None
+    watch: bool = False
     trace_values: bool = False
     web: str | None = None              # [HOST:]PORT of a live web view
     commands_path: str | None = None    # a trace whose commands are re-applied
@@ -72,9 +73,7 @@ def _execute(request: RunRequest, diagnostics, signals: StopOnSignal) -> int:
     from playful.engine.bind import bind
     from playful.pipeline import LoadError, load
 
-    imports = request.imports
-    if request.sim in ("none", "null"):  # --sim none: no robot, and no vocabulary of that name
-        imports = tuple(i for i in imports if i != request.sim)
+    imports = _imports(request)
     memory = _memory_settings(request)
     if isinstance(memory, int):
         return memory
@@ -131,6 +130,13 @@ def _memory_settings(request: RunRequest):
     return settings if settings.shared else None
 
 
+def _imports(request: RunRequest) -> tuple[str, ...]:
+    """The vocabularies a .play script sees (--sim none: no robot, and no vocabulary of that name)."""
+    if request.sim in ("none", "null"):
+        return tuple(i for i in request.imports if i != request.sim)
+    return request.imports
+
+
 def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSignal, robot, session=None,
          summary=None, memory=None) -> int:
     from playful.engine import Engine, RunOptions
@@ -139,6 +145,7 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
     trace_file = None
     reason = "duration"
     coverage = None
+    watcher = None
     engine = None
     web = None
     if request.web is not None or request.commands_path:
@@ -181,6 +188,10 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
                 return _fail(str(exc), EXIT_USAGE if exc.usage else EXIT_FAILED)
         engine = Engine(loaded.ir, options, bindings=bindings, robot=robot)
         coverage = _coverage(request, engine)
+        if request.watch:
+            from .watching import start_watch
+
+            watcher = start_watch(engine, request, _imports(request), diagnostics)
         if web is not None:
             try:
                 web.attach(engine, loaded, session.backend if session is not None else None)
@@ -201,6 +212,8 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
         else:
             reason = engine.run()
     finally:
+        if watcher is not None:
+            watcher.stop()
         if session is not None:
             session.finish(engine)
         if trace_file is not None:

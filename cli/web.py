@@ -100,6 +100,8 @@ class LiveWeb:
         self.server = WebServer(loaded.ir, self.history, frequency=engine.frequency, script=self.request.display,
                                 duration=self.request.duration, now=lambda: max(clock.now, 0.0),
                                 tick=lambda: clock.tick + 1, control=control, camera=camera, live=True)
+        server = self.server
+        engine.on_reload.append(lambda engine, reload: server.set_program(engine.program))  # --watch
         host, port = self.address
         try:
             url = self.server.start(host, port)

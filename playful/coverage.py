@@ -61,19 +61,19 @@ class Coverage:
 
     # -- collecting
     def attach(self, engine) -> None:
-        """Count ``engine``'s ticks from now on (an ``after_tick`` hook)."""
-        program = engine.program
+        """Count ``engine``'s ticks from now on (an ``after_tick`` hook; a reload's new
+        statements join in)."""
         keys: dict[int, Record] = {}
-        for statements in [program.root.statements] + [d.statements for d in program.definitions]:
-            for statement in statements:
-                self._record(program, statement)
+        self._register(engine.program)
 
         def record_of(compiled) -> Record:
             record = keys.get(id(compiled))
             if record is None:
-                span = compiled.span
-                source = program.sources[span.source]
-                record = keys[id(compiled)] = self.records[(source.real_path, span.line, span.column)]
+                source = engine.program.sources[compiled.span.source]
+                key = (source.real_path, compiled.span.line, compiled.span.column)
+                record = self.records.get(key) or self.records.setdefault(
+                    key, Record(source.path, source.real_path, key[1], key[2], compiled.node))
+                keys[id(compiled)] = record
             return record
 
         hz = engine.frequency
@@ -91,6 +91,12 @@ class Coverage:
                 record.ticks_at.setdefault(hz, [0, 0])[1] += 1
 
         engine.after_tick.append(after_tick)
+        engine.on_reload.append(lambda engine, reload: self._register(engine.program))
+
+    def _register(self, program) -> None:
+        for statements in [program.root.statements] + [d.statements for d in program.definitions]:
+            for statement in statements:
+                self._record(program, statement)
 
     def _record(self, program, statement) -> None:
         span = statement.statement_span

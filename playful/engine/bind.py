@@ -174,6 +174,20 @@ def _same_file(a: Path, b: Path) -> bool:
         return False
 
 
+def forget_file_vocabularies(paths) -> None:
+    """The next :func:`bind` imports these vocabulary files afresh (they changed on disk)."""
+    wanted = [Path(p) for p in paths]
+    if not wanted:
+        return
+    for name, module in list(sys.modules.items()):
+        try:
+            loaded = getattr(module, "__file__", None)
+        except Exception:  # noqa: BLE001 - a lazy module that cannot say
+            continue
+        if isinstance(loaded, str) and any(_same_file(Path(loaded), path) for path in wanted):
+            del sys.modules[name]
+
+
 def _import_file(path: Path, module: str):
     name = f"{module}_{hashlib.sha256(str(path).encode()).hexdigest()[:8]}"
     if name in sys.modules:

@@ -36,6 +36,11 @@ class Diagnose:
         self._sources: SourceMap | None = None
         self._main = ""
 
+    def use(self, program: Program) -> None:
+        """From now on, point into ``program``'s sources (its tree replaced the old one)."""
+        self._program = program
+        self._sources = None
+
     # -- where
     @property
     def sources(self) -> SourceMap:

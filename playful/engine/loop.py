@@ -92,6 +92,7 @@ class Engine:
         self.blocked: dict[LeafInstance, tuple[str, LeafInstance]] = {}
         self.before_tick: list[Callable[["Engine"], None]] = []
         self.after_tick: list[Callable[["Engine"], None]] = []
+        self.on_reload: list[Callable[["Engine", Any], None]] = []  # after a tree replacement (reload.py)
         self.stop_requested = False
         self.stop_reason: str | None = None
         self.faulted = False

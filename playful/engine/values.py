@@ -78,6 +78,7 @@ class ValueRecorder:
 
     def __init__(self, emit: Callable[..., None]) -> None:
         self.emit = emit
+        self.sampler: _Sampler | None = None  # a live view's: which ticks record
         self._by_inst: dict[Any, dict[str, Any]] = {}  # statement instance -> clause -> raw value
         self._prune_at = 4096
 
@@ -196,8 +197,30 @@ def record_values(engine, emit: Callable[..., None], sampled: bool = False) -> V
     ``sampled``, clause values only on one tick every :data:`SAMPLE_EVERY` wall seconds
     (for a live view that does not write them to the trace)."""
     recorder = ValueRecorder(emit)
+    swaps = _clause_swaps(recorder, engine.root)
+    if sampled:
+        recorder.sampler = _Sampler(swaps)
+        engine.before_tick.append(recorder.sampler)
+    else:
+        _record_always(swaps)
+    recorder.wrap_memory(engine.memory)
+    return recorder
+
+
+def wrap_clauses(recorder: ValueRecorder, root: Composite) -> None:
+    """Record the clauses of the tree under ``root`` as the engine's were (a tree built anew:
+    a reload); the old tree's statements are forgotten."""
+    swaps = _clause_swaps(recorder, root)
+    if recorder.sampler is not None:
+        recorder.sampler.swaps, recorder.sampler.armed = swaps, False
+    else:
+        _record_always(swaps)
+
+
+def _clause_swaps(recorder: ValueRecorder, root: Composite) -> list:
+    """(statement, plain clauses, recording clauses) for every compiled statement under ``root``."""
     swaps = []
-    for body in _bodies(engine.root):
+    for body in _bodies(root):
         for statement in body.statements:
             plain = (statement.whenever, statement.priorities, statement.transitions)
             whenever = recorder.clause(statement.whenever, "whenever") if statement.whenever is not None else None
@@ -210,10 +233,9 @@ def record_values(engine, emit: Callable[..., None], sampled: bool = False) -> V
             transitions = [(target, recorder.clause(condition, f"switch#{n}"))
                            for n, (target, condition) in enumerate(statement.transitions, 1)]
             swaps.append((statement, plain, (whenever, priorities, transitions)))
-    if sampled:
-        engine.before_tick.append(_Sampler(swaps))
-    else:
-        for statement, _, (whenever, priorities, transitions) in swaps:
-            statement.whenever, statement.priorities, statement.transitions = whenever, priorities, transitions
-    recorder.wrap_memory(engine.memory)
-    return recorder
+    return swaps
+
+
+def _record_always(swaps) -> None:
+    for statement, _, (whenever, priorities, transitions) in swaps:
+        statement.whenever, statement.priorities, statement.transitions = whenever, priorities, transitions

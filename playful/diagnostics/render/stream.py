@@ -43,6 +43,13 @@ class DiagnosticStream:
             if self.sources.get(source.path) is None:
                 self.sources.add(source)
 
+    def renew(self, sources: SourceMap | None) -> None:
+        """Files read again since (a reload): their new text replaces the one known."""
+        self.include(None)
+        with self._lock:
+            for source in sources or ():
+                self.sources.add(source)
+
     def include_later(self, sources: Callable[[], SourceMap]) -> None:
         """Files to include once there is something to render (``sources()`` is called then)."""
         self._later.append(sources)
