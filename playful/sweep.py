@@ -110,7 +110,7 @@ def run_seed(spec: SweepSpec, seed: int) -> dict[str, Any]:
     options = RunOptions(frequency=spec.frequency, duration=spec.duration, fast=True, on_fault=spec.on_fault,
                          trace=trace_file, report=lambda diagnostic: None, metadata=metadata, watchdog=0)
     engine = Engine(loaded.ir, options, bindings=bind(loaded.ir), robot=backend.robot)
-    summary = RunSummary()
+    summary = RunSummary(backend.summary_hints())
     summary.listen(engine.trace)
     faults: list[list[Any]] = []
     _listen_faults(engine.trace, faults)
@@ -140,11 +140,24 @@ def _listen_faults(trace, faults: list) -> None:
     trace.event = event
 
 
+def _reached(hints) -> dict[str, float]:
+    """When each target was reached: a ball (nao), a cup grasped (apollo)."""
+    if hints is None:
+        return {}
+    if hasattr(hints, "reached"):
+        return dict(hints.reached)
+    firsts: dict[str, float] = {}
+    for t, cup in getattr(hints, "grasped", ()):
+        firsts.setdefault(f"{cup} cup", t)
+    return firsts
+
+
 def _summary(summary, faults, end: float, reason: str, exit_code: int) -> dict[str, Any]:
+    hints = summary.hints
     return {
         "end": round(end, ROUND),
-        "reached": {c: round(t, ROUND) for c, t in sorted(summary.reached.items())},
-        "closest": {c: round(d, 4) for c, d in sorted(summary.closest.items())},
+        "reached": {c: round(t, ROUND) for c, t in sorted(_reached(hints).items())},
+        "closest": {c: round(d, 4) for c, d in sorted(getattr(hints, "closest", {}).items())},
         "switches": [[round(t, ROUND), path, a, b] for t, path, a, b in summary.switches],
         "faults": faults,
         "reason": reason,

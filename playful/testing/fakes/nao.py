@@ -268,6 +268,11 @@ class FakeNaoBackend(Backend):
                           "battery": round(r.battery, 4), "sitting": r.sitting},
                 "balls": [{"color": c, "x": round(b[0], 4), "y": round(b[1], 4)} for c, b in r.balls.items()]}
 
+    def summary_hints(self):
+        from playful.sim.summary import NaoSummary
+
+        return NaoSummary()
+
     def safe_posture(self, max_seconds: float = 2.0, on_step=None) -> None:
         self.robot.set_walk(0.0, 0.0, 0.0)
         self.robot.sit()
