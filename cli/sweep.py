@@ -46,7 +46,7 @@ def _seeds(ctx, param, value):
 @click.option("--workers", type=click.IntRange(0, 512), default=None, metavar="N",
               help="Local worker processes; 0 runs every seed in this process [default: one per CPU].")
 @click.option("--dask", "dask_address", default=None, metavar="ADDRESS",
-              help="Run on the Dask scheduler at ADDRESS (needs dask.distributed: pip install 'playful[dask]').")
+              help="Run on the Dask scheduler at ADDRESS (needs dask.distributed: pip install 'playful-toolchain[dask]').")
 @click.option("--out", type=click.Path(dir_okay=False), default=None, metavar="FILE.jsonl",
               help="Write one JSON line per seed.")
 @click.option("--traces", type=click.Path(file_okay=False), default=None, metavar="DIR",

@@ -204,7 +204,7 @@ def _on_dask(spec, seeds, address, on_row):
     try:
         from distributed import Client, as_completed
     except ImportError:
-        raise SweepError("--dask needs dask.distributed: pip install 'playful[dask]'") from None
+        raise SweepError("--dask needs dask.distributed: pip install 'playful-toolchain[dask]'") from None
     try:
         client = Client(address, timeout="10s")
     except (OSError, TimeoutError) as exc:
