@@ -255,3 +255,22 @@ def test_replace_program_keeps_leaf_objects_and_tells_its_listeners(tmp_path):
     kinds = [(e["ev"], e.get("path")) for e in engine.trace.events if e["t"] >= 0.1]
     assert kinds[:4] == [("reload", None), ("stop", "other"), ("spawn", "user[count:n]"), ("start", "other")]
     assert ("stop", "counter") not in kinds and ("start", "counter") not in kinds
+
+
+def test_a_reloaded_tree_still_traces_its_values(tmp_path):
+    from playful.engine import Engine, RunOptions
+    from playful.engine.reload import replace_program
+    from playful.pipeline import load
+
+    (tmp_path / "nodes.py").write_text(VOCAB)
+    script = tmp_path / "main.play"
+    script.write_text('import "nodes.py"\ncounter\nother, whenever counted | at_least=3\n')
+    loaded = load(script, str(script))
+    engine = Engine(loaded.ir, RunOptions(fast=True, keep_trace=True, duration=1, trace_values=True))
+    program, bindings = _program(script, 'import "nodes.py"\ncounter\nother, whenever counted | at_least=8\n')
+    engine.before_tick.append(lambda e: replace_program(e, program, bindings) if e.clock.tick == 5 else None)
+    for k in range(12):
+        engine.step(k)
+    values = [(e["t"], e["value"]) for e in engine.trace.events if e["ev"] == "eval" and e["path"] == "other"]
+    assert values[0] == (0.0, False) and (0.06, True) in values   # 3 counts by the third tick
+    assert (0.1, False) in values and values[-1] == (0.16, True)  # the new clause: 8 counts
