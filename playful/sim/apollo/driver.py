@@ -93,6 +93,7 @@ class ApolloDriver:
         self._goal: dict[str, np.ndarray | None] = {}
         self._goal_time: dict[str, float] = {}
         self._settled: dict[str, int] = {}
+        self._solved: dict[str, tuple] = {}  # side -> (goal, joints, (approach, weight), error)
         self.closure = {side: 0.0 for side in self.arms}
         self.closure_target = {side: 0.0 for side in self.arms}
         self.head_pan_act, self.head_tilt_act = m.actuator("head_pan").id, m.actuator("head_tilt").id
@@ -260,6 +261,10 @@ class ApolloDriver:
         p = self._slew(side, p)
         ik = self.ik[side]
         w = IK_ROT_WEIGHT * weight
+        question = (approach if approach is None else tuple(approach), w)
+        last = self._solved.get(side)
+        if last is not None and last[2] == question and last[3] < 2e-3 and float(np.max(np.abs(p - last[0]))) < 2e-4:
+            return self._ik_warm[side].copy(), last[3]  # the same question as last time: the same answer
         q, err = ik.solve(self._ik_warm[side], p, approach, iterations, weight=w)
         if err > RESEED_ERROR and self.time >= self._reseed_at[side]:
             # Stuck in a poor basin (a target that moved far, or came back into reach): try from home.
@@ -268,6 +273,7 @@ class ApolloDriver:
             if err2 < err:
                 q, err = q2, err2
         self._ik_warm[side] = q
+        self._solved[side] = (p, q, question, err)
         return q, err
 
     def _slew(self, side: str, goal: np.ndarray) -> np.ndarray:
