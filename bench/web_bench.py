@@ -15,8 +15,13 @@ so that the machine's drift (other processes) hits both alike; each round gives 
 the mean tick times (the server's work lands on the engine's ticks through the GIL, so means
 are the honest figure), and the result is the median of the rounds' ratios. Target: <= 1.10.
 
-    .venv/bin/python bench/web_bench.py            # ~30 s
-    .venv/bin/python bench/web_bench.py --quick    # ~8 s
+A second part (``--trace-mb N``) writes a trace of about N MB with the same tree and times
+what ``playful view`` does with it: indexing it (one pass, byte offsets and checkpoints, no
+copy of its events kept), the state at 20 times spread over it, and a whole-run timeline.
+
+    .venv/bin/python bench/web_bench.py                  # ~30 s
+    .venv/bin/python bench/web_bench.py --quick          # ~8 s
+    .venv/bin/python bench/web_bench.py --trace-mb 100   # and a 100 MB trace (a few minutes)
 """
 
 from __future__ import annotations
@@ -149,6 +154,8 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="fewer, shorter blocks")
     parser.add_argument("--branches", type=int, default=BRANCHES)
+    parser.add_argument("--trace-mb", type=float, default=0.0, metavar="N",
+                        help="also index a trace of about N MB and time seeks in it")
     parser.add_argument("--no-page", action="store_true",
                         help="serve no page: what the engine's side alone costs (values, history, gate)")
     args = parser.parse_args(argv)
@@ -201,7 +208,49 @@ def main(argv=None) -> int:
     if client is not None and not client.counts.get("state"):
         print("the page received no state: the measurement does not count", file=sys.stderr)
         return 2
+    if args.trace_mb > 0:
+        big_trace(args.branches, args.trace_mb)
     return 0
+
+
+def big_trace(branches: int, megabytes: float) -> None:
+    """Write a trace of about ``megabytes`` MB, then index it and seek in it as ``playful view`` does."""
+    import random
+
+    from playful.engine import Engine, RunOptions
+    from playful.engine.trace import TraceFile
+    from playful.web.history import FileEvents, History, index_file
+
+    with tempfile.TemporaryDirectory(prefix="playful-web-bench-") as tmp:
+        folder = Path(tmp)
+        ir = load(folder, branches)
+        path = folder / "big.jsonl"
+        with TraceFile(path) as out:
+            engine = Engine(ir, RunOptions(frequency=FREQUENCY, fast=True, watchdog=0, trace=out))
+            k = 0
+            while k % 500 or path.stat().st_size < megabytes * 1e6:
+                engine.step(k)
+                k += 1
+                if k % 500 == 0:
+                    engine.trace.flush()
+            engine.shutdown(engine.clock.now)
+        size = path.stat().st_size / 1e6
+        history = History(FileEvents(path))
+        started = time.perf_counter()
+        index_file(path, history)
+        indexed = time.perf_counter() - started
+        end = history.end
+        times = [random.Random(i).uniform(0, end) for i in range(20)]
+        started = time.perf_counter()
+        for t in times:
+            history.state_at(t).snapshot(t)
+        seek_ms = (time.perf_counter() - started) / len(times) * 1e3
+        started = time.perf_counter()
+        history.timeline(0, end, 1200)
+        timeline_ms = (time.perf_counter() - started) * 1e3
+        print(f"trace of {size:.0f} MB, {history.count:,} events, {end:g} s of engine time: indexed in "
+              f"{indexed:.1f} s ({size / indexed:.1f} MB/s, {len(history.checkpoints)} checkpoints); the state at a "
+              f"time: {seek_ms:.1f} ms; the whole run's timeline: {timeline_ms:.0f} ms")
 
 
 def _instances(root):

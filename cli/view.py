@@ -116,9 +116,11 @@ def serve_trace(trace: Path, script: str | None, imports: tuple[str, ...], web: 
     def index() -> None:
         try:
             index_file(trace, history, follow=stop)
-        except (TraceError, OSError) as exc:
+        except (TraceError, OSError) as exc:  # the page shows what was read before it, and says why
             problems.append(str(exc))
             history.error = str(exc)
+            history.touch()
+            print(f"playful: {exc}; the view shows the events before it", file=sys.stderr)
 
     frequency = float(run.get("frequency", 50.0)) if run else 50.0
     server = WebServer(loaded.ir, history, frequency=frequency, script=str(path),

@@ -49,3 +49,13 @@ def free_endpoint() -> str:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return f"tcp/127.0.0.1:{s.getsockname()[1]}"
+
+
+def script_with_vocab(folder: Path, text: str, vocab: str = "memo.py") -> Path:
+    """``s.play`` holding ``text`` in ``folder``, beside a copy of ``tests/data/vocab/VOCAB``."""
+    import shutil
+
+    shutil.copy(DATA / "vocab" / vocab, folder / vocab)
+    path = folder / "s.play"
+    path.write_text(text)
+    return path

@@ -13,7 +13,7 @@ from click.testing import CliRunner
 
 from playful.cli import playful
 
-from helpers import DATA
+from helpers import DATA, script_with_vocab
 
 REPO = Path(__file__).parent.parent
 HELLO = REPO / "examples" / "hello.play"
@@ -37,10 +37,7 @@ def events_of(path: Path) -> list[dict]:
 
 @pytest.fixture
 def script(tmp_path) -> Path:
-    shutil.copy(MEMO, tmp_path / "memo.py")
-    path = tmp_path / "s.play"
-    path.write_text(SCRIPT)
-    return path
+    return script_with_vocab(tmp_path, SCRIPT)
 
 
 def test_eval_events_come_at_the_first_evaluation_and_on_change(script, tmp_path):

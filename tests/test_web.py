@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -20,11 +19,10 @@ import pytest
 
 from playful.web.server import AddressError, is_loopback, parse_address
 
-from helpers import DATA
+from helpers import script_with_vocab
 
 REPO = Path(__file__).parent.parent
 HELLO = REPO / "examples" / "hello.play"
-MEMO = DATA / "vocab" / "memo.py"
 PLAYFUL = [sys.executable, "-m", "playful.cli.playful"]
 
 SCRIPT = ('import "memo.py"\n'
@@ -53,10 +51,7 @@ def wait_for(predicate, timeout: float = 20.0, what: str = "condition"):
 
 @pytest.fixture
 def script(tmp_path) -> Path:
-    shutil.copy(MEMO, tmp_path / "memo.py")
-    path = tmp_path / "s.play"
-    path.write_text(SCRIPT)
-    return path
+    return script_with_vocab(tmp_path, SCRIPT)
 
 
 def test_addresses_default_to_loopback_and_a_free_port():

@@ -240,6 +240,7 @@ class WebServer:
         state["shape"] = drawn["shape"]
         state["camera"] = self.camera.version if self.camera is not None and self.camera.jpeg else None
         state["finished"] = self.run_over or (not self.live and self.history.finished)
+        state["error"] = self.history.error
         return tree, state
 
     async def _ws(self, request):

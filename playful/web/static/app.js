@@ -153,6 +153,7 @@
       scrubber.value = String(s.t);
     }
     text($("end"), `/ ${fmt(s.end)} s`);
+    if (s.error) text($("message"), s.error);
     list($("running"), s.running.map((p) => [p, p]));
     text($("running-count"), `(${s.running.length})`);
     list($("blocked"), Object.keys(s.blocked).sort().map((p) => [p, `${p} waits for ${s.blocked[p][0]} (held by ${s.blocked[p][1]})`]));
