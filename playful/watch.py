@@ -93,12 +93,17 @@ class Reloader:
         self.display = display
         self.imports = imports
         self.report = report
-        self.watch = FileWatch(program_files(engine.program), settle)
+        self.watch = FileWatch(self._files(engine.program), settle)
         self._lock = threading.Lock()
         self._pending: Pending | None = None
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, name="playful-watch", daemon=True)
         engine.before_tick.append(self.before_tick)
+
+    def _files(self, program) -> list[Path]:
+        """The program's files, and the IR file itself when the run is of one."""
+        extra = [self.path.resolve()] if self.path.suffix == ".json" else []
+        return program_files(program) + extra
 
     def start(self) -> "Reloader":
         self._thread.start()
@@ -128,7 +133,7 @@ class Reloader:
             return Pending(files, error=str(exc))
         if loaded.ir is None:
             return Pending(files, loaded=loaded)
-        self.watch.reset(program_files(loaded.ir))  # includes may have come or gone
+        self.watch.reset(self._files(loaded.ir))  # includes may have come or gone
         old = {v.path: v.sha256 for v in self.engine.program.vocabularies if v.kind == "file"}
         forget_file_vocabularies([v.path for v in loaded.ir.vocabularies
                                   if v.kind == "file" and old.get(v.path) != v.sha256])

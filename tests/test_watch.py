@@ -274,3 +274,18 @@ def test_a_reloaded_tree_still_traces_its_values(tmp_path):
     values = [(e["t"], e["value"]) for e in engine.trace.events if e["ev"] == "eval" and e["path"] == "other"]
     assert values[0] == (0.0, False) and (0.06, True) in values   # 3 counts by the third tick
     assert (0.1, False) in values and values[-1] == (0.16, True)  # the new clause: 8 counts
+
+
+def test_an_ir_file_is_watched_too(tmp_path):
+    from playful.engine import Engine, RunOptions
+    from playful.pipeline import load
+    from playful.watch import Reloader
+
+    (tmp_path / "nodes.py").write_text(VOCAB)
+    script = tmp_path / "main.play"
+    script.write_text('import "nodes.py"\ncounter\n')
+    ir = tmp_path / "main.json"
+    ir.write_text("{}")
+    engine = Engine(load(script, str(script)).ir, RunOptions(fast=True, duration=1))
+    files = Reloader(engine, ir, str(ir), (), report=lambda *a: None).watch.known
+    assert set(files) == {script.resolve(), (tmp_path / "nodes.py").resolve(), ir.resolve()}
