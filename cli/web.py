@@ -102,6 +102,8 @@ class LiveWeb:
                                 tick=lambda: clock.tick + 1, control=control, camera=camera, live=True)
         server = self.server
         engine.on_reload.append(lambda engine, reload: server.set_program(engine.program))  # --watch
+        server = self.server
+        engine.on_reload.append(lambda engine, report: server.set_program(engine.program))  # --watch
         host, port = self.address
         try:
             url = self.server.start(host, port)

@@ -271,3 +271,26 @@ def test_playful_view_refuses_a_trace_of_another_script_and_serves_its_own(scrip
     finally:
         if process.poll() is None:
             process.kill()
+
+
+def test_a_reloaded_program_is_drawn_anew(script, tmp_path):
+    from playful.engine.bind import bind
+    from playful.engine.reload import replace_program
+    from playful.pipeline import load
+    from playful.web.history import History
+    from playful.web.server import WebServer
+
+    history = History()
+    engine, loaded = _engine(script, 1.0, None, observers=(history.add,))
+    server = WebServer(loaded.ir, history, frequency=50.0, script=str(script), now=lambda: engine.clock.now)
+    engine.on_reload.append(lambda engine, report: server.set_program(engine.program))
+    for k in range(3):
+        engine.step(k)
+    tree, state = server.compose(None, (), None)
+    assert "idle" in tree["nodes"] and "extra" not in tree["nodes"]
+    script.write_text(SCRIPT + "extra, priority of 0.1\nextra:\n  idle\n")
+    changed = load(script, str(script), ()).ir
+    replace_program(engine, changed, bind(changed), [str(script)])
+    engine.step(3)
+    tree, state = server.compose(None, (), tree["shape"])
+    assert tree is not None and "extra/idle" in tree["nodes"] and state["status"]["extra"] == "active"

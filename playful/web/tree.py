@@ -7,6 +7,7 @@ lays out a tree again only when its shape changes (a key appears or goes, a coll
 
 from __future__ import annotations
 
+import itertools
 import threading
 from typing import Any
 
@@ -14,6 +15,8 @@ from ..graph import build_graph, to_dot
 from ..graph.dot import BLUE, DARK_BLUE, FADED, GREEN, ORANGE, RED, choose_rankdir
 from ..graph.model import Snapshot
 from ..graph.why import tree_index
+
+_SERIALS = itertools.count()
 
 PALETTE = {"blue": BLUE, "dark_blue": DARK_BLUE, "faded": FADED, "green": GREEN, "orange": ORANGE,
            "red": RED, "leaf_fill": "#dbeafe", "blocked_fill": "#fde8c8", "blocked_text": "#7b4a06"}
@@ -50,9 +53,10 @@ class TreeDrawer:
         self.rankdir = choose_rankdir(build_graph(program)) if rankdir == "auto" else rankdir
         self._cache: dict[tuple, dict[str, Any]] = {}
         self._lock = threading.Lock()
+        self.serial = next(_SERIALS)  # a new program's drawings never pass for an old one's
 
     def shape(self, keys: dict[str, list[str]], collapsed) -> tuple:
-        return (tuple((t, tuple(k)) for t, k in sorted(keys.items())), tuple(sorted(collapsed)))
+        return (self.serial, tuple((t, tuple(k)) for t, k in sorted(keys.items())), tuple(sorted(collapsed)))
 
     def draw(self, keys: dict[str, list[str]], collapsed=()) -> dict[str, Any]:
         """``{"svg", "ids" (DOT id -> path), "nodes" (path -> kind, label, resources, parent,
