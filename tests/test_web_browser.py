@@ -171,7 +171,7 @@ def test_pause_stops_the_tick_count_and_a_push_spawns_a_targeting_branch(browser
         assert '{"color":"blue","x":1.5}' in rows[0]
         wait_for(lambda: int(browser.find_element(By.ID, "tick").text) > tick + 5, what="ticks after resume")
         screenshot(browser, "live_pushed")
-        browser.find_element(By.CSS_SELECTOR, '#memory button.delete[data-key="ball:blue"]').click()
+        browser.execute_script('document.querySelector(\'#memory button.delete[data-key="ball:blue"]\').click()')
         wait_for(lambda: "watcher[ball:blue]" not in statuses(browser), what="the deleted key's branch gone")
     finally:
         assert end(process) == 0

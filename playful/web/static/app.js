@@ -183,13 +183,16 @@
   }
 
   function memory(s) {
+    // Rows are rebuilt only when keys or schemes change (a button under the pointer stays put);
+    // the ages are written into them at every update.
     const live = hello && hello.commands && s.live;
     const html = s.memory.map((m) => `<tr data-key="${esc(m.key)}"><td>${esc(m.type)}</td><td>${esc(m.id)}</td>` +
-      `<td class="attrs">${esc(m.scheme === null ? "" : short(m.scheme))}</td>` +
-      `<td>${m.age === null ? "" : fmt(m.age)}</td>` +
+      `<td class="attrs">${esc(m.scheme === null ? "" : short(m.scheme))}</td><td class="age"></td>` +
       `<td>${live ? `<button class="delete" data-key="${esc(m.key)}">delete</button>` : ""}</td></tr>`).join("");
     const body = $("memory").tBodies[0];
     if (body.dataset.html !== html) { body.innerHTML = html; body.dataset.html = html; }
+    const ages = body.querySelectorAll("td.age");
+    s.memory.forEach((m, i) => { if (ages[i]) ages[i].textContent = m.age === null ? "" : fmt(m.age); });
     text($("memory-count"), `(${s.memory.length})`);
   }
 
