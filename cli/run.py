@@ -98,7 +98,7 @@ def _execute(request: RunRequest, diagnostics, signals: StopOnSignal) -> int:
                      EXIT_FAILED)
     if sim is None and (request.record or request.viewer or request.sim_options):
         what = "--record" if request.record else "--viewer" if request.viewer else "--sim-option"
-        return _fail(f"{what} needs a simulation: add --sim nao", EXIT_FAILED)
+        return _fail(f"{what} needs a simulation: add --sim nao or --sim apollo", EXIT_FAILED)
     if request.record:
         from playful.sim.recording import suffix_problem
 
