@@ -205,23 +205,24 @@ def _fixed_width_doubling(n: int) -> dict[str, list[str | None]]:
 
 
 def test_twice_the_program_is_at_most_two_and_a_half_times_the_time():
-    def best(bodies) -> float:
-        times = []
-        for _ in range(7):
-            start = time.perf_counter()
-            expanded_size(bodies, "")
-            times.append(time.perf_counter() - start)
-        return min(times)
+    """CPU time (a shared machine's other processes don't count), the two sizes measured in
+    turn so a burst of load slows both alike; the best of each is compared."""
+
+    def cpu_seconds(bodies) -> float:
+        start = time.process_time()
+        expanded_size(bodies, "")
+        return time.process_time() - start
 
     small, large = _fixed_width_doubling(5_000), _fixed_width_doubling(10_000)
     was_enabled = gc.isenabled()
     gc.disable()
     try:
-        best(small), best(large)  # warm up
-        ratio = min(best(large) / best(small) for _ in range(3))  # about 2.1 when measured
+        cpu_seconds(small), cpu_seconds(large)  # warm up
+        rounds = [(cpu_seconds(small), cpu_seconds(large)) for _ in range(15)]
     finally:
         if was_enabled:
             gc.enable()
+    ratio = min(t for _, t in rounds) / min(t for t, _ in rounds)  # about 2.1 when measured
     assert ratio <= 2.5, ratio
 
 
