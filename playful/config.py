@@ -12,7 +12,6 @@ the checker reports located in the pyproject.toml.
 from __future__ import annotations
 
 import re
-import tomllib
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -98,6 +97,8 @@ def load_config(script_dir: Path) -> ProjectConfig:
         problem = ConfigProblem.of("unreadable", file=str(pyproject),
                                    error=getattr(exc, "strerror", None) or str(exc))
         return ProjectConfig(pyproject, problems=(problem,))
+    import tomllib  # only where there is a pyproject.toml to read
+
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -169,3 +169,11 @@ def test_a_tampered_entry_is_a_miss(scripts):
     same(fast(["check", "broken.play"], scripts), first)
     entry.write_text('{"format": 1, "exit": 7, "output": "forged\\n", "observations": []}')
     same(fast(["check", "broken.play"], scripts), first)
+
+
+def test_a_check_with_the_grammar_tables_kept_imports_no_lark(scripts):
+    probe = ("import sys; from playful.pipeline import check_file; "
+             "r = check_file('broken.play'); print(len(r.diagnostics), 'lark' in sys.modules)")
+    runs = [subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                           env=env_for(scripts), cwd=scripts, timeout=60).stdout for _ in range(2)]
+    assert runs == ["1 True\n", "1 False\n"]  # built with lark once, then read as plain data

@@ -248,7 +248,8 @@ def test_importing_the_ir_model_loads_no_checker():
 
 
 def test_only_the_parser_imports_lark():
-    """Import every module of the package with a hook that names whoever first imports lark."""
+    """Import every module of the package, then build the parser's tables, with a hook that
+    names whoever first imports lark."""
     code = r"""
 import importlib, pkgutil, sys, traceback
 import playful
@@ -267,6 +268,8 @@ skip = ("playful.lsp", "playful.sim.viewer")
 for info in pkgutil.walk_packages(playful.__path__, "playful."):
     if not info.name.startswith(skip):
         importlib.import_module(info.name)
+from playful.syntax.parser import Parser
+Parser()  # the tables built afresh (no cache): with lark
 print(sorted(importers))
 """
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(),

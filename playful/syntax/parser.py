@@ -1,4 +1,4 @@
-"""The Playful parser: the only module that touches lark.
+"""The Playful parser: the only module that touches lark, and only to build its tables.
 
 One scan of the whole file with lark's terminals, then :mod:`.layout` groups the tokens
 into logical lines and blocks, and each logical line is parsed on its own by
@@ -6,11 +6,12 @@ the LALR parser, building AST nodes directly (:class:`.build.AstBuilder`).
 Parsing line by line is what makes error recovery exact: every broken line
 gets its PF001, every good line still parses.
 
-The LALR tables are cached in the user's cache directory, so a cold ``playc``
-does not rebuild them. The entry is read and written through :mod:`playful.fs`
-(a regular file in a private folder, sealed with a digest, keyed by the grammar
-text, lark's version and Python's), never by lark's own ``cache=``, which
-follows links and reads whatever the path names.
+lark builds the scanner's terminals and the LALR tables from ``grammar.lark``; they
+are kept as plain data in the user's cache directory, so a cold ``playc`` neither
+rebuilds them nor imports lark. The entry is read and written through
+:mod:`playful.fs` (a regular file in a private folder, sealed with a digest, keyed
+by the grammar text, the installed lark's files and Python's version), never by
+lark's own ``cache=``, which follows links and reads whatever the path names.
 """
 
 from __future__ import annotations
@@ -18,16 +19,15 @@ from __future__ import annotations
 import hashlib
 import io
 import math
+import os
 import pickle
 import re
 import sys
 import threading
 from importlib import resources
+from importlib.util import find_spec
 from pathlib import Path
 from typing import NamedTuple
-
-import lark
-from lark.parsers.lalr_analysis import Shift
 
 from .. import fs
 from ..diagnostics import codes
@@ -91,38 +91,167 @@ class _KeepLayoutTokens:
 
 
 _LARK_OPTIONS = {"parser": "lalr", "lexer": "basic", "maybe_placeholders": True}
-_UNSAVED_OPTIONS = ("postlex", "transformer")  # objects of this process, given again on loading
+TABLES_FORMAT = 2  # of the kept tables below: a change makes every kept entry a miss
+
+
+def _lark_stamp() -> str:
+    """The installed lark, by its files' stamps (read without importing it): another lark
+    builds the tables afresh."""
+    spec = find_spec("lark")
+    if spec is None or not spec.origin:
+        return "no lark"
+    info = os.stat(spec.origin)
+    return f"{spec.origin}:{info.st_size}:{info.st_mtime_ns}"
 
 
 def grammar_cache_file() -> Path:
     py = f"{sys.version_info[0]}{sys.version_info[1]}"
-    return fs.cache_root() / f"grammar-lark{lark.__version__}-py{py}.cache"
+    return fs.cache_root() / f"grammar-tables{TABLES_FORMAT}-py{py}.cache"
 
 
-def _build_lark(grammar: str, builder: AstBuilder) -> lark.Lark:
-    """lark's LALR parser for ``grammar``: its tables from the cache when kept for this
-    grammar, lark and Python, else built (and kept)."""
-    postlex = _KeepLayoutTokens()
-    key = hashlib.sha256(repr((grammar, _LARK_OPTIONS, lark.__version__, sys.version_info[:2]))
+def _tables(grammar: str) -> dict:
+    """The grammar as plain data (see :func:`_tables_from_lark`): kept in the cache for this
+    grammar, lark and Python, else built with lark (and kept). Loading it needs no lark."""
+    key = hashlib.sha256(repr((grammar, _LARK_OPTIONS, TABLES_FORMAT, _lark_stamp(), sys.version_info[:2]))
                          .encode("utf-8")).hexdigest().encode() + b"\n"
     path = grammar_cache_file()
     payload = fs.unsealed(fs.read_cache_file(path))
     if payload is not None and payload.startswith(key):
         try:
-            saved = pickle.loads(payload[len(key):])  # sealed by this user in a private folder
-            # the loader lark's standalone parsers use
-            return lark.Lark._load_from_dict(saved["data"], saved["memo"], postlex=postlex,
-                                             transformer=builder)
-        except Exception:  # noqa: BLE001 - an entry lark cannot load is built afresh
+            tables = _PlainData(io.BytesIO(payload[len(key):])).load()
+            if isinstance(tables, dict) and tables.get("format") == TABLES_FORMAT:
+                return tables
+        except Exception:  # noqa: BLE001 - an entry that cannot be read is built afresh
             pass
-    parser = lark.Lark(grammar, postlex=postlex, transformer=builder, **_LARK_OPTIONS)
-    buffer = io.BytesIO()
-    try:
-        parser.save(buffer, _UNSAVED_OPTIONS)
-    except Exception:  # noqa: BLE001 - not keeping the tables only costs the next start
-        return parser
-    fs.write_cache_file(path, fs.sealed(key + buffer.getvalue()))
-    return parser
+    tables = _tables_from_lark(grammar)
+    fs.write_cache_file(path, fs.sealed(key + pickle.dumps(tables, protocol=pickle.HIGHEST_PROTOCOL)))
+    return tables
+
+
+class _PlainData(pickle.Unpickler):
+    """Reads dicts, lists, tuples, strings and numbers only: an entry naming any class or
+    function (lark's, or anything else) is refused, so loading the tables imports nothing."""
+
+    def find_class(self, module: str, name: str):
+        raise pickle.UnpicklingError(f"not plain data: {module}.{name}")
+
+
+def _tables_from_lark(grammar: str) -> dict:
+    """lark's LALR parser for ``grammar``, as plain data the parser runs without lark:
+
+    * ``pattern``: one regular expression of the terminals, in the order lark's lexer
+      tries them (scanning a file with it is several times faster than lark's lexer
+      loop), and ``ignored``, the names of the terminals it skips;
+    * ``start``, ``end``, and ``states``: state -> terminal or rule name -> action, a
+      shift ``(next_state,)`` or a reduction ``(size, rule name, rule index)``;
+    * ``rules``: for each rule, how lark's parse-tree builder makes its value: the
+      callback's name, whether a single child is passed up as it is (``?rule``), and
+      lark's child filter (which children are kept, which ``_rule`` children inlined,
+      where ``None`` placeholders go), or None when a reduction of one child keeps that
+      child as its value.
+    """
+    import lark
+    from lark.parse_tree_builder import (ChildFilterLALR, ChildFilterLALR_NoPlaceholders,
+                                         ExpandSingleChild, ParseTreeBuilder)
+    from lark.parsers.lalr_analysis import Shift
+
+    parser = lark.Lark(grammar, postlex=_KeepLayoutTokens(), **_LARK_OPTIONS)
+    conf = parser.parse_interactive().parser_state.parse_conf
+    rules = list(conf.callbacks)
+    index = {rule: i for i, rule in enumerate(rules)}
+    builders = dict(ParseTreeBuilder(rules, lark.Tree, maybe_placeholders=True).rule_builders)
+    specs = []
+    for rule in rules:
+        if rule.options.expand1 and len(rule.expansion) == 1 and not rule.alias:
+            specs.append(None)  # its one child is its value
+            continue
+        expand1, child_filter = False, None
+        for wrapper in builders[rule]:
+            if wrapper is ExpandSingleChild:
+                expand1 = True
+            elif getattr(wrapper, "func", None) is ChildFilterLALR:
+                child_filter = ("placeholders", *wrapper.args)
+            elif getattr(wrapper, "func", None) is ChildFilterLALR_NoPlaceholders:
+                child_filter = ("plain", *wrapper.args)
+            else:  # pragma: no cover - a lark that shapes trees another way
+                raise RuntimeError(f"unsupported parse-tree wrapper {wrapper!r}")
+        name = rule.alias or rule.options.template_source or rule.origin.name
+        specs.append((str(name), expand1, child_filter))
+    # str(): lark's names can be its own Token, a str subclass that would need lark to unpickle
+    states = {state: {str(term): (arg,) if action is Shift else (len(arg.expansion), str(arg.origin.name), index[arg])
+                      for term, (action, arg) in actions.items()}
+              for state, actions in conf.states.items()}
+    terminals = sorted(parser.terminals, key=lambda t: (
+        -t.priority, -t.pattern.max_width, -len(t.pattern.value), t.name))
+    return {
+        "format": TABLES_FORMAT,
+        "pattern": "|".join(f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in terminals),
+        "ignored": [str(t.name) for t in terminals if t.name.startswith("__IGNORE")],
+        "start": conf.start_state, "end": conf.end_state, "states": states, "rules": specs,
+    }
+
+
+class _Tree:
+    """The value of a rule with no callback of its own (a ``_rule`` inlined into its
+    parent), as lark's ``Tree``: its name and children."""
+
+    __slots__ = ("data", "children")
+
+    def __init__(self, data: str, children: list) -> None:
+        self.data, self.children = data, children
+
+
+def _rule_callback(builder: AstBuilder, spec) -> object:
+    """The function that makes a rule's value from its children, as lark's parse-tree
+    builder composes it (lark.parse_tree_builder: the callback, ``ExpandSingleChild``,
+    ``ChildFilterLALR`` and ``ChildFilterLALR_NoPlaceholders``), or None."""
+    if spec is None:
+        return None
+    name, expand1, child_filter = spec
+    make = getattr(builder, name, None)
+    if make is None:
+        def make(children, _name=name):
+            return _Tree(_name, children)
+    if expand1:
+        inner = make
+
+        def make(children, _inner=inner):
+            return children[0] if len(children) == 1 else _inner(children)
+    if child_filter is None:
+        return make
+    if child_filter[0] == "plain":
+        include = child_filter[1]
+
+        def filtered(children, _make=make, _include=include):
+            kept: list = []
+            for i, inline in _include:
+                if inline:
+                    if kept:
+                        kept += children[i].children
+                    else:
+                        kept = children[i].children
+                else:
+                    kept.append(children[i])
+            return _make(kept)
+        return filtered
+    _, include, trailing = child_filter
+
+    def placed(children, _make=make, _include=include, _trailing=trailing):
+        kept: list = []
+        for i, inline, nones in _include:
+            if nones:
+                kept += [None] * nones
+            if inline:
+                if kept:
+                    kept += children[i].children
+                else:
+                    kept = children[i].children
+            else:
+                kept.append(children[i])
+        if _trailing:
+            kept += [None] * _trailing
+        return _make(kept)
+    return placed
 
 
 class Parser:
@@ -134,40 +263,24 @@ class Parser:
     def __init__(self) -> None:
         grammar = resources.files(__package__).joinpath("grammar.lark").read_text("utf-8")
         self._builder = AstBuilder()
-        self._lark = _build_lark(grammar, self._builder)
+        tables = _tables(grammar)
         self._lock = threading.Lock()
-        self._scanner, self._ignored = self._compile_scanner()
-        conf = self._lark.parse_interactive().parser_state.parse_conf
-        self._start_state, self._end_state = conf.start_state, conf.end_state
-        self._table = self._flatten(conf)
+        self._scanner, self._ignored = re.compile(tables["pattern"]), frozenset(tables["ignored"])
+        self._start_state, self._end_state = tables["start"], tables["end"]
+        self._table = self._flatten(tables, self._builder)
 
     @staticmethod
-    def _flatten(conf) -> dict:
-        """lark's parse table as state -> terminal -> action tuple, ready for the loop below.
+    def _flatten(tables: dict, builder: AstBuilder) -> dict:
+        """The parse table as state -> terminal -> action tuple, ready for the loop below.
 
         A shift is ``(next_state,)``; a reduction ``(size, nonterminal, callback)``,
         where callback is None for ``?rule`` reductions of one child, which keep
         that child as their value (most of an expression's reductions).
         """
-        reductions = {}
-        for rule, callback in conf.callbacks.items():
-            passes_child = bool(rule.options.expand1) and len(rule.expansion) == 1 and not rule.alias
-            reductions[rule] = (len(rule.expansion), rule.origin.name, None if passes_child else callback)
-        return {state: {term: (arg,) if action is Shift else reductions[arg]
-                        for term, (action, arg) in actions.items()}
-                for state, actions in conf.states.items()}
-
-    def _compile_scanner(self) -> tuple[re.Pattern, frozenset[str]]:
-        """One regular expression of lark's terminals, in the order lark's lexer tries them.
-
-        Scanning the whole file with it is several times faster than lark's
-        lexer loop; the terminals themselves come from grammar.lark.
-        """
-        terminals = sorted(self._lark.terminals, key=lambda t: (
-            -t.priority, -t.pattern.max_width, -len(t.pattern.value), t.name))
-        pattern = "|".join(f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in terminals)
-        ignored = frozenset(t.name for t in terminals if t.name.startswith("__IGNORE"))
-        return re.compile(pattern), ignored
+        callbacks = [_rule_callback(builder, spec) for spec in tables["rules"]]
+        return {state: {term: action if len(action) == 1 else (action[0], action[1], callbacks[action[2]])
+                        for term, action in actions.items()}
+                for state, actions in tables["states"].items()}
 
     # ------------------------------------------------------------------ API
 
