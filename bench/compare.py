@@ -9,7 +9,11 @@ every case once on each side, the two sides in alternating order, so drift of a
 shared machine hits both alike; a row is the median of ``--runs`` rounds and the
 ratio this / baseline (below 1: faster now). Cases:
 
-* ``check alg2``: ``playc check -I nao`` on the paper's Algorithm 2;
+* ``check alg2``: ``playc check -I nao`` on the paper's Algorithm 2 (a checkout that keeps
+  check results answers from its cache);
+* ``check alg2 (edited)``: the same on a copy of it with a new comment appended before every
+  run, so that the check itself runs;
+* ``check 10k (edited)``: ``check_bench.py``'s 10,000-statement program, edited likewise;
 * ``check 2k``: ``playc check`` on a generated script of 2,000 statements;
 * ``compile alg2``: ``playc compile -I nao … -o IR.json``;
 * ``run hello``: ``playful run examples/hello.play --fast --duration 20`` (the
@@ -54,6 +58,18 @@ def generated_script(n: int) -> str:
     return "\n".join(lines) + "\n"
 
 
+class Edited:
+    """A copy of a script that gets a new comment at its end before every run."""
+
+    def __init__(self, source: Path, target: Path) -> None:
+        self.text, self.path, self.count = source.read_text("utf-8"), target, 0
+        self()
+
+    def __call__(self) -> None:
+        self.count += 1
+        self.path.write_text(f"{self.text}# edit {self.count}\n", encoding="utf-8")
+
+
 def cases(checkout: Path, work: Path) -> dict[str, tuple[list[str], dict[str, str]]]:
     bin_ = checkout / ".venv" / "bin"
     alg2 = str(HERE / "examples" / "algorithm2.play")
@@ -63,8 +79,17 @@ def cases(checkout: Path, work: Path) -> dict[str, tuple[list[str], dict[str, st
     ir = work / "hello.json"
     subprocess.run([str(bin_ / "playc"), "compile", hello, "-o", str(ir)], check=True, capture_output=True)
     nocache = {"PLAYFUL_NO_CACHE": "1"}
+    sys.path.insert(0, str(HERE / "bench"))
+    from check_bench import write_large_script
+
+    alg2_edited = Edited(Path(alg2), work / "algorithm2.play")
+    big10k = write_large_script(work)
+    big10k_edited = Edited(big10k, work / "edited_10k.play")
     return {
         "check alg2": ([str(bin_ / "playc"), "check", "-I", "nao", alg2], {}),
+        "check alg2 (edited)": ([str(bin_ / "playc"), "check", "-I", "nao", str(alg2_edited.path)], {},
+                                alg2_edited),
+        "check 10k (edited)": ([str(bin_ / "playc"), "check", str(big10k_edited.path)], {}, big10k_edited),
         "check 2k": ([str(bin_ / "playc"), "check", str(big)], {}),
         "compile alg2": ([str(bin_ / "playc"), "compile", "-I", "nao", alg2, "-o", str(work / "a.json")], {}),
         "run hello": ([str(bin_ / "playful"), "run", hello, "--fast", "--duration", "20"], {}),
@@ -74,7 +99,9 @@ def cases(checkout: Path, work: Path) -> dict[str, tuple[list[str], dict[str, st
     }
 
 
-def timed(command: list[str], env: dict[str, str]) -> float:
+def timed(command: list[str], env: dict[str, str], before=None) -> float:
+    if before is not None:
+        before()
     start = time.perf_counter()
     done = subprocess.run(command, env=env, capture_output=True)
     spent = time.perf_counter() - start
@@ -98,8 +125,8 @@ def main(argv: list[str] | None = None) -> int:
             work = Path(tmp) / name
             work.mkdir()
             env = {**os.environ, "XDG_CACHE_HOME": str(work / "cache"), "MUJOCO_GL": "egl"}
-            plans[name] = {case: (command, {**env, **extra})
-                           for case, (command, extra) in cases(checkout, work).items()}
+            plans[name] = {case: (spec[0], {**env, **spec[1]}, *spec[2:])
+                           for case, spec in cases(checkout, work).items()}
         samples = {name: {case: [] for case in plans[name]} for name in sides}
         for round_ in range(args.runs + 1):  # round 0 warms caches and is not kept
             order = list(sides) if round_ % 2 else list(reversed(sides))

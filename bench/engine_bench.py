@@ -595,6 +595,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     parser.add_argument("--profile", action="store_true",
                         help="print a cProfile (top functions by tottime) of the Playful side "
                              "of every row that misses its target")
+    parser.add_argument("--frequency", type=float, default=FREQUENCY, metavar="HZ",
+                        help=f"engine frequency (default {FREQUENCY:g}; the leaves of rows 1 and 2 "
+                             "tick every engine tick: --frequency 1000 is the 1 kHz lock-step shape)")
     parser.add_argument("--sizes", type=int, nargs="+", default=list(SIZES), metavar="N",
                         help="approximate py_trees node counts for rows 1 and 2 "
                              "(default: 10 100 1000 10000)")
@@ -609,7 +612,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 
 
 def main(argv: list[str] | None = None) -> int:
+    global FREQUENCY
     args = parse_args(argv)
+    FREQUENCY = args.frequency
     import py_trees  # noqa: F401  (fail early if missing)
     from importlib.metadata import version
 

@@ -32,6 +32,11 @@ scenario ``full``, lock-step, 50 Hz engine, 2 ms physics, for ``--duration`` sec
 - RTF = engine seconds / wall seconds of the run (targets: >= 10x geometric; with the RGB-D
   head camera rendered at 15 Hz, >= 4x).
 
+``--overhead`` runs Algorithm 2 (geometric) beside raw ``mj_step`` of the same model in the
+same process, as many steps from the same start: the overhead is (run - raw) / raw (target
+<= 0.3x); set-up is building the model, compiling the script (cached) and the engine (target
+<= 0.3 s); also a whole cold ``playful run --sim nao --fast`` process of one tick.
+
 ``--kick-table`` re-measures the kick calibration (swing speed -> roll distance) that
 ``playful/sim/nao/driver.py`` ships as ``KICK_TABLE``.
 """
@@ -161,6 +166,79 @@ def apollo_bench(duration: float, seeds: list[int]) -> int:
     return 0
 
 
+def nao_overhead_run(seed: int, duration: float) -> dict:
+    """Algorithm 2 as :func:`one_run` runs it (geometric), then raw ``mj_step`` of the same
+    model from the same start, as many calls of as many steps, in the same process."""
+    from playful.sim import configure_gl, create
+
+    configure_gl()
+    import mujoco
+
+    from playful.sim.session import SimSession
+    from playful.testing import Scenario
+
+    t0 = time.perf_counter()
+    backend = create("nao", seed=seed, options={"perception": "geometric"})
+    driver = backend.driver
+    start = (driver.data.qpos.copy(), driver.data.qvel.copy(), driver.data.ctrl.copy())
+    scenario = Scenario(REPO / "examples" / "algorithm2.play", imports=("nao",), robot=backend.robot)
+    engine = scenario.engine(duration)
+    session = SimSession(engine, backend)
+    t1 = time.perf_counter()
+    engine.run()
+    run = time.perf_counter() - t1
+    calls, steps = driver.ticks, backend.check_period(engine.frequency)
+    backend.set_event_sink(None)
+    session.finish()
+    m = driver.model
+    d = mujoco.MjData(m)
+    d.qpos[:], d.qvel[:], d.ctrl[:] = start
+    mujoco.mj_forward(m, d)
+    t2 = time.perf_counter()
+    for _ in range(calls):
+        mujoco.mj_step(m, d, steps)
+    raw = time.perf_counter() - t2
+    return {"setup": t1 - t0, "run": run, "raw": raw}
+
+
+def cold_first_tick(repeats: int = 3) -> float:
+    """A whole ``playful run --sim nao --fast`` process of one tick (import, compile from the
+    cache, model, first step, summary), best of ``repeats``."""
+    import os
+    import subprocess
+
+    playful = Path(sys.executable).with_name("playful")
+    command = [str(playful), "run", str(REPO / "examples" / "algorithm2.play"), "--sim", "nao", "--fast",
+               "--duration", "0.02"]
+    env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
+    times = []
+    for _ in range(repeats + 1):  # the first fills the compile cache
+        t0 = time.perf_counter()
+        subprocess.run(command, check=True, capture_output=True, env=env)
+        times.append(time.perf_counter() - t0)
+    return min(times[1:])
+
+
+def nao_overhead(duration: float, seeds: list[int]) -> int:
+    """``--overhead``: what the engine, driver and perception cost beside the physics."""
+    results = [nao_overhead_run(seed, duration) for seed in seeds]
+    run = statistics.median(r["run"] for r in results)
+    raw = statistics.median(r["raw"] for r in results)
+    overhead = statistics.median((r["run"] - r["raw"]) / r["raw"] for r in results)
+    setup = statistics.median(r["setup"] for r in results)
+    cold = cold_first_tick()
+    print(f"Algorithm 2 on the MuJoCo Nao (geometric), {duration:g} s of engine time, seeds {seeds}, "
+          "50 Hz engine, 2 ms physics; raw mj_step: the same model, as many steps, same process\n")
+    header = ("run (s)", "raw mj_step (s)", "overhead / raw mj_step", "RTF", "raw mj_step RTF",
+              "set-up in process (s)", "cold process, one tick (s)", "target", "verdict")
+    print("| " + " | ".join(header) + " |")
+    print("|" + "|".join("---" for _ in header) + "|")
+    verdict = "ok" if overhead <= 0.3 and setup <= 0.3 else "MISSED"
+    print(f"| {run:.2f} | {raw:.2f} | {overhead:.2f}x | {duration / run:.1f}x | {duration / raw:.1f}x | "
+          f"{setup:.2f} | {cold:.2f} | overhead <= 0.30x, set-up <= 0.3 s | {verdict} |")
+    return 0
+
+
 def kick_table() -> int:
     from playful.sim import configure_gl
 
@@ -196,9 +274,13 @@ def main() -> int:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--kick-table", action="store_true")
     parser.add_argument("--apollo", action="store_true", help="the Apollo simulation instead of the Nao")
+    parser.add_argument("--overhead", action="store_true",
+                        help="the Nao run beside raw mj_step of the same model, and its set-up time")
     args = parser.parse_args()
     if args.kick_table:
         return kick_table()
+    if args.overhead:
+        return nao_overhead(args.duration, args.seeds)
     if args.apollo:
         seeds = args.seeds
         return apollo_bench(args.duration if "--duration" in sys.argv else 36.0, seeds)

@@ -289,7 +289,7 @@ class NaoDriver:
         # Speed-limited joint commands (vectorised).
         delta = self.target - self.command
         limit = self.vmax * self.fraction * period
-        self.command += np.clip(delta, -limit, limit)
+        self.command += np.minimum(np.maximum(delta, -limit), limit)  # np.clip, without its overhead
         if not self.posture_settled and np.all(np.abs(self.target[self._legs] - self.command[self._legs]) < 1e-9):
             q = d.qpos[self.q_motors[self._legs]]
             if np.all(np.abs(q - self.command[self._legs]) < 0.08):
@@ -300,7 +300,7 @@ class NaoDriver:
         wanted = walk.command if self.can_walk else np.zeros(3)
         dv = wanted - walk.velocity
         lim = np.array((ACCEL, ACCEL, ACCEL_YAW)) * period
-        walk.velocity += np.clip(dv, -lim, lim)
+        walk.velocity += np.minimum(np.maximum(dv, -lim), lim)
         vx, vy, wz = walk.velocity
         yaw = d.qpos[self.q_yaw]
         c, s = math.cos(yaw), math.sin(yaw)
