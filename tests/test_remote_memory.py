@@ -27,11 +27,12 @@ ANNOUNCE = DATA / "remote" / "announce.play"
 class Run:
     """A `playful run --memory zenoh` process, its live trace and its stderr."""
 
-    def __init__(self, tmp_path: Path, script: Path, *args: str, name: str = "run") -> None:
+    def __init__(self, tmp_path: Path, script: Path, *args: str, name: str = "run",
+                 options: tuple[str, ...] = ("--memory", "zenoh")) -> None:
         self.trace, self.err = tmp_path / f"{name}.jsonl", tmp_path / f"{name}.err"
         with open(tmp_path / f"{name}.out", "w") as out, open(self.err, "w") as err:
             self.proc = subprocess.Popen(
-                [sys.executable, "-m", "playful.cli.playful", "run", str(script), "--memory", "zenoh",
+                [sys.executable, "-m", "playful.cli.playful", "run", str(script), *options,
                  "--trace", str(self.trace), "--duration", "120", *args],
                 stdout=out, stderr=err, cwd=tmp_path)
         self.wait(lambda events: any(e["ev"] == "run" for e in events), "the run event")
@@ -254,3 +255,24 @@ def test_playful_memory_lists_watches_pushes_and_deletes(tmp_path):
     assert changes == ['put person:bo {"name": "Bo"}', "delete person:a/1"], lines
     # the push's process left: when the watch heard of it after its put, it names the key
     assert all(line.endswith(": person:bo kept") for line in lines if line.startswith("writer lost ")), lines
+
+
+def test_the_project_table_sets_the_memory_of_a_run(tmp_path):
+    here = free_endpoint()
+    vocab = DATA / "vocab" / "remote_probe.py"
+    (tmp_path / "greet.play").write_text(f'import "{vocab}"\n\ntargeting person: greet\n')
+    (tmp_path / "zenoh.json5").write_text(f'{{ listen: {{ endpoints: ["{here}"] }} }}\n')
+    (tmp_path / "pyproject.toml").write_text('[tool.playful]\nmemory = "zenoh"\nsystem = "lab"\n'
+                                             'zenoh-config = "zenoh.json5"\n')
+    runs = []
+    try:
+        runs.append(engine := Run(tmp_path, tmp_path / "greet.play", options=()))  # all from the table
+        assert engine.events()[0]["system"] == "lab"
+        with remote.connect(connect=[here], system="lab") as memory:
+            memory.push("person", {"name": "Lee"}, id="lee")
+            engine.wait(has("start", path="greet[person:lee]"), "greet of lee")
+        assert engine.stop() == 0
+        assert "memory over zenoh (system lab): 1 put" in engine.stderr()
+    finally:
+        for run in runs:
+            run.kill()
