@@ -37,15 +37,14 @@ import argparse
 import os
 import random
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from check_bench import ALGORITHM2, REPO, playc_argv, write_large_script  # noqa: E402
+from check_bench import ALGORITHM2, playc_argv, write_large_script  # noqa: E402
+from compare import Edited, timed  # noqa: E402
 
 FIVE_LINES = 'import os\n\n\ndef joined(x):\n    return os.path.join(x, "a")\n'
 
@@ -131,19 +130,6 @@ def _call(statement, indent: str, params: set[str]) -> str:
     return f"{indent}{statement.node.text}({', '.join(args)})"
 
 
-class Edited:
-    """A script copied with a new comment at its end on every call: a check that cannot be kept."""
-
-    def __init__(self, source: Path, folder: Path) -> None:
-        self.text = source.read_text("utf-8")
-        self.path = folder / source.name
-        self.count = 0
-
-    def __call__(self) -> None:
-        self.count += 1
-        self.path.write_text(f"{self.text}# edit {self.count}\n", encoding="utf-8")
-
-
 def cases(folder: Path) -> dict[str, tuple[list[str], object]]:
     """name -> (command, a call to make before each run or None)."""
     py = sys.executable
@@ -151,11 +137,10 @@ def cases(folder: Path) -> dict[str, tuple[list[str], object]]:
     (folder / "five.py").write_text(FIVE_LINES)
     big = write_large_script(folder)
     (folder / "big.py").write_text(python_equivalent(big), encoding="utf-8")
-    small_edit = Edited(ALGORITHM2, folder / "edited")
-    big_edit = Edited(big, folder / "edited")
     (folder / "edited").mkdir()
     (folder / "edited" / "bench_vocab.py").write_text((folder / "bench_vocab.py").read_text())
-    small_edit(), big_edit()
+    small_edit = Edited(ALGORITHM2, folder / "edited" / ALGORITHM2.name)
+    big_edit = Edited(big, folder / "edited" / big.name)
     return {
         "python -c pass": ([py, "-c", "pass"], None),
         "pyflakes, 5-line module": ([py, "-m", "pyflakes", str(folder / "five.py")], None),
@@ -175,17 +160,6 @@ PEERS = {
 }
 
 
-def timed(command: list[str], before, env) -> float:
-    if before is not None:
-        before()
-    start = time.perf_counter()
-    done = subprocess.run(command, capture_output=True, env=env, cwd=REPO)
-    spent = time.perf_counter() - start
-    if done.returncode not in (0, 1):
-        raise SystemExit(f"{' '.join(command)} exited {done.returncode}:\n{done.stderr.decode()[-2000:]}")
-    return spent
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--runs", type=int, default=15, help="rounds (default 15)")
@@ -201,7 +175,8 @@ def main(argv: list[str] | None = None) -> int:
             order = list(plan)
             rng.shuffle(order)
             for name in order:
-                spent = timed(*plan[name], env)
+                command, before = plan[name]
+                spent = timed(command, env, before)
                 if round_:
                     samples[name].append(spent)
             print(f"round {round_}/{args.runs}", file=sys.stderr, end="\r")

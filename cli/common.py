@@ -13,6 +13,8 @@ import click
 
 from playful.diagnostics.render import FORMATS  # noqa: F401 - re-exported; renderers load on use
 
+from .checking import default_format, plural, use_color  # noqa: F401 - shared with the click-free check
+
 EXIT_OK = 0
 EXIT_FAILED = 1
 EXIT_USAGE = 2
@@ -75,20 +77,3 @@ def run_console(group: click.Group) -> None:
     """
     atexit.register(gc.freeze)
     group()
-
-
-def default_format() -> str:
-    """``github`` inside GitHub Actions, else ``text``."""
-    return "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
-
-
-def use_color(stream) -> bool:
-    if os.environ.get("NO_COLOR"):
-        return False
-    if os.environ.get("FORCE_COLOR"):
-        return True
-    return hasattr(stream, "isatty") and stream.isatty()
-
-
-def plural(n: int, word: str) -> str:
-    return f"{n} {word}{'' if n == 1 else 's'}"

@@ -2,9 +2,9 @@
 
 Each shape once took time that grew with the square of its size (a machine's targets
 looked up by scanning every sibling, every earlier claim of a resource compared with
-every later one, every misspelt name compared with every known one). Times are the
-best of a few repeats, and the ratio the best of a few attempts, so a loaded machine
-does not make a linear check look quadratic; a quadratic one is about 4x.
+every later one, every misspelt name compared with every known one). Times are CPU
+times, the best of a few repeats, and the ratio the best of a few attempts, so a loaded
+machine does not make a linear check look quadratic; a quadratic one is about 4x.
 """
 
 from __future__ import annotations
@@ -53,11 +53,13 @@ def unknown_nodes(n: int) -> str:
 
 
 def best_time(path, text: str, repeats: int) -> float:
+    """The best CPU time of ``repeats`` checks (a check is one thread: other processes on the
+    machine do not count)."""
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         check_file(path, text=text)
-        times.append(time.perf_counter() - start)
+        times.append(time.process_time() - start)
     return min(times)
 
 

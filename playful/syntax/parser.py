@@ -219,24 +219,12 @@ def _rule_callback(builder: AstBuilder, spec) -> object:
             return children[0] if len(children) == 1 else _inner(children)
     if child_filter is None:
         return make
-    if child_filter[0] == "plain":
-        include = child_filter[1]
+    if child_filter[0] == "plain":  # no placeholders: no Nones to insert
+        include, trailing = [(i, inline, 0) for i, inline in child_filter[1]], 0
+    else:
+        _, include, trailing = child_filter
 
-        def filtered(children, _make=make, _include=include):
-            kept: list = []
-            for i, inline in _include:
-                if inline:
-                    if kept:
-                        kept += children[i].children
-                    else:
-                        kept = children[i].children
-                else:
-                    kept.append(children[i])
-            return _make(kept)
-        return filtered
-    _, include, trailing = child_filter
-
-    def placed(children, _make=make, _include=include, _trailing=trailing):
+    def filtered(children, _make=make, _include=include, _trailing=trailing):
         kept: list = []
         for i, inline, nones in _include:
             if nones:
@@ -251,7 +239,7 @@ def _rule_callback(builder: AstBuilder, spec) -> object:
         if _trailing:
             kept += [None] * _trailing
         return _make(kept)
-    return placed
+    return filtered
 
 
 class Parser:
