@@ -28,6 +28,8 @@ from playful.pipeline import load
 
 from helpers import DATA
 
+pytestmark = pytest.mark.slow  # seconds of runs: in the whole suite, not in the quick loop
+
 VOCAB = str(DATA / "vocab" / "misbehaving.py")
 ENGINE_DIR = str(Path(__file__).parent.parent / "playful")
 

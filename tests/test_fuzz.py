@@ -31,6 +31,8 @@ from playful.cli.playc import main
 from playful.diagnostics.codes import REGISTRY
 from playful.diagnostics.render import FORMATS, render
 
+pytestmark = pytest.mark.slow  # seconds of runs: in the whole suite, not in the quick loop
+
 HERE = Path(__file__).parent
 SEED_FILES = sorted((HERE / "data" / "paper").glob("*.play")) + sorted(
     (HERE.parent / "examples").glob("*.play"))

@@ -19,6 +19,8 @@ from click.testing import CliRunner
 from playful.cli import playc, playful
 from playful.diagnostics.codes import REGISTRY, Severity
 
+pytestmark = pytest.mark.slow  # seconds of runs: in the whole suite, not in the quick loop
+
 REPO = Path(__file__).parent.parent
 MAN = REPO / "man"
 PAGES = ("playc.1", "playful.1", "playful.5")

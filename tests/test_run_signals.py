@@ -21,7 +21,7 @@ REPO = Path(__file__).parent.parent
 HELLO = REPO / "examples" / "hello.play"
 ALG2 = REPO / "examples" / "algorithm2.play"
 
-pytestmark = pytest.mark.skipif(os.name != "posix", reason="POSIX signals")
+pytestmark = [pytest.mark.slow, pytest.mark.skipif(os.name != "posix", reason="POSIX signals")]
 
 
 def start(tmp_path: Path, *args) -> tuple[subprocess.Popen, Path, Path, Path]:

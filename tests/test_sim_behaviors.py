@@ -14,6 +14,8 @@ import pytest
 
 from playful.sim.scenario import run_sim
 
+pytestmark = pytest.mark.slow  # seconds of runs: in the whole suite, not in the quick loop
+
 EXAMPLES = Path(__file__).parent.parent / "examples"
 ALG2 = EXAMPLES / "algorithm2.play"
 LOOK_AT = "ball_chase/following[ball:red]/looking/look_at"

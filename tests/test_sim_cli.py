@@ -10,6 +10,8 @@ from click.testing import CliRunner
 
 from playful.cli import playc, playful
 
+pytestmark = pytest.mark.slow  # seconds of runs: in the whole suite, not in the quick loop
+
 REPO = Path(__file__).parent.parent
 ALG2 = REPO / "examples" / "algorithm2.play"
 HELLO = REPO / "examples" / "hello.play"

@@ -11,6 +11,8 @@ from playful.sim import SimError, create
 from playful.sim.session import SimSession
 from playful.testing import Scenario
 
+pytestmark = pytest.mark.slow  # seconds of runs: in the whole suite, not in the quick loop
+
 EXAMPLES = Path(__file__).parent.parent / "examples"
 
 # The head sweeps (no target: the same motion whatever is seen), the body stands still, so

@@ -22,6 +22,8 @@ from playful.engine import Engine, RunOptions
 from playful.engine.trace import Trace, TraceFile
 from playful.pipeline import load
 
+pytestmark = pytest.mark.slow  # seconds of runs: in the whole suite, not in the quick loop
+
 REPO = Path(__file__).parent.parent
 HELLO = REPO / "examples" / "hello.play"
 ALG2 = REPO / "examples" / "algorithm2.play"
