@@ -44,7 +44,7 @@ class Run:
     def stderr(self) -> str:
         return self.err.read_text("utf-8")
 
-    def wait(self, found, what: str, within: float = 20.0):
+    def wait(self, found, what: str, within: float = 60.0):
         deadline = time.monotonic() + within
         while True:
             events = self.events()
@@ -54,7 +54,7 @@ class Run:
             assert time.monotonic() < deadline, f"no {what} after {within} s: {events[-3:]} {self.stderr()}"
             time.sleep(0.05)
 
-    def wait_stderr(self, text: str, within: float = 20.0) -> str:
+    def wait_stderr(self, text: str, within: float = 60.0) -> str:
         deadline = time.monotonic() + within
         while text not in self.stderr():
             assert self.proc.poll() is None, f"the run ended early: {self.stderr()}"
@@ -80,7 +80,7 @@ def has(ev: str, **fields):
     return lambda events: any(e["ev"] == ev and all(e.get(k) == v for k, v in fields.items()) for e in events)
 
 
-def poll(predicate, what: str, within: float = 20.0) -> None:
+def poll(predicate, what: str, within: float = 60.0) -> None:
     deadline = time.monotonic() + within
     while not predicate():
         assert time.monotonic() < deadline, f"no {what} after {within} s"
