@@ -8,10 +8,10 @@ behavior written for ``--sim nao`` runs in a test in milliseconds:
     run = Scenario("examples/algorithm2.play", robot=fake("nao", seed=1, balls=2)).run(20)
     run.reached("red")                      # the same questions as run_sim's results
 
-Each sim vocabulary registers its own fake by name (``nao`` is built in)::
+Each sim vocabulary registers its own fake by name (``nao`` and ``apollo`` are built in)::
 
     from playful.testing.fakes import register_fake
-    register_fake("apollo", "mypackage.fake_apollo:FakeApollo")   # or the class itself
+    register_fake("toy", "mypackage.fake_toy:FakeToy")   # or the class itself
 
 A factory is called as ``factory(seed=SEED, options={KEY: "VALUE"})``, like
 :func:`playful.sim.create`, and raises :class:`playful.sim.SimError` for a bad option.
@@ -24,6 +24,7 @@ from typing import Any, Callable
 
 _FAKES: dict[str, Callable[..., Any] | str] = {
     "nao": "playful.testing.fakes.nao:FakeNaoBackend",
+    "apollo": "playful.testing.fakes.apollo:FakeApolloBackend",
 }
 
 
