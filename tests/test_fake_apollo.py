@@ -92,3 +92,14 @@ def test_the_summary_reads_the_fake_like_the_sim():
 def test_a_bad_option_is_a_sim_error(options, message):
     with pytest.raises(SimError, match=message):
         fake("apollo", **options)
+
+
+def test_safe_posture_brings_both_hands_home():
+    sim = fake("apollo")
+    home = {side: sim.robot.hand_position(side) for side in ("right", "left")}
+    sim.robot.reach("right", (0.5, -0.35, 1.05))
+    for _ in range(50):
+        sim.step(0.02)
+    assert math.dist(sim.robot.hand_position("right"), home["right"]) > 0.05
+    sim.safe_posture()
+    assert all(math.dist(sim.robot.hand_position(side), home[side]) < 1e-9 for side in home)

@@ -28,6 +28,17 @@ _FAKES: dict[str, Callable[..., Any] | str] = {
 }
 
 
+class FakeBackend:
+    """Mixed into a fake's :class:`playful.sim.backend.Backend`: its ``robot`` has ``events`` (the
+    event sink) and ``advance(seconds)``."""
+
+    def set_event_sink(self, sink) -> None:
+        self.robot.events = sink
+
+    def step(self, seconds: float) -> None:
+        self.robot.advance(seconds)
+
+
 def register_fake(sim: str, factory: Callable[..., Any] | str) -> None:
     """Make ``fake(sim)`` build ``factory`` (a callable, or ``"module:attribute"`` imported
     when first used)."""

@@ -19,14 +19,17 @@ summary, so the questions asked of a real run can be asked of a fake one.
 from __future__ import annotations
 
 import math
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 
 from playful.sim.apollo import scene
 from playful.sim.apollo.people import HOLD_OFFSET, Timeline
-from playful.sim.backend import Backend
+from playful.sim.backend import Backend, settle
 from playful.sim.options import Option, SimError, bounded, choice, parse_options
+from playful.stdlib.apollo.robot import Cup, Person
+
+from . import FakeBackend
 
 SCENARIOS = {"full": 1, "mirror": 1, "handover": 1, "two_cups": 2}   # and the cups each uses
 OPTIONS = (
@@ -44,26 +47,6 @@ LINKS = (0.40, 0.39, scene.LINK_FLANGE + scene.GRASP_OFFSET)   # upper arm, fore
 ENCLOSE = (0.03, 0.035)     # m: sideways, vertically
 WITHDRAW = 0.14
 HOME = (0.0, -0.15, 0.0, 2.05, 0.0, 0.0, 0.0)
-
-
-class Seen(NamedTuple):
-    """A person as the fake's perception reports it."""
-
-    name: str
-    head: tuple = ()
-    shoulder: tuple = ()
-    elbow: tuple = ()
-    hand: tuple = ()
-    right_hand: tuple = ()
-    distance: float = 0.0
-
-
-class SeenCup(NamedTuple):
-    """A cup as the fake's perception reports it."""
-
-    color: str
-    position: tuple
-    held: str | None
 
 
 def _t(p) -> tuple[float, float, float]:
@@ -109,11 +92,8 @@ class FakeApollo:
 
     # -- the world, as the timeline asks it
     def _holder(self, cup: str):
-        for person in self.timeline.people:
-            for hand, held in person.holds.items():
-                if held == cup:
-                    return person, hand
-        return None
+        """(person, hand) holding ``cup``, or None."""
+        return next(((p, h) for p in self.timeline.people for h, c in p.holds.items() if c == cup), None)
 
     def robot_holds(self, cup: str) -> bool:
         return self.held_cup == cup
@@ -138,16 +118,12 @@ class FakeApollo:
     def now(self) -> float:
         return self.time
 
-    def people(self) -> list[Seen]:
-        seen = []
-        for p in self.timeline.people:
-            pts = p.pose()
-            seen.append(Seen(p.name, *(_t(pts[k]) for k in ("head", "shoulder", "elbow", "hand", "right_hand")),
-                             float(math.hypot(*p.base))))
-        return seen
+    def people(self) -> list[Person]:
+        return [Person(p.name, *(_t(p.pose()[k]) for k in ("head", "shoulder", "elbow", "hand", "right_hand")),
+                       float(math.hypot(*p.base)), self.time) for p in self.timeline.people]
 
-    def cups(self) -> list[SeenCup]:
-        return [SeenCup(c, _t(self.cup_position(c)), self.cup_held(c)) for c in self._upright]
+    def cups(self) -> list[Cup]:
+        return [Cup(c, _t(self.cup_position(c)), self.cup_held(c), self.time) for c in self._upright]
 
     def pointings(self) -> dict:
         spot, pointer = self.timeline.spot, self.timeline.pointer()
@@ -295,7 +271,7 @@ def _point(p) -> list[float]:
     return [round(float(v), 4) for v in p[:3]]
 
 
-class FakeApolloBackend(Backend):
+class FakeApolloBackend(FakeBackend, Backend):
     """``fake("apollo")``: a :class:`FakeApollo` stepped in lock-step with the engine."""
 
     name = "apollo"
@@ -313,12 +289,6 @@ class FakeApolloBackend(Backend):
         timeline = Timeline(values["scenario"], scene.PERSON_NAMES[:values["people"]], cups,
                             np.random.default_rng(timeline_seq))
         self.robot = FakeApollo(timeline, cups)
-
-    def set_event_sink(self, sink) -> None:
-        self.robot.events = sink
-
-    def step(self, seconds: float) -> None:
-        self.robot.advance(seconds)
 
     def sample(self) -> dict[str, Any]:
         r = self.robot
@@ -351,9 +321,4 @@ class FakeApolloBackend(Backend):
         for side in ("right", "left"):
             r.set_arm(side, HOME)
         r.set_head(0.0, 0.3)
-        t = 0.0
-        while t < max_seconds and any(r._hand[s] != r._goal[s] for s in r._goal):
-            r.advance(0.02)
-            t += 0.02
-            if on_step is not None:
-                on_step()
+        settle(lambda: r.advance(0.02), lambda: r._hand == r._goal, max_seconds, 0.02, on_step)

@@ -22,9 +22,11 @@ import math
 import random
 from typing import Any
 
-from playful.sim.backend import Backend
+from playful.sim.backend import Backend, settle
 from playful.sim.options import Option, SimError, bounded, parse_floats, parse_options
 from playful.stdlib.nao.robot import BallSighting
+
+from . import FakeBackend
 
 COLORS = ("red", "green", "blue", "yellow")
 VX_RANGE = (-0.06, 0.10)
@@ -239,7 +241,7 @@ class FakeNao:
             self.events("battery_empty")
 
 
-class FakeNaoBackend(Backend):
+class FakeNaoBackend(FakeBackend, Backend):
     """``fake("nao")``: a :class:`FakeNao` stepped in lock-step with the engine."""
 
     name = "nao"
@@ -254,12 +256,6 @@ class FakeNaoBackend(Backend):
         balls = place_balls(seed, start[:2], colors, fixed)
         self.robot = FakeNao(start, balls, values["battery"], values["battery_drain"],
                              values["battery_charge"], values["range"])
-
-    def set_event_sink(self, sink) -> None:
-        self.robot.events = sink
-
-    def step(self, seconds: float) -> None:
-        self.robot.advance(seconds)
 
     def sample(self) -> dict[str, Any]:
         r = self.robot
@@ -276,9 +272,4 @@ class FakeNaoBackend(Backend):
     def safe_posture(self, max_seconds: float = 2.0, on_step=None) -> None:
         self.robot.set_walk(0.0, 0.0, 0.0)
         self.robot.sit()
-        t = 0.0
-        while t < max_seconds and not self.robot.sitting:
-            self.robot.advance(0.02)
-            t += 0.02
-            if on_step is not None:
-                on_step()
+        settle(lambda: self.robot.advance(0.02), lambda: self.robot.sitting, max_seconds, 0.02, on_step)
