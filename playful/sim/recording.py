@@ -107,6 +107,10 @@ class Recorder:
         self._writer = None
         self._gif: list[Any] = []
         self._font = None
+        self._inset: np.ndarray | None = None
+        # The head camera's inset is rendered at about 5 Hz and kept between: a render costs about
+        # half a frame's, and the head moves little in a fifth of a second.
+        self.inset_every = max(1, round(self.fps / 5))
         exe = mp4_encoder() if self.requested.suffix.lower() != ".gif" else None
         if exe is not None:
             import imageio_ffmpeg
@@ -134,9 +138,10 @@ class Recorder:
         frame = backend.frame(self.width, self.height, marks=() if final else targets(engine))
         if frame is None:
             return
-        inset = backend.head_camera(self.width // 4, self.height // 4)
-        if inset is not None:
-            frame = paste_inset(frame, inset)
+        if final or self._inset is None or self.frames % self.inset_every == 0:
+            self._inset = backend.head_camera(self.width // 4, self.height // 4)
+        if self._inset is not None:
+            frame = paste_inset(frame, self._inset)
         if self.caption:
             frame = self._captioned(frame, backend, engine, t, final)
         self.frames += 1
