@@ -152,9 +152,10 @@ def write_vocab(folder: Path, resource_classes: int) -> None:
     (folder / "bench_vocab.py").write_text(text, encoding="utf-8")
 
 
-def equivalent_script(k: int) -> str:
-    lines = ['import "bench_vocab.py"', "", "branch | which=0:"]
-    lines += [f"    act, whenever cond, priority of {3 - i} | i={i}, which=which" for i in range(3)]
+def equivalent_script(k: int, vocabulary: str = "bench_vocab.py", condition: str = "cond") -> str:
+    """K branches of 3 ``act, whenever CONDITION, priority of P`` statements (the py_trees twin's shape)."""
+    lines = [f'import "{vocabulary}"', "", "branch | which=0:"]
+    lines += [f"    act, whenever {condition}, priority of {3 - i} | i={i}, which=which" for i in range(3)]
     lines.append("")
     lines += [f"branch | which={b % 3}" for b in range(k)]
     return "\n".join(lines) + "\n"

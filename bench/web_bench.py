@@ -37,6 +37,8 @@ import threading
 import time
 from pathlib import Path
 
+from engine_bench import equivalent_script  # bench/ is on the path when a bench is run
+
 FREQUENCY = 50.0
 BRANCHES = 333
 TARGET = 1.10
@@ -61,11 +63,7 @@ def turn(now: float, i: int = 0, which: int = 0) -> bool:
 
 
 def script(branches: int) -> str:
-    lines = ['import "web_vocab.py"', "", "branch | which=0:"]
-    lines += [f"    act, whenever turn, priority of {3 - i} | i={i}, which=which" for i in range(3)]
-    lines.append("")
-    lines += [f"branch | which={b % 3}" for b in range(branches)]
-    return "\n".join(lines) + "\n"
+    return equivalent_script(branches, vocabulary="web_vocab.py", condition="turn")
 
 
 def load(folder: Path, branches: int):
