@@ -25,9 +25,11 @@ drift of the machine hits both alike.
    of three ``Sequence(memory=False)`` of [condition, action]; the condition
    returns SUCCESS iff ``i == which`` (same values), the action increments a
    counter and returns RUNNING. 1 + 10K nodes. Row: median time per tick of
-   each side and the ratio Playful / py_trees. Target: <= 0.2x at N ~ 1,000.
+   each side and the ratio Playful / py_trees. Target: <= 0.15x at N ~ 1,000.
    Before timing, one tick of each side is checked to tick exactly K actions,
    the same ones.
+   **1b.** The same with the leaf ``act_hz``, which declares ``frequency`` equal to the
+   engine's (``--frequency``): it too ticks every engine tick.
 2. **Resource variant**, same sizes: the three actions of branch k are the
    same leaf class ``act_r{k}`` with ``resources = ("r{k}",)`` (one generated
    class per branch, since resources are class attributes, so branches do not
@@ -88,7 +90,7 @@ from typing import Any, Callable
 
 FREQUENCY = 50.0
 SIZES = (10, 100, 1000, 10000)      # py_trees node counts, approximately (1 + 10K)
-TARGET_RATIO_AT_1000 = 0.2
+TARGET_RATIO_AT_1000 = 0.15
 TARGET_FLAT_TICKS_PER_S = 1000.0
 TARGET_SPAWN_STEPS = 1
 TARGET_SPAWN_1000_MS = 50.0
@@ -139,6 +141,15 @@ def cond(i: int = 0, which: int = 0) -> bool:
     return i == which
 '''
 
+FREQUENCY_CLASS = '''
+
+class ActAtEngineRate(_Counting):
+    """Declares the engine's frequency: ticks every engine tick."""
+
+    name = "act_hz"
+    frequency = {frequency!r}
+'''
+
 RESOURCE_CLASS = '''
 
 class ActR{k}(_Counting):
@@ -148,14 +159,16 @@ class ActR{k}(_Counting):
 
 
 def write_vocab(folder: Path, resource_classes: int) -> None:
-    text = VOCAB_HEAD + "".join(RESOURCE_CLASS.format(k=k) for k in range(resource_classes))
+    text = (VOCAB_HEAD + FREQUENCY_CLASS.format(frequency=float(FREQUENCY))
+            + "".join(RESOURCE_CLASS.format(k=k) for k in range(resource_classes)))
     (folder / "bench_vocab.py").write_text(text, encoding="utf-8")
 
 
-def equivalent_script(k: int, vocabulary: str = "bench_vocab.py", condition: str = "cond") -> str:
-    """K branches of 3 ``act, whenever CONDITION, priority of P`` statements (the py_trees twin's shape)."""
+def equivalent_script(k: int, vocabulary: str = "bench_vocab.py", condition: str = "cond",
+                      leaf: str = "act") -> str:
+    """K branches of 3 ``LEAF, whenever CONDITION, priority of P`` statements (the py_trees twin's shape)."""
     lines = [f'import "{vocabulary}"', "", "branch | which=0:"]
-    lines += [f"    act, whenever {condition}, priority of {3 - i} | i={i}, which=which" for i in range(3)]
+    lines += [f"    {leaf}, whenever {condition}, priority of {3 - i} | i={i}, which=which" for i in range(3)]
     lines.append("")
     lines += [f"branch | which={b % 3}" for b in range(k)]
     return "\n".join(lines) + "\n"
@@ -404,13 +417,15 @@ def check_equivalent(engine, tree, actions, k: int, resource: bool) -> None:
         raise BenchError("Playful runs other statements than py_trees' Selectors pick")
 
 
-def tree_rows(folder: Path, args, resource: bool) -> list[Row]:
+def tree_rows(folder: Path, args, resource: bool, leaf: str = "act") -> list[Row]:
+    """Rows 1 (``leaf``: ``act``, no frequency; ``act_hz``, the engine's frequency) and 2."""
     rows = []
-    label = "resources" if resource else "equivalent"
+    label = "resources" if resource else "equivalent" if leaf == "act" else "equivalent@F"
+    number = "2" if resource else "1" if leaf == "act" else "1b"
     for size in args.sizes:
         k = max(1, size // 10)
-        text = resource_script(k) if resource else equivalent_script(k)
-        ir, warnings = compile_script(folder, f"{label}_{k}.play", text)
+        text = resource_script(k) if resource else equivalent_script(k, leaf=leaf)
+        ir, warnings = compile_script(folder, f"{label.replace('@', '_')}_{k}.play", text)
         engine = new_engine(ir)
         tree, actions = py_trees_tree(k, all_hold=resource)
         nodes = count_nodes(tree)
@@ -423,7 +438,8 @@ def tree_rows(folder: Path, args, resource: bool) -> list[Row]:
         has_target = not resource and 500 <= nodes <= 2000
         ok = ratio <= TARGET_RATIO_AT_1000 if has_target else None
         statements = 1 + 4 * k          # root, K composites, 3K leaves
-        case = (f"{'1' if not resource else '2'}. {label} N={nodes:,} (K={k:,}; "
+        shape = f" leaves at {FREQUENCY:g} Hz" if leaf != "act" else ""
+        case = (f"{number}. {label.split('@')[0]}{shape} N={nodes:,} (K={k:,}; "
                 f"{statements:,} Playful nodes)")
 
         def again(pl=pl) -> None:
@@ -628,6 +644,9 @@ def main(argv: list[str] | None = None) -> int:
             write_vocab(folder, max(1, max(args.sizes) // 10))
             print("1. equivalent trees ...", flush=True)
             rows += tree_rows(folder, args, resource=False)
+            print(f"1b. equivalent trees, leaves declaring the engine's frequency ({FREQUENCY:g} Hz) ...",
+                  flush=True)
+            rows += tree_rows(folder, args, resource=False, leaf="act_hz")
             print("2. resource variant ...", flush=True)
             rows += tree_rows(folder, args, resource=True)
             print("3. flat tree ...", flush=True)

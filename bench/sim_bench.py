@@ -37,6 +37,14 @@ same process, as many steps from the same start: the overhead is (run - raw) / r
 <= 0.3x); set-up is building the model, compiling the script (cached) and the engine (target
 <= 0.3 s); also a whole cold ``playful run --sim nao --fast`` process of one tick.
 
+``--engine`` measures the engine's own work per tick in those runs (Algorithm 2 on nao, geometric;
+``interaction.play`` on apollo, geometric; lock-step, 50 Hz): each ``Engine.step`` is timed, and
+from it are taken the time in the sim's tick hooks (physics, samples) and in user code (every leaf
+``start``/``tick``/``stop`` and every evaluation, each timed where it is called); what is left is the
+engine's own (activation, arbitration, scheduling, bookkeeping), per tick, beside raw ``mj_step``
+of the same model per tick in the same process. With ``--baseline CHECKOUT`` each measurement runs
+in a process of each checkout (its own ``.venv``), alternated, ``--rounds`` times.
+
 ``--kick-table`` re-measures the kick calibration (swing speed -> roll distance) that
 ``playful/sim/nao/driver.py`` ships as ``KICK_TABLE``.
 """
@@ -239,6 +247,161 @@ def nao_overhead(duration: float, seeds: list[int]) -> int:
     return 0
 
 
+ENGINE_SCRIPTS = {"nao": ("examples/algorithm2.play", "nao"),
+                  "apollo": ("examples/apollo/interaction.play", "apollo")}
+
+
+def _timed_leaf_class(cls, spent: list):
+    """A subclass of a leaf class whose hooks add their wall time to ``spent[0]``."""
+    clock = time.perf_counter
+
+    class Timed(cls):
+        def start(self):
+            t0 = clock()
+            try:
+                return super().start()
+            finally:
+                spent[0] += clock() - t0
+
+        def tick(self):
+            t0 = clock()
+            try:
+                return super().tick()
+            finally:
+                spent[0] += clock() - t0
+
+        def stop(self):
+            t0 = clock()
+            try:
+                return super().stop()
+            finally:
+                spent[0] += clock() - t0
+
+    Timed.__name__ = Timed.__qualname__ = cls.__name__
+    return Timed
+
+
+def _timed(fn, spent: list):
+    clock = time.perf_counter
+
+    def timed(*args, **kwargs):
+        t0 = clock()
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            spent[0] += clock() - t0
+    return timed
+
+
+def engine_tick_run(sim: str, seed: int, duration: float, repo: Path = REPO) -> dict:
+    """One lock-step run of ``sim``'s script, as ``playful run --sim SIM --fast`` makes it
+    (geometric perception, no trace file), with every step, hook and user call timed; then raw
+    ``mj_step`` of the same model, as many steps. Seconds: step, hooks, user, raw."""
+    import dataclasses
+
+    from playful.sim import configure_gl, create
+
+    configure_gl()
+    import mujoco
+
+    from playful.engine import Engine, RunOptions
+    from playful.engine.bind import bind
+    from playful.pipeline import load
+    from playful.sim.session import SimSession
+
+    script, vocabulary = ENGINE_SCRIPTS[sim]
+    backend = create(sim, seed=seed, options={"perception": "geometric"})
+    driver = backend.driver
+    start = (driver.data.qpos.copy(), driver.data.qvel.copy(), driver.data.ctrl.copy())
+    loaded = load(repo / script, str(repo / script), (vocabulary,))
+    user = [0.0]
+    bindings = bind(loaded.ir)
+    bindings.evaluations = {name: dataclasses.replace(ev, fn=_timed(ev.fn, user))
+                            for name, ev in bindings.evaluations.items()}
+    classes: dict = {}
+
+    def substitute(path, bound):
+        if bound.cls not in classes:
+            classes[bound.cls] = _timed_leaf_class(bound.cls, user)
+        return dataclasses.replace(bound, cls=classes[bound.cls])
+
+    engine = Engine(loaded.ir, RunOptions(frequency=50.0, duration=duration, fast=True, watchdog=0),
+                    bindings=bindings, robot=backend.robot, substitute=substitute)
+    session = SimSession(engine, backend)
+    hooks = [0.0]
+    engine.before_tick[:] = [_timed(hook, hooks) for hook in engine.before_tick]
+    engine.after_tick[:] = [_timed(hook, hooks) for hook in engine.after_tick]
+    steps = [0.0]
+    engine.step = _timed(engine.step, steps)
+    engine.run()
+    ticks = driver.ticks
+    per = backend.check_period(engine.frequency)
+    backend.set_event_sink(None)
+    session.finish()
+    m = driver.model
+    d = mujoco.MjData(m)
+    d.qpos[:], d.qvel[:], d.ctrl[:] = start
+    mujoco.mj_forward(m, d)
+    t0 = time.perf_counter()
+    for _ in range(ticks):
+        mujoco.mj_step(m, d, per)
+    raw = time.perf_counter() - t0
+    return {"ticks": ticks, "step": steps[0], "hooks": hooks[0], "user": user[0], "raw": raw}
+
+
+def engine_ticks(duration: float, seeds: list[int], baseline: Path | None, rounds: int) -> int:
+    """``--engine``: the engine's own work per tick on both sims, beside raw ``mj_step``."""
+    import json
+    import subprocess
+
+    sides = {"this": REPO} if baseline is None else {"baseline": baseline.resolve(), "this": REPO}
+    results: dict = {(side, sim): [] for side in sides for sim in ENGINE_SCRIPTS}
+    for round_ in range(rounds):
+        order = list(sides) if round_ % 2 == 0 else list(reversed(sides))
+        for sim in ENGINE_SCRIPTS:
+            for side in order:
+                checkout = sides[side]
+                python = checkout / ".venv" / "bin" / "python"
+                if not python.exists():  # a checkout without its own set-up: this environment
+                    python = Path(sys.executable)
+                command = [str(python), str(Path(__file__).resolve()), "--engine-worker", sim,
+                           "--repo", str(checkout), "--duration", str(duration),
+                           "--seeds", *map(str, seeds)]
+                done = subprocess.run(command, capture_output=True, text=True)
+                if done.returncode:
+                    print(done.stderr[-3000:], file=sys.stderr)
+                    return 2
+                results[side, sim] += json.loads(done.stdout.strip().splitlines()[-1])
+        print(f"round {round_ + 1}/{rounds}", file=sys.stderr)
+    print(f"The engine's own work per tick (step - sim hooks - leaves and evaluations), lock-step 50 Hz, "
+          f"{duration:g} s of engine time, seeds {seeds}, {rounds} round(s); median [min-max] over runs\n")
+    header = ["sim", "side", "step us/tick", "user code us/tick", "engine own us/tick",
+              "raw mj_step us/tick", "engine own / raw mj_step"]
+    if baseline is not None:
+        header.append("engine own, this / baseline")
+    print("| " + " | ".join(header) + " |")
+    print("|" + "|".join("---" for _ in header) + "|")
+
+    def spread(values, fmt):
+        return f"{fmt.format(statistics.median(values))} [{fmt.format(min(values))}-{fmt.format(max(values))}]"
+
+    for sim in ENGINE_SCRIPTS:
+        own_of = {}
+        for side in sides:
+            runs = results[side, sim]
+            per_tick = lambda key: [r[key] / r["ticks"] * 1e6 for r in runs]  # noqa: E731
+            own = [(r["step"] - r["hooks"] - r["user"]) / r["ticks"] * 1e6 for r in runs]
+            own_of[side] = own
+            ratio = [(r["step"] - r["hooks"] - r["user"]) / r["raw"] for r in runs]
+            cells = [sim, side, spread(per_tick("step"), "{:.1f}"), spread(per_tick("user"), "{:.1f}"),
+                     spread(own, "{:.1f}"), spread(per_tick("raw"), "{:.1f}"), spread(ratio, "{:.2f}x")]
+            if baseline is not None:
+                cells.append("1.00" if side == "baseline" else
+                             f"{statistics.median(own) / statistics.median(own_of['baseline']):.2f}")
+            print("| " + " | ".join(cells) + " |")
+    return 0
+
+
 def kick_table() -> int:
     from playful.sim import configure_gl
 
@@ -276,7 +439,26 @@ def main() -> int:
     parser.add_argument("--apollo", action="store_true", help="the Apollo simulation instead of the Nao")
     parser.add_argument("--overhead", action="store_true",
                         help="the Nao run beside raw mj_step of the same model, and its set-up time")
+    parser.add_argument("--engine", action="store_true",
+                        help="the engine's own work per tick on nao and apollo, beside raw mj_step")
+    parser.add_argument("--baseline", type=Path, metavar="CHECKOUT",
+                        help="with --engine: the same measurement in another checkout, alternated")
+    parser.add_argument("--rounds", type=int, default=3, help="with --engine: rounds (default 3)")
+    parser.add_argument("--engine-worker", choices=sorted(ENGINE_SCRIPTS), help=argparse.SUPPRESS)
+    parser.add_argument("--repo", type=Path, default=REPO, help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.engine_worker:
+        import json
+
+        sys.path.remove(str(REPO))  # the checkout measured: its own code
+        sys.path.insert(0, str(args.repo.resolve()))
+
+        print(json.dumps([engine_tick_run(args.engine_worker, seed, args.duration, args.repo)
+                          for seed in args.seeds]))
+        return 0
+    if args.engine:
+        return engine_ticks(args.duration if "--duration" in sys.argv else 30.0, args.seeds,
+                            args.baseline, args.rounds)
     if args.kick_table:
         return kick_table()
     if args.overhead:

@@ -10,6 +10,7 @@ leaves in that depth-first order, which is the arbitration order.
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 from .instances import Composite, LeafInstance, StatementInstance
@@ -40,47 +41,73 @@ class Activation:
         self.fault = fault
 
     def active_leaves(self, root: Composite, now: float) -> list[LeafInstance]:
-        """The active leaves at engine time ``now``, in arbitration order."""
+        """The active leaves at engine time ``now``, in arbitration order.
+
+        Depth first: a composite's active children are evaluated (in declaration order) when
+        the walk reaches it, then walked in rank order. A composite whose ranked children are
+        all leaves adds them at once (they would be the next ones the walk reaches)."""
         order: list[LeafInstance] = []
         stack: list = [root]
+        pop, push, extend = stack.pop, stack.append, order.extend
+        children_of = self.active_children
         while stack:
-            item = stack.pop()
+            item = pop()
             if type(item) is LeafInstance:
                 order.append(item)
                 continue
-            children = self.active_children(item, now)
-            for inst in reversed(children):
-                stack.append(inst.leaf if inst.leaf is not None else inst.child)
+            nodes, composites = children_of(item, now)
+            if not composites:
+                extend(nodes)
+            elif len(nodes) == 1:
+                push(nodes[0])
+            else:
+                stack.extend(reversed(nodes))
         return order
 
-    def active_children(self, comp: Composite, now: float) -> list[StatementInstance]:
+    def active_children(self, comp: Composite, now: float) -> tuple[list, bool]:
+        """The active children of an active composite, ranked: (their nodes — leaf instances
+        and composites —, whether any is a composite)."""
         machine = comp.body.machine
-        current = self.step_machine(comp, machine, now) if machine is not None else None
-        ranked = []
-        sequence = 0
+        current = self.step_machine(comp, machine, now) if machine is not None else -1
+        nodes: list = []
+        ranks: list = []  # -priority of each node: the sort key, as it always was
+        composites = False
+        unsorted = False
+        last = -math.inf
+        evaluate = self.evaluate
         for slot in comp.slots:
-            index = slot.statement.index
-            if machine is not None and index in machine.states and index != current:
-                for inst in slot.instances:
-                    self.set_active(inst, False)
-                continue
             statement = slot.statement
-            fixed = statement.constant_priority if statement.whenever is None else None
+            if statement.state and statement.index != current:
+                for inst in slot.instances:
+                    if inst.active is not False:
+                        self.set_active(inst, False)
+                continue
+            fixed = statement.fixed
             for inst in slot.instances:
-                if fixed is not None and fixed >= 0 and inst.fault_until <= now:
+                if fixed is not None and inst.fault_until <= now:
                     priority = fixed  # nothing to evaluate
                 else:
-                    priority = self.evaluate(inst, now)
+                    priority = evaluate(inst, now)
                     if priority is None:
-                        self.set_active(inst, False)
+                        if inst.active is not False:
+                            self.set_active(inst, False)
                         continue
                 if inst.active is not True:
                     self.set_active(inst, True)
-                ranked.append((-priority, sequence, inst))
-                sequence += 1
-        if len(ranked) > 1:
-            ranked.sort()  # (-priority, sequence, inst): sequences are unique, inst is never compared
-        return [entry[2] for entry in ranked]
+                node = inst.leaf
+                if node is None:
+                    node = inst.child
+                    composites = True
+                nodes.append(node)
+                rank = -priority
+                ranks.append(rank)
+                if rank < last:  # exactly when the stable sort below would move something
+                    unsorted = True
+                last = rank
+        if unsorted:
+            ranked = sorted([(rank, n) for n, rank in enumerate(ranks)])
+            nodes = [nodes[n] for _, n in ranked]
+        return nodes, composites
 
     def evaluate(self, inst: StatementInstance, now: float) -> float | None:
         """The priority of an active statement instance, or None when it is inactive."""
@@ -88,9 +115,12 @@ class Activation:
             return None
         statement = inst.statement
         try:
-            if statement.whenever is not None and not statement.whenever(inst):
+            whenever = statement.whenever
+            if whenever is not None and not whenever(inst):
                 return None
-            priority = priority_of(inst)
+            priority = statement.constant_priority
+            if priority is None:
+                priority = priority_of(inst)
         except BaseException as exc:  # an evaluation raised anything, or returned the wrong type
             self.fault(inst, exc)
             return None

@@ -88,6 +88,8 @@ class CStatement:
     slots: list[EvalSlot] = field(default_factory=list)
     span: ir.Span | None = None        # the whole statement, for run-time diagnostics
     index: int = 0
+    fixed: float | None = None       # no `whenever` and a constant priority >= 0: nothing to evaluate
+    state: bool = False              # a state of its body's machine
 
 
 @dataclass
@@ -141,9 +143,24 @@ class _ExpressionCompiler:
             if op == "and":
                 return lambda inst: left(inst) and right(inst)
             return lambda inst: left(inst) or right(inst)
-        left, right = self.compile(args[0], NUMBER), self.compile(args[1], NUMBER)
         fn = _BINARY[op]
+        first, second = (_constant(arg) for arg in args)
+        if second is not _NOT_CONSTANT and first is _NOT_CONSTANT:  # `time_ago < 2`
+            left = self.compile(args[0], NUMBER)
+            return lambda inst: fn(left(inst), second)
+        if first is not _NOT_CONSTANT and second is _NOT_CONSTANT:  # `1 + time_not_seen`
+            right = self.compile(args[1], NUMBER)
+            return lambda inst: fn(first, right(inst))
+        left, right = self.compile(args[0], NUMBER), self.compile(args[1], NUMBER)
         return lambda inst: fn(left(inst), right(inst))
+
+
+_NOT_CONSTANT = object()
+
+
+def _constant(expr: ir.Expr) -> Any:
+    """A literal's value (what its compiled closure always returns), else ``_NOT_CONSTANT``."""
+    return expr.value if type(expr) is ir.Number or type(expr) is ir.Bool else _NOT_CONSTANT
 
 
 def _conjunction(conditions: list[Fn]) -> Fn | None:
@@ -172,6 +189,8 @@ def compile_statement(s: ir.Statement, index: int, segment: str, bindings: Bindi
         config=s.config, index=index,
     )
     statement.span = s.statement_span
+    constant = statement.constant_priority
+    statement.fixed = constant if not s.whenever and constant is not None and constant >= 0 else None
     compiler = _ExpressionCompiler(statement, bindings)
     statement.whenever = _conjunction([compiler.compile(e, BOOLEAN) for e in s.whenever])
     statement.priorities = [
@@ -192,6 +211,7 @@ def compile_program(program: ir.Program, bindings: Bindings) -> CDefinition:
     for body, statements in bodies:
         for index, (s, segment) in enumerate(zip(statements, ir.segments(statements))):
             compiled = compile_statement(s, index, segment, bindings, definitions)
+            compiled.state = body.machine is not None and index in body.machine.states
             body.statements.append(compiled)
             if compiled.targeting is not None:
                 body.targeted.append(index)

@@ -12,7 +12,7 @@ from typing import Any, Callable
 
 from ..api import Key
 from ..ir import paths
-from .compile import CDefinition, CStatement, EvalSlot, checker, config_value
+from .compile import BOOLEAN, CDefinition, CStatement, EvalSlot, checker, config_value
 
 # The kinds of user hook the watchdog names (SPEC §14); a mark is (kind, instance, name).
 TICK, START, STOP, EVALUATION, THREADED = "tick", "start", "stop", "evaluation", "threaded"
@@ -179,6 +179,7 @@ class TreeBuilder:
             kwargs["robot"] = self.robot
         wants_now = "now" in injected
         check = checker(slot.expected, evaluation.name)
+        boolean = slot.expected == BOOLEAN
         fn = evaluation.fn
         clock = self.clock
         watch = self.watch
@@ -190,8 +191,14 @@ class TreeBuilder:
             if cache[0] == tick:
                 return cache[1]
             watch.call = mark
-            value = check(fn(now=clock.now, **kwargs) if wants_now else fn(**kwargs))
-            cache[0], cache[1] = tick, value
+            value = fn(now=clock.now, **kwargs) if wants_now else fn(**kwargs)
+            if boolean:
+                if value is not True and value is not False:  # else nothing to check
+                    value = check(value)
+            elif type(value) is not float:
+                value = check(value)
+            cache[0] = tick
+            cache[1] = value
             return value
 
         return call

@@ -90,6 +90,7 @@ class Engine:
         self.bindings = bindings or bind(program)
         self.running_order: list[LeafInstance] = []
         self.blocked: dict[LeafInstance, tuple[str, LeafInstance]] = {}
+        self._arbitrated: tuple | None = None  # (root, active leaves, running, blocked) of the last tick
         self.before_tick: list[Callable[["Engine"], None]] = []
         self.after_tick: list[Callable[["Engine"], None]] = []
         self.on_reload: list[Callable[["Engine", Any], None]] = []  # after a tree replacement (reload.py)
@@ -144,35 +145,60 @@ class Engine:
         """Engine tick k, at t = k / F."""
         clock = self.clock
         clock.tick = k
-        clock.now = self.trace.now = k / self.frequency
+        clock.now = self.trace.now = now = k / self.frequency
         for hook in self.before_tick:
             hook(self)
-        for kind, key in self.memory.take_events():
-            (self.tree.key_created if kind == CREATED else self.tree.key_deleted)(key)
-        order = self.activation.active_leaves(self.root, clock.now)
+        events = self.memory.take_events()
+        if events:
+            tree = self.tree
+            for kind, key in events:
+                (tree.key_created if kind == CREATED else tree.key_deleted)(key)
+        order = self.activation.active_leaves(self.root, now)
         self.watch.call = None  # the last evaluation has returned
-        running, blocked = arbitrate(order)
-        self.note_blocked(blocked)
+        running = self.arbitrate(order)
         lifecycle = self.lifecycle
-        wanted = set(running)
-        for leaf in self.running_order:
-            if leaf not in wanted:
-                lifecycle.stop(leaf)
+        previous = self.running_order
+        if running is not previous:  # else: every leaf that ran still runs, none stops
+            wanted = set(running)
+            for leaf in previous:
+                if leaf not in wanted:
+                    lifecycle.stop(leaf)
         for leaf in running:
             if not leaf.running:
                 lifecycle.start(leaf)
-        now = clock.now
         tick = self._tick
+        due = now + 1e-9
         for leaf in running:
-            if leaf.running and leaf.next_due <= now + 1e-9:
+            if leaf.running and leaf.next_due <= due:
                 tick(leaf, now)
         if self.options.fast:
             lifecycle.wait_for_threads(running)
         else:
             lifecycle.report_thread_errors()
-        self.running_order = [leaf for leaf in running if leaf.running]
+        for leaf in running:
+            if not leaf.running:
+                self.running_order = [leaf for leaf in running if leaf.running]
+                break
+        else:
+            self.running_order = running
         for hook in self.after_tick:
             hook(self)
+
+    def arbitrate(self, order: list[LeafInstance]) -> list[LeafInstance]:
+        """The leaves that run this tick (in order); who is blocked goes to :meth:`note_blocked`.
+        The same active leaves in the same order as last tick give the same answer: the last
+        one (the very same list), and no new blocking."""
+        last = self._arbitrated
+        if last is not None and last[0] is self.root and last[1] == order:
+            blocked = last[3]
+            if blocked and self._starvation_note is not None:
+                self.note_blocked(blocked)
+            return last[2]
+        running, blocked = arbitrate(order)
+        if blocked or self.blocked:
+            self.note_blocked(blocked)
+        self._arbitrated = (self.root, order, running, blocked)
+        return running
 
     def note_blocked(self, blocked: list[tuple[LeafInstance, str, LeafInstance]]) -> None:
         """Trace who is newly blocked or unblocked; a leaf starved for long gets a note."""

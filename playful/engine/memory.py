@@ -62,6 +62,8 @@ class Memory:
 
     def take_events(self) -> list[tuple[str, Key]]:
         """Creation/deletion events since the last call, oldest first."""
+        if not self._events:  # one read: an event added meanwhile is taken next time
+            return []
         with self._lock:
             events, self._events = self._events, []
         return events

@@ -205,9 +205,10 @@ class Lifecycle:
 
     def wait_for_threads(self, leaves) -> None:
         """Lock-step: every threaded tick requested this tick has returned."""
-        for leaf in leaves:
-            if leaf.worker is not None:
-                leaf.worker.wait()
+        if self.watch.workers:  # else no leaf has a worker
+            for leaf in leaves:
+                if leaf.worker is not None:
+                    leaf.worker.wait()
         self.report_thread_errors()
 
     def _thread_error(self, leaf: LeafInstance, exc: BaseException) -> None:
@@ -215,6 +216,8 @@ class Lifecycle:
             self.thread_errors.append((leaf, exc))
 
     def report_thread_errors(self) -> None:
+        if not self.thread_errors:  # one read: an error added meanwhile is reported next time
+            return
         with self._errors_lock:
             errors, self.thread_errors = self.thread_errors, []
         for leaf, exc in errors:
