@@ -60,11 +60,24 @@ def within_reach(point, shoulder):
     return (shoulder[0] + need * ux, shoulder[1] + need * uy, point[2])
 
 
-def _closest_on_segment(p, a, b):
-    ab = sub(b, a)
-    length2 = dot(ab, ab)
-    t = 0.0 if length2 < 1e-12 else max(0.0, min(1.0, dot(sub(p, a), ab) / length2))
-    return add(a, scale(ab, t))
+def _clear_of_segment(p, a, b, need: float):
+    """``p`` pushed out to ``need`` from the segment ``a``-``b`` if it is closer (plain floats,
+    inlined: this runs for every segment of every person at every tick of an arm leaf)."""
+    ax, ay, az = a[0], a[1], a[2]
+    abx, aby, abz = b[0] - ax, b[1] - ay, b[2] - az
+    length2 = abx * abx + aby * aby + abz * abz
+    px, py, pz = p
+    t = 0.0 if length2 < 1e-12 else \
+        max(0.0, min(1.0, ((px - ax) * abx + (py - ay) * aby + (pz - az) * abz) / length2))
+    qx, qy, qz = ax + abx * t, ay + aby * t, az + abz * t
+    wx, wy, wz = px - qx, py - qy, pz - qz
+    d = math.sqrt(wx * wx + wy * wy + wz * wz)
+    if d >= need:
+        return p
+    if d <= 1e-6:
+        wx, wy, wz = -1.0, 0.0, 0.0
+    k = need / max(d, 1e-6)
+    return (qx + wx * k, qy + wy * k, qz + wz * k)
 
 
 def keep_clear(point, people, table_top: float):
@@ -75,13 +88,7 @@ def keep_clear(point, people, table_top: float):
         start = p
         for person in people:
             for a, b, radius in _SEGMENTS:
-                q = _closest_on_segment(p, getattr(person, a), getattr(person, b))
-                away = sub(p, q)
-                d = norm(away)
-                need = radius + PEOPLE_CLEARANCE
-                if d < need:
-                    away = away if d > 1e-6 else (-1.0, 0.0, 0.0)
-                    p = add(q, scale(away, need / max(d, 1e-6)))
+                p = _clear_of_segment(p, getattr(person, a), getattr(person, b), radius + PEOPLE_CLEARANCE)
         if p[2] < table_top + TABLE_CLEARANCE:
             p = (p[0], p[1], table_top + TABLE_CLEARANCE)
         if p == start:

@@ -54,6 +54,15 @@ def _quat_of(xmat: np.ndarray) -> np.ndarray:
     return q
 
 
+def _span(indices) -> slice | np.ndarray:
+    """``indices`` as a slice when they are consecutive (numpy indexes a slice several times
+    faster than an index array), else as the array."""
+    a = np.asarray(indices, dtype=int)
+    if a.size and np.all(np.diff(a) == 1):
+        return slice(int(a[0]), int(a[-1]) + 1)
+    return a
+
+
 class ApolloDriver:
     """Owns ``MjModel``/``MjData`` of the Apollo scene and drives them one engine period at a time."""
 
@@ -81,8 +90,11 @@ class ApolloDriver:
                 "hand_body": m.body(f"{s}_hand").id,
                 "lower": m.jnt_range[joints, 0], "upper": m.jnt_range[joints, 1],
             }
+            arm = self.arms[side]
+            arm["qs"], arm["ds"], arm["as"] = _span(arm["qadr"]), _span(arm["dadr"]), _span(arm["act"])
             d.qpos[self.arms[side]["qadr"]] = HOME[side]
         self.vmax = np.array(scene.arm_speeds()) * SPEED_FRACTION
+        self._vmax_period = (None, None)  # (period, vmax * period)
         mujoco.mj_forward(m, d)
         self._set_gains()
         self.target = {side: HOME[side].copy() for side in self.arms}
@@ -90,16 +102,16 @@ class ApolloDriver:
         self.ik = {side: ArmIK(m, side, HOME[side]) for side in self.arms}
         self._ik_warm = {side: HOME[side].copy() for side in self.arms}
         self._reseed_at = {side: 0.0 for side in self.arms}
-        self._goal: dict[str, np.ndarray | None] = {}
+        self._goal: dict[str, tuple[float, float, float] | None] = {}
         self._goal_time: dict[str, float] = {}
         self._settled: dict[str, int] = {}
         self._solved: dict[str, tuple] = {}  # side -> (goal, joints, (approach, weight), error)
         self.closure = {side: 0.0 for side in self.arms}
         self.closure_target = {side: 0.0 for side in self.arms}
         self.head_pan_act, self.head_tilt_act = m.actuator("head_pan").id, m.actuator("head_tilt").id
-        self.q_head = np.array([m.jnt_qposadr[m.joint(n).id] for n in ("head_pan", "head_tilt")])
-        self.head_target = np.zeros(2)
-        self.head_command = np.zeros(2)
+        self.q_head = tuple(int(m.jnt_qposadr[m.joint(n).id]) for n in ("head_pan", "head_tilt"))
+        self.head_target = [0.0, 0.0]
+        self.head_command = [0.0, 0.0]
         self.head_speed = HEAD_SPEED
         self.camera = m.camera("head_camera").id
         self.head_body = m.body("head").id
@@ -126,6 +138,13 @@ class ApolloDriver:
         self.contacts_now: set[tuple[str, str]] = set()
         self.contact_counts: dict[tuple[str, str], int] = {}
         self.robot_geom = np.array([m.geom_group[g] == 2 for g in range(m.ngeom)])
+        self._shoulder = {side: np.array(scene.SHOULDER[side]) for side in self.arms}
+        self._ray_groups = {robot: np.array((1, 1, 1 if robot else 0, 0, 0, 0), dtype=np.uint8)
+                            for robot in (False, True)}
+        self._ray_geom = np.zeros(1, dtype=np.int32)
+        self._ray_origin, self._ray_direction = np.zeros(3), np.zeros(3)
+        self._segment_quat = np.zeros((4, 4))
+        self._segment_axis = np.zeros(3)
         self._place_people_and_cups()
 
     # ------------------------------------------------------------------ set-up
@@ -185,11 +204,11 @@ class ApolloDriver:
         return self.data.site_xpos[site].copy(), self.data.site_xmat[site].reshape(3, 3).copy()
 
     def shoulder(self, side: str) -> np.ndarray:
-        return np.array(scene.SHOULDER[side])
+        return self._shoulder[side].copy()
 
     def head(self) -> tuple[float, float]:
-        q = self.data.qpos[self.q_head]
-        return float(q[0]), float(q[1])
+        qpos, (pan, tilt) = self.data.qpos, self.q_head
+        return float(qpos[pan]), float(qpos[tilt])
 
     def camera_frame(self) -> tuple[np.ndarray, np.ndarray]:
         """Optical centre and rotation (columns: image right, image up, backwards)."""
@@ -245,9 +264,8 @@ class ApolloDriver:
         times the default) by IK, warm-started; the desired state becomes the solution. The
         remaining error (m), ``inf`` for a bad position."""
         q, err = self.solve_ik(side, position, approach, weight, iterations)
-        if math.isfinite(err):
-            arm = self.arms[side]
-            self.target[side] = np.clip(q, arm["lower"], arm["upper"])
+        if math.isfinite(err):  # (the solver keeps its joints inside the limits)
+            self.target[side] = q
             self._settled[side] = 0
         return err
 
@@ -255,15 +273,19 @@ class ApolloDriver:
                  iterations: int = 6) -> tuple[np.ndarray, float]:
         """Joints for the hand at ``position`` (approach axis along ``approach``, that error
         weighted ``weight`` times the default), warm-started, the goal slewed."""
-        p = np.asarray(position, dtype=float)
-        if p.shape != (3,) or not np.all(np.isfinite(p)):
+        try:
+            x, y, z = (float(v) for v in position)
+        except (TypeError, ValueError):
             return self.target[side].copy(), math.inf
-        p = self._slew(side, p)
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
+            return self.target[side].copy(), math.inf
+        p = self._slew(side, x, y, z)
         ik = self.ik[side]
         w = IK_ROT_WEIGHT * weight
         question = (approach if approach is None else tuple(approach), w)
         last = self._solved.get(side)
-        if last is not None and last[2] == question and last[3] < 2e-3 and float(np.max(np.abs(p - last[0]))) < 2e-4:
+        if last is not None and last[2] == question and last[3] < 2e-3 and \
+                max(abs(p[0] - last[0][0]), abs(p[1] - last[0][1]), abs(p[2] - last[0][2])) < 2e-4:
             return self._ik_warm[side].copy(), last[3]  # the same question as last time: the same answer
         q, err = ik.solve(self._ik_warm[side], p, approach, iterations, weight=w)
         if err > RESEED_ERROR and self.time >= self._reseed_at[side]:
@@ -276,17 +298,22 @@ class ApolloDriver:
         self._solved[side] = (p, q, question, err)
         return q, err
 
-    def _slew(self, side: str, goal: np.ndarray) -> np.ndarray:
-        """The IK goal moved towards ``goal`` at most at ``CARTESIAN_SPEED``: the hand then follows
-        a straight line (a joint-space path between two poses over the table can dip into it)."""
+    def _slew(self, side: str, x: float, y: float, z: float) -> tuple[float, float, float]:
+        """The IK goal moved towards ``(x, y, z)`` at most at ``CARTESIAN_SPEED``: the hand then
+        follows a straight line (a joint-space path between two poses over the table can dip
+        into it)."""
         last = self._goal.get(side)
         if last is None:
-            last = self.hand_position(side)
+            last = tuple(float(v) for v in self.data.site_xpos[self.arms[side]["site"]])
         dt = min(0.1, max(self.time - self._goal_time.get(side, self.time), 1e-3))
-        step = goal - last
-        size = float(np.linalg.norm(step))
+        sx, sy, sz = x - last[0], y - last[1], z - last[2]
+        size = math.sqrt(sx * sx + sy * sy + sz * sz)
         limit = CARTESIAN_SPEED * dt
-        out = last + step * (limit / size) if size > limit else goal
+        if size > limit:
+            k = limit / size
+            out = (last[0] + sx * k, last[1] + sy * k, last[2] + sz * k)
+        else:
+            out = (x, y, z)
         self._goal[side], self._goal_time[side] = out, self.time
         return out
 
@@ -325,24 +352,22 @@ class ApolloDriver:
         m, d = self.model, self.data
         self._arm_commands(period)
         self._hand_commands(period)
-        delta = self.head_target - self.head_command
-        lim = self.head_speed * period
-        self.head_command += np.clip(delta, -lim, lim)
-        d.ctrl[self.head_pan_act], d.ctrl[self.head_tilt_act] = self.head_command
+        self._head_command(period)
         self._grasp_check()
         self.timeline.update(self.time, self)
         self._pose_people()
         self._sync_person_welds()
         start = time.perf_counter()
-        for _ in range(steps):
-            mujoco.mj_step(m, d)
+        mujoco.mj_step(m, d, steps)
         self.physics_seconds += time.perf_counter() - start
         self.ticks += 1
         self._contacts()
 
     def _arm_commands(self, period: float) -> None:
         d = self.data
-        lim = self.vmax * period
+        if self._vmax_period[0] != period:
+            self._vmax_period = (period, self.vmax * period)
+        lim = self._vmax_period[1]
         for side, arm in self.arms.items():
             old = self.desired[side]
             if self._settled.get(side, 0) > 0:  # holding still: bias and command as they were
@@ -350,16 +375,26 @@ class ApolloDriver:
                 continue
             delta = self.target[side] - old
             # One factor for all joints: the desired state moves straight towards the target.
-            over = float(np.max(np.abs(delta) / lim))
+            over = float((np.abs(delta) / lim).max())
+            still = over == 0.0
             new = old + (delta / over if over > 1.0 else delta)
             self.desired[side] = new
-            dadr = arm["dadr"]
-            d.ctrl[arm["act"]] = new
+            ds = arm["ds"]
+            d.ctrl[arm["as"]] = new
             # Inverse-dynamics feed-forward: gravity and Coriolis now, and the damping term's
             # desired velocity (the actuator's bias only sees -Kd qd).
-            d.qfrc_applied[dadr] = d.qfrc_bias[dadr] + arm["kd"] * ((new - old) / period)
-            if not np.any(delta) and float(np.max(np.abs(d.qvel[dadr]))) < 1e-3:
+            d.qfrc_applied[ds] = d.qfrc_bias[ds] + arm["kd"] * ((new - old) / period)
+            if still and float(np.abs(d.qvel[ds]).max()) < 1e-3:
                 self._settled[side] = SETTLED_TICKS
+
+    def _head_command(self, period: float) -> None:
+        """The head's position command moved towards its target at most at the head speed."""
+        lim = self.head_speed * period
+        command = self.head_command
+        for i in (0, 1):
+            command[i] += max(-lim, min(lim, self.head_target[i] - command[i]))
+        ctrl = self.data.ctrl
+        ctrl[self.head_pan_act], ctrl[self.head_tilt_act] = command
 
     def _hand_commands(self, period: float) -> None:
         d = self.data
@@ -439,28 +474,43 @@ class ApolloDriver:
                     elif not want and d.eq_active[eq]:
                         d.eq_active[eq] = 0
 
+    #: A person's arm as mocap bodies: (upper arm, forearm, hand) and the points they span.
+    _ARM_PARTS = {"left": (("l_upper", "l_fore", "l_hand"), ("shoulder", "elbow", "hand")),
+                  "right": (("r_upper", "r_fore", "r_hand"), ("right_shoulder", "right_elbow", "right_hand"))}
+
     def _pose_people(self) -> None:
+        """The people's mocap bodies where the timeline put them: only the parts that moved."""
         d = self.data
-        quat = np.zeros(4)
+        mid = self.mocap
         for person in self.timeline.people:
             pts = person.pose()
             if not person.moved:
                 continue
-            base = person.base
-            yaw = person.yaw
-            mid = self.mocap
             n = person.name
-            d.mocap_pos[mid[(n, "torso")]] = (base[0], base[1], 0.0)
-            d.mocap_quat[mid[(n, "torso")]] = (math.cos(yaw / 2), 0, 0, math.sin(yaw / 2))
-            d.mocap_pos[mid[(n, "head")]] = pts["head"]
-            d.mocap_pos[mid[(n, "l_hand")]] = pts["hand"]
-            d.mocap_pos[mid[(n, "r_hand")]] = pts["right_hand"]
-            for part, a, b in (("l_upper", "shoulder", "elbow"), ("l_fore", "elbow", "hand"),
-                               ("r_upper", "right_shoulder", "right_elbow"), ("r_fore", "right_elbow", "right_hand")):
-                pa, pb = pts[a], pts[b]
-                d.mocap_pos[mid[(n, part)]] = (pa + pb) / 2
-                mujoco.mju_quatZ2Vec(quat, pb - pa)
-                d.mocap_quat[mid[(n, part)]] = quat
+            changed = person.changed
+            if "body" in changed:
+                base, yaw = person.base, person.yaw
+                d.mocap_pos[mid[(n, "torso")]] = (base[0], base[1], 0.0)
+                d.mocap_quat[mid[(n, "torso")]] = (math.cos(yaw / 2), 0, 0, math.sin(yaw / 2))
+                d.mocap_pos[mid[(n, "head")]] = pts["head"]
+            for side, (parts, (a, b, c)) in self._ARM_PARTS.items():
+                if side in changed or "body" in changed:
+                    self._pose_arm(tuple(mid[(n, part)] for part in parts), pts[a], pts[b], pts[c])
+
+    def _pose_arm(self, ids: tuple, shoulder, elbow, hand) -> None:
+        """An arm's upper arm and forearm (capsules between the points) and hand."""
+        d = self.data
+        quat, axis = self._segment_quat, self._segment_axis
+        sx, sy, sz = float(shoulder[0]), float(shoulder[1]), float(shoulder[2])
+        ex, ey, ez = float(elbow[0]), float(elbow[1]), float(elbow[2])
+        hx, hy, hz = float(hand[0]), float(hand[1]), float(hand[2])
+        d.mocap_pos[list(ids)] = (((sx + ex) / 2, (sy + ey) / 2, (sz + ez) / 2),
+                                  ((ex + hx) / 2, (ey + hy) / 2, (ez + hz) / 2), (hx, hy, hz))
+        axis[0], axis[1], axis[2] = ex - sx, ey - sy, ez - sz
+        mujoco.mju_quatZ2Vec(quat[0], axis)
+        axis[0], axis[1], axis[2] = hx - ex, hy - ey, hz - ez
+        mujoco.mju_quatZ2Vec(quat[1], axis)
+        d.mocap_quat[list(ids[:2])] = quat[:2]
 
     def _contacts(self) -> None:
         d = self.data
@@ -486,8 +536,8 @@ class ApolloDriver:
     def ray(self, origin, direction, robot: bool = False) -> tuple[float, int]:
         """Distance to and geom of the first geom hit (-1: none); the robot's own geoms count only
         with ``robot``; hidden colliders never."""
-        groups = np.array((1, 1, 1 if robot else 0, 0, 0, 0), dtype=np.uint8)
-        geom = np.zeros(1, dtype=np.int32)
-        dist = mujoco.mj_ray(self.model, self.data, np.asarray(origin, float), np.asarray(direction, float),
-                             groups, 1, -1, geom)
+        o, v, geom = self._ray_origin, self._ray_direction, self._ray_geom
+        o[0], o[1], o[2] = origin
+        v[0], v[1], v[2] = direction
+        dist = mujoco.mj_ray(self.model, self.data, o, v, self._ray_groups[robot], 1, -1, geom)
         return float(dist), int(geom[0])

@@ -73,41 +73,66 @@ class Person:
     holds: dict[str, str] = field(default_factory=dict)   # "l_hand"/"r_hand" -> cup colour
     points: dict[str, np.ndarray] = field(default_factory=dict)  # computed by pose()
     moved: bool = True
+    #: What moved at the last ``pose()``: ``"body"`` (where they stand or face; then everything),
+    #: ``"left"``, ``"right"`` (that arm).
+    changed: frozenset = frozenset(("body", "left", "right"))
     _key: tuple = ()
+    _frame: tuple = ()
+
+    def _axes(self) -> tuple:
+        """(forward, left, shoulders, resting hands, elbow bends) where the person stands now:
+        computed when they move, read-only arrays."""
+        key = (float(self.base[0]), float(self.base[1]), float(self.yaw))
+        if not self._frame or self._frame[0] != key:
+            forward = np.array((math.cos(self.yaw), math.sin(self.yaw), 0.0))
+            left = np.array((-math.sin(self.yaw), math.cos(self.yaw), 0.0))
+            shoulders, rests, bends = {}, {}, {}
+            for side, s in (("left", 1.0), ("right", -1.0)):
+                shoulders[side] = np.array((self.base[0], self.base[1], scene.PERSON_SHOULDER_HEIGHT)) + \
+                    s * scene.PERSON_SHOULDER_HALF * left
+                rests[side] = shoulders[side] + 0.06 * forward + s * 0.05 * left - 0.56 * UP
+                bends[side] = -UP + 0.6 * s * left - 0.2 * forward
+            for a in (forward, left, *shoulders.values(), *rests.values(), *bends.values()):
+                a.setflags(write=False)
+            self._frame = (key, forward, left, shoulders, rests, bends)
+        return self._frame[1:]
 
     @property
     def forward(self) -> np.ndarray:
-        return np.array((math.cos(self.yaw), math.sin(self.yaw), 0.0))
+        return self._axes()[0]
 
     @property
     def left(self) -> np.ndarray:
-        return np.array((-math.sin(self.yaw), math.cos(self.yaw), 0.0))
+        return self._axes()[1]
 
     def shoulder(self, side: str) -> np.ndarray:
-        s = 1.0 if side == "left" else -1.0
-        return np.array((self.base[0], self.base[1], scene.PERSON_SHOULDER_HEIGHT)) + \
-            s * scene.PERSON_SHOULDER_HALF * self.left
+        return self._axes()[2][side]
 
     def rest_hand(self, side: str) -> np.ndarray:
         """A hand hanging at the person's side."""
-        s = 1.0 if side == "left" else -1.0
-        return self.shoulder(side) + 0.06 * self.forward + s * 0.05 * self.left - 0.56 * UP
+        return self._axes()[3][side]
 
     def pose(self) -> dict[str, np.ndarray]:
-        """The key points: head, both shoulders, elbows and hands (``moved``: since the last call)."""
-        key = (float(self.base[0]), float(self.base[1]), self.yaw, *map(float, self.left_target),
-               *map(float, self.right_target))
-        self.moved = key != self._key
-        if not self.moved:
+        """The key points: head, both shoulders, elbows and hands (``moved``, ``changed``: since
+        the last call)."""
+        body = (float(self.base[0]), float(self.base[1]), self.yaw)
+        left, right = tuple(map(float, self.left_target)), tuple(map(float, self.right_target))
+        old = self._key or (None, None, None)
+        changed = {"body", "left", "right"} if body != old[0] else \
+            {name for name, now, then in (("left", left, old[1]), ("right", right, old[2])) if now != then}
+        self.moved = bool(changed)
+        self.changed = frozenset(changed)
+        if not changed:
             return self.points
-        self._key = key
-        out = {"head": np.array((self.base[0], self.base[1], scene.PERSON_HEAD_HEIGHT))}
+        self._key = (body, left, right)
+        out = dict(self.points)
+        if "body" in changed:
+            out["head"] = np.array((self.base[0], self.base[1], scene.PERSON_HEAD_HEIGHT))
+        _, _, shoulders, _, bends = self._axes()
         for side, target, key in (("left", self.left_target, ""), ("right", self.right_target, "right_")):
-            shoulder = self.shoulder(side)
-            s = 1.0 if side == "left" else -1.0
-            bend = -UP + 0.6 * s * self.left - 0.2 * self.forward
-            elbow, hand = elbow_of(shoulder, target, bend)
-            out[key + "shoulder"], out[key + "elbow"], out[key + "hand"] = shoulder, elbow, hand
+            if side in changed:
+                elbow, hand = elbow_of(shoulders[side], target, bends[side])
+                out[key + "shoulder"], out[key + "elbow"], out[key + "hand"] = shoulders[side], elbow, hand
         self.points = out
         return out
 

@@ -82,18 +82,23 @@ class Camera:
 
     def frame(self) -> tuple[np.ndarray, np.ndarray]:
         """Optical centre and rotation now (read once per engine tick)."""
+        return self._now()[1:3]
+
+    def _now(self) -> tuple:
         tick = self.driver.ticks
         if self._frame is None or self._frame[0] != tick:
             c, r = self.driver.camera_frame()
-            self._frame = (tick, c, r, tuple(map(float, c)), tuple(map(float, r.T.reshape(9))))
-        return self._frame[1], self._frame[2]
+            self._frame = (tick, c, r, tuple(c.tolist()), tuple(r.T.reshape(9).tolist()))
+        return self._frame
+
+    def centre(self) -> tuple[float, float, float]:
+        """The optical centre now, as plain floats."""
+        return self._now()[3]
 
     def local(self, point) -> tuple[float, float, float]:
         """A world point in the camera frame (x right, y up, z backwards). Plain floats: this runs
         for every gaze evaluation, where numpy's per-call cost would dominate."""
-        self.frame()
-        cx, cy, cz = self._frame[3]
-        r = self._frame[4]
+        _, _, _, (cx, cy, cz), r = self._now()
         dx, dy, dz = float(point[0]) - cx, float(point[1]) - cy, float(point[2]) - cz
         return (r[0] * dx + r[1] * dy + r[2] * dz, r[3] * dx + r[4] * dy + r[5] * dz,
                 r[6] * dx + r[7] * dy + r[8] * dz)
@@ -146,10 +151,10 @@ class Perception:
         """In view, within range, and the first thing (robot excluded) on the ray is one of ``geoms``."""
         if not self.camera.in_view(point):
             return False
-        c, _ = self.camera.frame()
-        v = np.asarray(point, float) - c
-        dist = float(np.linalg.norm(v))
-        hit, geom = self.driver.ray(c, v / dist)
+        c = self.camera.centre()
+        vx, vy, vz = float(point[0]) - c[0], float(point[1]) - c[1], float(point[2]) - c[2]
+        dist = math.sqrt(vx * vx + vy * vy + vz * vz)
+        hit, geom = self.driver.ray(c, (vx / dist, vy / dist, vz / dist))
         return hit >= 0 and geom in geoms
 
     def _noisy(self, p) -> np.ndarray:
@@ -159,20 +164,22 @@ class Perception:
     def people(self) -> list[PersonSighting]:
         return self._cached("people", self._people)
 
+    SKELETON = ("head", "shoulder", "elbow", "hand", "right_hand")
+
     def _people(self) -> list[PersonSighting]:
         self.frames += 1
         out = []
         for person in self.driver.timeline.people:
             pts = person.points
             geoms = self.person_geoms[person.name]
-            keys = ("head", "shoulder", "elbow", "hand", "right_hand")
-            draws = self.noise * self.rng.normal(0.0, 1.0, (len(keys), 3))  # whether seen or not: runs stay comparable
-            noisy = {k: pts[k] + draws[i] for i, k in enumerate(keys)}
+            draws = self.noise * self.rng.normal(0.0, 1.0, (5, 3))  # whether seen or not: runs stay comparable
             if not any(self.visible(pts[k], geoms) for k in ("head", "hand", "right_hand", "shoulder")):
                 continue
-            head = noisy["head"]
-            out.append(PersonSighting(person.name, *(_t(noisy[k]) for k in keys),
-                                      distance=round(float(math.hypot(head[0], head[1])), 5)))
+            noisy = (np.array([pts[k] for k in self.SKELETON]) + draws).tolist()
+            head, shoulder, elbow, hand, right_hand = (
+                (round(x, 5), round(y, 5), round(z, 5)) for x, y, z in noisy)
+            out.append(PersonSighting(person.name, head, shoulder, elbow, hand, right_hand,
+                                      distance=round(math.hypot(noisy[0][0], noisy[0][1]), 5)))
         return out
 
     def pointings(self) -> dict[str, tuple[float, float, float] | None]:

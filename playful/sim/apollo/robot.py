@@ -20,6 +20,7 @@ class MujocoApollo:
     def __init__(self, driver: ApolloDriver, perception: Perception) -> None:
         self._driver = driver
         self._perception = perception
+        self._shoulders = {side: tuple(scene.SHOULDER[side]) for side in ("right", "left")}
 
     def now(self) -> float:
         return self._driver.time
@@ -52,10 +53,10 @@ class MujocoApollo:
 
     # -- arms
     def shoulder(self, side: str = "right") -> tuple[float, float, float]:
-        return tuple(float(v) for v in self._driver.shoulder(side))
+        return self._shoulders[side]
 
     def hand_position(self, side: str = "right") -> tuple[float, float, float]:
-        return tuple(float(v) for v in self._driver.hand_position(side))
+        return tuple(self._driver.hand_position(side).tolist())
 
     def home(self, side: str = "right") -> tuple[float, ...]:
         return tuple(float(v) for v in HOME[side])
