@@ -219,14 +219,17 @@ def fast_main(argv: list[str]) -> int | None:
 def console() -> None:
     """The ``playc`` console script: a plain ``playc check`` runs here, without click;
     every other command line goes to click (:mod:`playful.cli.playc`)."""
+    import gc
+
+    gc.disable()  # a check frees next to nothing before it ends (see playful.check)
     code = fast_main(sys.argv[1:])
     if code is None:
+        gc.enable()
         from .playc import console as click_console
 
         click_console()
         return
     import atexit
-    import gc
 
     atexit.register(gc.freeze)  # as playful.cli.common.run_console: no teardown collection
     sys.exit(code)

@@ -16,7 +16,6 @@ cannot be read or written only costs the time it would have saved.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import sys
@@ -58,7 +57,7 @@ def _stamp(path: str, stat: os.stat_result) -> bytes:
 def code_fingerprint() -> str:
     """Stamps of the toolchain's own files and of the parser library's: a changed
     checker, stdlib or lark compiles afresh."""
-    digest = hashlib.sha256()
+    stamps: list[bytes] = []
     pending, seen = _code_folders(), set()
     while pending:
         folder = pending.pop()
@@ -73,13 +72,13 @@ def code_fingerprint() -> str:
                     if entry.name != "__pycache__":
                         pending.append(Path(entry.path))
                 elif entry.name.endswith((".py", ".lark", ".json")):
-                    digest.update(_stamp(entry.path, entry.stat()))
+                    stamps.append(_stamp(entry.path, entry.stat()))
         except OSError:
             continue
     lark = find_spec("lark")
     if lark is not None and lark.origin:
-        digest.update(_stamp(lark.origin, os.stat(lark.origin)))
-    return digest.hexdigest()
+        stamps.append(_stamp(lark.origin, os.stat(lark.origin)))
+    return fs.digest(b"".join(stamps))
 
 
 def entry_path(path: Path, display: str, imports: tuple[str, ...]) -> Path | None:
@@ -90,7 +89,7 @@ def entry_path(path: Path, display: str, imports: tuple[str, ...]) -> Path | Non
         return None
     key = json.dumps([FORMAT, code_fingerprint(), sys.version, sys.path, cwd, str(path), display,
                       list(imports)])
-    return cache_dir() / f"{hashlib.sha256(key.encode()).hexdigest()[:32]}.json"
+    return cache_dir() / f"{fs.digest(key.encode())[:32]}.json"
 
 
 def lookup(target: Path | None) -> Compiled | None:

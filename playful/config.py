@@ -12,11 +12,11 @@ the checker reports located in the pyproject.toml.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 from . import fs
+from .records import record, replace
 
 # Every key [tool.playful] may hold; any other is reported (with a did-you-mean).
 LIST_KEYS = ("vocabularies", "include-path", "paths", "select", "extend-select", "ignore")
@@ -28,7 +28,7 @@ KNOWN_KEYS = frozenset({*LIST_KEYS, "per-file-ignores",
 _TOML_WHERE = re.compile(r"\s*\(at (?:line (\d+), column (\d+)|end of document)\)\s*$")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ConfigProblem:
     """What in ``[tool.playful]`` cannot be used: a PF005 shape of the registry, its
     fields, and where it is: the ``key`` it is about and the ``value`` (a string in that
@@ -50,7 +50,7 @@ class ConfigProblem:
         return replace(self, **where)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ProjectConfig:
     """What ``[tool.playful]`` says, with directories made absolute."""
 

@@ -21,13 +21,18 @@ check a digest, so a corrupted entry is a miss too.
 
 from __future__ import annotations
 
-import hashlib
 import os
 import stat
 from contextlib import contextmanager
 from contextvars import ContextVar
 from pathlib import Path
 from typing import Iterator
+
+try:  # the interpreter's own SHA-256: hashlib loads OpenSSL first, a few ms of a cold check
+    from _sha256 import sha256 as _small_sha256
+except ImportError:  # pragma: no cover - an interpreter without it
+    _small_sha256 = None
+_SMALL = 1 << 18  # bytes; OpenSSL's SHA-256 is faster on more
 
 # (question, path) -> answer; a question is "file", "dir", "real" or "bytes" (a sha256 or None).
 Observations = dict[tuple[str, str], "str | bool | None"]
@@ -86,8 +91,26 @@ def read_bytes(path: Path) -> bytes:
 
 
 def digest(data: bytes) -> str:
-    """The sha256 of ``data``, in hex: a file's "bytes" answer."""
+    """The sha256 of ``data``, in hex: a file's "bytes" answer, a cache entry's seal."""
+    if len(data) <= _SMALL and _small_sha256 is not None:
+        return _small_sha256(data).hexdigest()
+    import hashlib
+
     return hashlib.sha256(data).hexdigest()
+
+
+def package_dir(package: str) -> Path:
+    """The folder of an installed package (its files are read from there), found without
+    importing it or :mod:`importlib.resources` when it is a folder on disk."""
+    from importlib.util import find_spec
+
+    spec = find_spec(package)
+    locations = list(spec.submodule_search_locations or ()) if spec is not None else []
+    if len(locations) == 1 and os.path.isdir(locations[0]):
+        return Path(locations[0])
+    from importlib import resources
+
+    return Path(str(resources.files(package)))
 
 
 def read_text(path: Path, encoding: str = "utf-8") -> str:
@@ -295,14 +318,14 @@ _SEAL = b"playful-cache sha256 "
 
 def sealed(payload: bytes) -> bytes:
     """``payload`` behind a first line holding its digest (see :func:`unsealed`)."""
-    return _SEAL + hashlib.sha256(payload).hexdigest().encode() + b"\n" + payload
+    return _SEAL + digest(payload).encode() + b"\n" + payload
 
 
 def unsealed(entry: bytes | None) -> bytes | None:
     """The payload of a :func:`sealed` entry, or None when it is missing, truncated or altered."""
     if entry is None or not entry.startswith(_SEAL):
         return None
-    digest, newline, payload = entry[len(_SEAL):].partition(b"\n")
-    if not newline or digest != hashlib.sha256(payload).hexdigest().encode():
+    seal, newline, payload = entry[len(_SEAL):].partition(b"\n")
+    if not newline or seal != digest(payload).encode():
         return None
     return payload

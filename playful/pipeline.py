@@ -17,9 +17,10 @@ reading an IR needs neither it nor the parser.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
+
+from .records import field, record
 
 if TYPE_CHECKING:
     from .check import CheckResult
@@ -35,7 +36,7 @@ class LoadError(Exception):
         self.usage = usage
 
 
-@dataclass
+@record
 class Compiled:
     """A program ready to run (``ir``; None when the check found errors) and the diagnostics."""
 

@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import bisect
 import functools
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import NamedTuple
 
 from . import fs
+from .records import field, record
 
 
 SCRIPT_SUFFIX = ".play"
@@ -45,7 +45,7 @@ class Span(NamedTuple):
         return Span(self.file, min(self.start, other.start), max(self.end, other.end))
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Position:
     """A resolved location: 1-based line and column, exclusive end column."""
 
@@ -55,7 +55,7 @@ class Position:
     end_column: int
 
 
-@dataclass(slots=True)
+@record(slots=True)
 class SourceFile:
     """The decoded text of one ``.play`` (or vocabulary) file and its line index."""
 

@@ -118,6 +118,26 @@ def test_a_kept_check_loads_neither_click_nor_the_checker(scripts):
     assert "'click'" not in cold.stdout.rpartition("\n\n")[2]
 
 
+AFTER_AN_EDIT_UNUSED = ("dataclasses", "inspect", "importlib.resources", "hashlib", "ast", "tokenize",
+                        "click", "rich", "lark")
+
+
+def test_a_check_after_an_edit_imports_only_what_it_needs(scripts):
+    """With the parser's tables and the vocabulary's summary kept, checking an edited script
+    makes its records without dataclasses and reads no Python source."""
+    args = ["check", "-I", "nao", "main.play"]
+    first = fast(args, scripts)
+    (scripts / "main.play").write_text('import "nodes.py"\nwave  # edited\n')
+    probe = ("import sys; from playful.cli.checking import fast_main; code = fast_main(sys.argv[1:]); "
+             f"sys.stdout.flush(); print(); print(sorted(m for m in {AFTER_AN_EDIT_UNUSED!r} "
+             "if m in sys.modules), 'playful.check' in sys.modules)")
+    edited = subprocess.run([sys.executable, "-c", probe, *args], capture_output=True, text=True,
+                            env=env_for(scripts), cwd=scripts, timeout=60)
+    output, _, loaded = edited.stdout.rpartition("\n\n")
+    assert output + "\n" == first.stdout and edited.returncode == first.returncode
+    assert loaded.strip() == "[] True"
+
+
 def test_an_edit_anywhere_is_checked_afresh(scripts):
     assert fast(["check", "main.play"], scripts).stdout == "no problems in 1 file\n"
     (scripts / "nodes.py").write_text("from playful import Leaf\n\nclass Other(Leaf):\n    pass\n")

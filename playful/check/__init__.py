@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import gc
 from contextlib import contextmanager
-from dataclasses import dataclass
 from pathlib import Path
 
 from .. import fs
 from ..diagnostics.model import Diagnostic
+from ..records import record
 from ..source import SourceFile, SourceMap
 from . import noqa, selection, unknown
 from .context import Context, build_scopes
@@ -25,7 +25,7 @@ from .names import Symbol, collect_names
 __all__ = ["CheckResult", "SourceReadError", "check_file"]
 
 
-@dataclass
+@record
 class CheckResult:
     """Diagnostics of one program, sorted and with ``# noqa`` applied."""
 

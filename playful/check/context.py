@@ -6,11 +6,11 @@ node identity; they report through :meth:`Context.report`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any
 
 from ..diagnostics.codes import Code
 from ..diagnostics.model import Diagnostic, Label, make
+from ..records import field, record
 from ..source import Span
 from ..syntax import ast
 from ..vocab.model import EvaluationInfo, LeafInfo, Vocabulary
@@ -20,7 +20,7 @@ from .names import Symbol
 ROOT, DEFINITION_SCOPE, INCLUDED_SCOPE = "root", "definition", "included"
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class DefParam:
     """A definition parameter: its type is its default's type (SPEC §3)."""
 
@@ -30,7 +30,7 @@ class DefParam:
     span: Span
 
 
-@dataclass(slots=True)
+@record(slots=True)
 class Scope:
     """A composite body: the program root, a definition, or an included file's root."""
 
@@ -57,7 +57,7 @@ def literal_of(value: ast.Value) -> Any:
     return value.name.text if isinstance(value, ast.NameValue) else value.value
 
 
-@dataclass
+@record
 class Context:
     """Everything passes share for one program."""
 

@@ -8,14 +8,13 @@ definitions join the program.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 
 from .. import fs
 from ..config import ProjectConfig, load_config
 from ..diagnostics import codes
 from ..diagnostics.model import Diagnostic, label, make
+from ..records import field, record
 from ..suggest import closest
 from ..source import SourceFile, SourceMap, Span, display_path, is_script_name
 from ..syntax import ast, decode, parse_source
@@ -25,7 +24,7 @@ class SourceReadError(Exception):
     """A file named on the command line cannot be read by the OS (a usage error)."""
 
 
-@dataclass(slots=True)
+@record(slots=True)
 class LoadedFile:
     """One parsed file of the program."""
 
@@ -49,7 +48,7 @@ class LoadedFile:
         return tuple(d for d in self.module.definitions if d.name.text != "program")
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class IncludedRoot:
     """The root of an included file, usable as a node named by the file's stem."""
 
@@ -62,7 +61,7 @@ class IncludedRoot:
         return self.directive.path_span
 
 
-@dataclass(slots=True)
+@record(slots=True)
 class Program:
     """Everything the checker and the lowering need about one program."""
 
@@ -84,7 +83,9 @@ class Program:
 
 def stdlib_dir() -> Path:
     """The package's ``stdlib`` directory (on the include and vocabulary search path)."""
-    return Path(str(resources.files("playful.stdlib")))
+    from ..vocab.loader import stdlib_root
+
+    return stdlib_root()
 
 
 def include_search_path(config: ProjectConfig) -> list[Path]:

@@ -7,15 +7,15 @@ first member in declaration order.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 
 from ..diagnostics import codes
+from ..records import field, record
 from ..suggest import closest
 from ..syntax import ast
 from .context import Context, Scope
 
 
-@dataclass
+@record
 class Machine:
     """The state machine of one composite body."""
 

@@ -7,11 +7,11 @@ later one is PF103, shown with the first as a label.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Callable, Iterable
 
 from ..diagnostics import codes
 from ..diagnostics.model import Diagnostic, label, make
+from ..records import record
 from ..source import Span
 from ..syntax import ast
 from .load import Program
@@ -23,7 +23,7 @@ EVALUATION = "evaluation"
 BUILTIN = "built-in"
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Symbol:
     """What a name of the program means. ``span`` is None for vocabulary and built-in names,
     whose ``vocabulary`` is the name of the vocabulary that holds them."""

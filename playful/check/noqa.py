@@ -8,11 +8,11 @@ suppression that suppressed nothing is reported too.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
 from typing import Iterable
 
 from ..diagnostics import codes as registry
 from ..diagnostics.model import Diagnostic, make
+from ..records import field, record
 from ..source import SourceMap, Span
 from ..syntax import ast
 
@@ -21,7 +21,7 @@ _NOQA = re.compile(r"#\s*noqa(?::\s*(?P<codes>[A-Za-z][\w-]*(?:\s*,\s*[A-Za-z][\
 _CODE = re.compile(r"[A-Za-z][\w-]*")
 
 
-@dataclass
+@record
 class Suppression:
     """One ``# noqa`` comment: the codes it names (None: all), each with the span naming it."""
 

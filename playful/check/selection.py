@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import fnmatch
 import re
-from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
 from ..config import KNOWN_KEYS, ProjectConfig
 from ..diagnostics import codes as registry
 from ..diagnostics.codes import Severity
 from ..diagnostics.model import Diagnostic, make
+from ..records import record
 from ..source import SourceFile, SourceMap, Span, display_path
 
 OFF_BY_DEFAULT = frozenset({registry.PF008.code})
@@ -41,7 +41,7 @@ def expand(selector: str) -> frozenset[str] | None:
     return None
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Selection:
     """The warnings reported, and per file pattern those ignored there."""
 

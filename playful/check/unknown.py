@@ -8,11 +8,11 @@ else the first PF003.
 
 from __future__ import annotations
 
-from dataclasses import replace
 from pathlib import PurePath
 
 from ..diagnostics import codes
 from ..diagnostics.model import Diagnostic, label
+from ..records import replace
 from ..source import Span
 
 MAX_NAMED = 8  # names noted with one diagnostic

@@ -3,9 +3,9 @@ reported once, in the definition, with the uses as labels."""
 
 from __future__ import annotations
 
-from dataclasses import replace
 
 from ..diagnostics.model import Diagnostic, Role, label
+from ..records import replace
 from .context import DEFINITION_SCOPE, INCLUDED_SCOPE, Context
 
 MAX_USE_LABELS = 5  # uses shown with one diagnostic (here and for PF502)

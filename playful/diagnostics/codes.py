@@ -22,10 +22,11 @@ its text form reads as one line (:attr:`Code.one_line`).
 from __future__ import annotations
 
 import string
-from dataclasses import dataclass, field
 from enum import Enum
 from types import MappingProxyType
 from typing import Iterator, Mapping
+
+from ..records import field, record
 
 
 class Severity(str, Enum):
@@ -82,7 +83,7 @@ def _format(template: str, fields: Mapping[str, object]) -> str:
     return _FORMATTER.vformat(template, (), fields)
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Code:
     """One diagnostic code and everything said about it."""
 
@@ -125,7 +126,7 @@ class Code:
         return _format(self.hints[hint], fields)
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class LabelShape:
     """A secondary location's wording and what it is to the diagnostic."""
 

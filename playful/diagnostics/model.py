@@ -2,15 +2,15 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 
+from ..records import record
 from ..source import Span
 from .codes import LABELS, REGISTRY, Code, Role, Severity
 
 __all__ = ["Diagnostic", "Label", "Role", "label", "make"]
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Label:
     """A secondary location shown with a diagnostic ("first defined here").
 
@@ -24,7 +24,7 @@ class Label:
     role: Role = Role.NOTE
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Diagnostic:
     """One finding: a registry code, its formatted message, the culprit span."""
 

@@ -1,18 +1,18 @@
 """The Playful abstract syntax tree.
 
-Frozen, slotted dataclasses; fields first, ``span`` last. The tree is never
+Frozen, slotted records (:mod:`playful.records`); fields first, ``span`` last. The tree is never
 mutated: later passes keep their facts in side tables keyed by node identity.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Union
 
+from ..records import record
 from ..source import Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Name:
     """An identifier as written, with the span of its token."""
 
@@ -23,7 +23,7 @@ class Name:
 # ----------------------------------------------------------------- expressions
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Number:
     """A numeric literal: ``2``, ``0.5``, ``1e-3``."""
 
@@ -31,7 +31,7 @@ class Number:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Bool:
     """``True``/``False`` (also ``true``/``false``)."""
 
@@ -39,7 +39,7 @@ class Bool:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Ref:
     """A name in an expression: a parameter of the enclosing definition, else an evaluation."""
 
@@ -47,7 +47,7 @@ class Ref:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Unary:
     """``not x`` or ``-x``; ``op_span`` is the operator token."""
 
@@ -57,7 +57,7 @@ class Unary:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Binary:
     """``left op right`` for ``or and < <= > >= == != + - * /``."""
 
@@ -77,7 +77,7 @@ COMPARISON_OPS = frozenset({"<", "<=", ">", ">=", "==", "!="})
 # ----------------------------------------------------------------- config
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class NumberValue:
     """A config value ``2``, ``-1``, ``0.5`` (a sign is allowed here)."""
 
@@ -85,19 +85,19 @@ class NumberValue:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class StringValue:
     value: str
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class BoolValue:
     value: bool
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class NameValue:
     """A bare name: a scheme type (``out=ball``) or an enclosing definition's parameter."""
 
@@ -108,7 +108,7 @@ class NameValue:
 Value = Union[NumberValue, StringValue, BoolValue, NameValue]
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class ConfigItem:
     """``key = value`` in a statement's config or a definition's parameters."""
 
@@ -120,7 +120,7 @@ class ConfigItem:
 # ----------------------------------------------------------------- clauses
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Whenever:
     """``whenever expr`` (``keyword`` keeps the spelling: ``whenever`` or ``while``)."""
 
@@ -129,7 +129,7 @@ class Whenever:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Priority:
     """``priority of value [if condition]``; one entry of a conditional priority list."""
 
@@ -138,7 +138,7 @@ class Priority:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class SwitchTo:
     """``switch to target if condition``: a state machine transition."""
 
@@ -153,7 +153,7 @@ Clause = Union[Whenever, Priority, SwitchTo]
 # ----------------------------------------------------------------- structure
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Statement:
     """``[targeting T:] node [clauses] [| config]``: one child of a composite."""
 
@@ -176,7 +176,7 @@ class Statement:
         return tuple(c for c in self.clauses if isinstance(c, SwitchTo))
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Definition:
     """``name [| params]:`` followed by an indented block of statements."""
 
@@ -186,7 +186,7 @@ class Definition:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Include:
     """``include "file.play"``; ``path_span`` covers the string."""
 
@@ -195,7 +195,7 @@ class Include:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Import:
     """``import nao``, ``import my_pkg.nodes`` or ``import "nodes.py"`` (``is_file``)."""
 
@@ -205,7 +205,7 @@ class Import:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Comment:
     """A ``# ...`` comment; kept for ``# noqa`` and tools."""
 
@@ -213,7 +213,7 @@ class Comment:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Module:
     """One parsed ``.play`` file.
 

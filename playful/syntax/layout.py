@@ -11,7 +11,7 @@ of lark. Two jobs:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from ..records import field, record
 
 # A line ending with one of these is unfinished and continues on the next line.
 CONTINUE_AFTER = frozenset({
@@ -23,7 +23,7 @@ CONTINUE_AFTER = frozenset({
 BINARY_OPERATORS = frozenset({"PLUS", "MINUS", "STAR", "SLASH", "COMPARE", "AND", "OR"})
 
 
-@dataclass(slots=True)
+@record(slots=True)
 class LogicalLine:
     """The significant tokens of one statement, directive or header, and its comments."""
 
@@ -93,7 +93,7 @@ def indentation_of(text: str, offset: int) -> str:
     return text[line_start:offset]
 
 
-@dataclass(slots=True)
+@record(slots=True)
 class IndentProblem:
     """Why a line's indentation is wrong: a PF002 variant of the registry, and the
     whitespace of the line and of its block, described (``2 spaces``)."""

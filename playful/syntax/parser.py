@@ -16,7 +16,6 @@ lark's own ``cache=``, which follows links and reads whatever the path names.
 
 from __future__ import annotations
 
-import hashlib
 import io
 import math
 import os
@@ -24,7 +23,6 @@ import pickle
 import re
 import sys
 import threading
-from importlib import resources
 from importlib.util import find_spec
 from pathlib import Path
 from typing import NamedTuple
@@ -112,8 +110,8 @@ def grammar_cache_file() -> Path:
 def _tables(grammar: str) -> dict:
     """The grammar as plain data (see :func:`_tables_from_lark`): kept in the cache for this
     grammar, lark and Python, else built with lark (and kept). Loading it needs no lark."""
-    key = hashlib.sha256(repr((grammar, _LARK_OPTIONS, TABLES_FORMAT, _lark_stamp(), sys.version_info[:2]))
-                         .encode("utf-8")).hexdigest().encode() + b"\n"
+    key = fs.digest(repr((grammar, _LARK_OPTIONS, TABLES_FORMAT, _lark_stamp(), sys.version_info[:2]))
+                    .encode("utf-8")).encode() + b"\n"
     path = grammar_cache_file()
     payload = fs.unsealed(fs.read_cache_file(path))
     if payload is not None and payload.startswith(key):
@@ -249,7 +247,7 @@ class Parser:
     """
 
     def __init__(self) -> None:
-        grammar = resources.files(__package__).joinpath("grammar.lark").read_text("utf-8")
+        grammar = (fs.package_dir(__package__) / "grammar.lark").read_text("utf-8")
         self._builder = AstBuilder()
         tables = _tables(grammar)
         self._lock = threading.Lock()

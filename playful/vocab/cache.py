@@ -8,12 +8,11 @@ A failed read or write is ignored: the cache only ever saves time.
 
 from __future__ import annotations
 
-import hashlib
 import json
 from pathlib import Path
 
 from .. import fs
-from .static import FileSummary, summarize
+from .summary import FileSummary
 
 # Bump when the summary's shape or meaning changes.
 READER_VERSION = 5
@@ -24,13 +23,9 @@ def cache_dir() -> Path:
     return fs.cache_root() / "vocab"
 
 
-def digest(data: bytes) -> str:
-    return hashlib.sha256(data).hexdigest()
-
-
 def summary_for(data: bytes) -> tuple[str, FileSummary]:
     """(sha256, summary) of a Python file's bytes. Raises what :func:`summarize` raises."""
-    sha = digest(data)
+    sha = fs.digest(data)
     key = f"{READER_VERSION}-{sha}"
     cached = _memory.get(key)
     if cached is not None:
@@ -38,6 +33,8 @@ def summary_for(data: bytes) -> tuple[str, FileSummary]:
     path = cache_dir() / f"{key}.json"
     summary = _load(path)
     if summary is None:
+        from .static import summarize
+
         summary = summarize(data)
         fs.write_cache_file(path, fs.sealed(json.dumps(summary.to_json()).encode("utf-8")))
     _memory[key] = summary

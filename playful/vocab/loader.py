@@ -10,16 +10,15 @@ re-exports into the files they come from. Nothing is imported.
 
 from __future__ import annotations
 
-import importlib.util
 import sys
-from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
 from .. import fs
+from ..records import record
 from .cache import summary_for
 from .model import (EvaluationInfo, LeafInfo, Location, Param, Problem, TARGET_NONE, Vocabulary)
-from .static import FileSummary, snake_case
+from .summary import FileSummary, decode_python, snake_case
 
 
 class VocabularyError(Exception):
@@ -41,9 +40,8 @@ class VocabularyError(Exception):
 
 @lru_cache(maxsize=1)
 def stdlib_root() -> Path:
-    # The package's folder (importlib.resources would cost 8 ms to import on every run).
-    spec = importlib.util.find_spec("playful.stdlib")
-    return Path(next(iter(spec.submodule_search_locations)))
+    """The package's ``stdlib`` folder (on the include and vocabulary search path)."""
+    return fs.package_dir("playful.stdlib")
 
 
 @lru_cache(maxsize=1)
@@ -55,7 +53,7 @@ def stdlib_vocabularies() -> frozenset[str]:
     return frozenset(n for n in names if not n.startswith("_"))
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class SearchPath:
     """Where dotted vocabulary names and vocabulary files are looked for."""
 
@@ -115,7 +113,7 @@ def _binary(data: bytes) -> bool:
     return b"\0" in data or len(head.translate(None, _CONTROL)) != len(head)
 
 
-@dataclass
+@record
 class _File:
     path: Path
     sha: str
@@ -144,7 +142,7 @@ class _Reader:
             if _binary(data):
                 raise VocabularyError("not-text", path=path)
             sha, summary = summary_for(data)
-            text = importlib.util.decode_source(data)
+            text = decode_python(data)
         except OSError as exc:
             raise VocabularyError("unreadable", path=path, reason=exc.strerror or exc) from exc
         except UnicodeDecodeError as exc:

@@ -7,8 +7,9 @@ dataclass to define, and ``playful run`` imports this module to verify what it b
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any, NamedTuple
+
+from ..records import field, record
 
 # Parameter types the checker understands; None means untyped.
 BOOL, INT, FLOAT, STR, SCHEME, KEY, OPTIONAL_KEY = "bool", "int", "float", "str", "SchemeType", "Key", "Key?"
@@ -81,7 +82,7 @@ class EvaluationInfo(NamedTuple):
         return next((p for p in self.params if p.name == name), None)
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Problem:
     """Something in a vocabulary the checker cannot read statically: ``variant`` names the
     PF108 message shape of the registry, ``fields`` its fields."""
@@ -97,7 +98,7 @@ class Problem:
         return PF108.format(self.variant, **dict(self.fields))
 
 
-@dataclass(slots=True)
+@record(slots=True)
 class Vocabulary:
     """One vocabulary module: its leaves and evaluations by script name (aliases included)."""
 

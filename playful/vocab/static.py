@@ -3,51 +3,23 @@
 :func:`summarize` turns a file's source into a :class:`FileSummary`: its
 candidate leaf classes (bases still unresolved), its evaluations, and its
 ``from … import`` bindings. The summary is JSON-serialisable and cached by the
-file's content hash (:mod:`.cache`). Resolving bases across files is
+file's content hash (:mod:`.cache`), so a check whose vocabulary is unchanged
+never imports this module (nor :mod:`ast`). Resolving bases across files is
 :mod:`.loader`'s job.
 """
 
 from __future__ import annotations
 
 import ast
-import importlib.util
-import re
-from dataclasses import dataclass, field
 from typing import Any
 
 from .model import (BOOL, FLOAT, INJECTED, INT, KEY, OPTIONAL_KEY, RETURNS_BOOL, RETURNS_NUMBER,
                     SCHEME, STR, TARGET_NONE, TARGET_OPTIONAL, TARGET_REQUIRED)
+from .summary import FileSummary, decode_python
 
 API_NAMES = ("Leaf", "evaluation", "Key", "SchemeType")
 LEAF_SETTINGS = ("name", "aliases", "resources", "frequency", "threaded")
 _BUILTIN_TYPES = {"bool": BOOL, "int": INT, "float": FLOAT, "str": STR}
-
-
-def snake_case(name: str) -> str:
-    """``LookAt`` -> ``look_at``, ``HTTPGet`` -> ``http_get``, ``look_at`` unchanged."""
-    step = re.sub(r"(?<=[A-Z])(?=[A-Z][a-z])", "_", name)
-    return re.sub(r"(?<=[a-z0-9])(?=[A-Z])", "_", step).lower()
-
-
-@dataclass
-class FileSummary:
-    """What one Python file says, statically. All fields are JSON data."""
-
-    classes: list[dict[str, Any]] = field(default_factory=list)
-    evaluations: list[dict[str, Any]] = field(default_factory=list)
-    from_imports: dict[str, list] = field(default_factory=dict)  # local -> [module, name, level]
-    star_imports: list[list] = field(default_factory=list)       # [module, level]
-    module_imports: dict[str, str] = field(default_factory=dict)  # local -> module (`import a.b as c`)
-    problems: list[dict[str, Any]] = field(default_factory=list)  # module-level PF108s (see problem)
-
-    def to_json(self) -> dict[str, Any]:
-        return {"classes": self.classes, "evaluations": self.evaluations,
-                "from_imports": self.from_imports, "star_imports": self.star_imports,
-                "module_imports": self.module_imports, "problems": self.problems}
-
-    @classmethod
-    def from_json(cls, data: dict[str, Any]) -> "FileSummary":
-        return cls(**data)
 
 
 class _Reader:
@@ -279,7 +251,7 @@ def summarize(data: bytes) -> FileSummary:
     """Read one file's leaf classes, evaluations and imports, from its bytes as Python would
     (a BOM or a coding cookie is honoured). Raises SyntaxError, ValueError, RecursionError."""
     tree = ast.parse(data)
-    reader = _Reader(importlib.util.decode_source(data))
+    reader = _Reader(decode_python(data))
     summary = FileSummary()
     for node in tree.body:
         if isinstance(node, (ast.Import, ast.ImportFrom)):

@@ -1,0 +1,52 @@
+"""A vocabulary file's summary (:class:`FileSummary`), as :mod:`.static` reads it and the
+cache keeps it; reading one kept needs neither :mod:`.static` nor :mod:`ast`. Also
+:func:`decode_python`, a file's text."""
+
+from __future__ import annotations
+
+import io
+import re
+from typing import Any
+
+from ..records import field, record
+
+
+def decode_python(data: bytes) -> str:
+    """A Python file's text exactly as :func:`importlib.util.decode_source` gives it, without
+    importing :mod:`tokenize` for a file that declares no encoding."""
+    if not any(b"coding" in line for line in data.split(b"\n", 2)[:2]):
+        try:
+            text = data.decode("utf-8-sig" if data.startswith(b"\xef\xbb\xbf") else "utf-8")
+            return io.IncrementalNewlineDecoder(None, True).decode(text)
+        except UnicodeDecodeError:
+            pass  # said as decode_source says it
+    from importlib.util import decode_source
+
+    return decode_source(data)
+
+
+def snake_case(name: str) -> str:
+    """``LookAt`` -> ``look_at``, ``HTTPGet`` -> ``http_get``, ``look_at`` unchanged."""
+    step = re.sub(r"(?<=[A-Z])(?=[A-Z][a-z])", "_", name)
+    return re.sub(r"(?<=[a-z0-9])(?=[A-Z])", "_", step).lower()
+
+
+@record
+class FileSummary:
+    """What one Python file says, statically. All fields are JSON data."""
+
+    classes: list[dict[str, Any]] = field(default_factory=list)
+    evaluations: list[dict[str, Any]] = field(default_factory=list)
+    from_imports: dict[str, list] = field(default_factory=dict)  # local -> [module, name, level]
+    star_imports: list[list] = field(default_factory=list)       # [module, level]
+    module_imports: dict[str, str] = field(default_factory=dict)  # local -> module (`import a.b as c`)
+    problems: list[dict[str, Any]] = field(default_factory=list)  # module-level PF108s (see problem)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"classes": self.classes, "evaluations": self.evaluations,
+                "from_imports": self.from_imports, "star_imports": self.star_imports,
+                "module_imports": self.module_imports, "problems": self.problems}
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> "FileSummary":
+        return cls(**data)
