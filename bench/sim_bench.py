@@ -262,6 +262,7 @@ def _timed_leaf_class(cls, spent: list):
                 return super().start()
             finally:
                 spent[0] += clock() - t0
+                spent[1] += 1
 
         def tick(self):
             t0 = clock()
@@ -269,6 +270,7 @@ def _timed_leaf_class(cls, spent: list):
                 return super().tick()
             finally:
                 spent[0] += clock() - t0
+                spent[1] += 1
 
         def stop(self):
             t0 = clock()
@@ -276,6 +278,7 @@ def _timed_leaf_class(cls, spent: list):
                 return super().stop()
             finally:
                 spent[0] += clock() - t0
+                spent[1] += 1
 
     Timed.__name__ = Timed.__qualname__ = cls.__name__
     return Timed
@@ -290,13 +293,33 @@ def _timed(fn, spent: list):
             return fn(*args, **kwargs)
         finally:
             spent[0] += clock() - t0
+            spent[1] += 1
     return timed
+
+
+def _instrument_cost(calls: int = 200_000) -> float:
+    """Seconds per call that a :func:`_timed` wrapper adds outside what it measures (they would
+    count as the engine's own otherwise)."""
+    def noop():
+        return None
+
+    spent = [0.0, 0]
+    wrapped = _timed(noop, spent)
+    best = math.inf
+    for _ in range(3):
+        spent[0] = 0.0
+        t0 = time.perf_counter()
+        for _ in range(calls):
+            wrapped()
+        best = min(best, time.perf_counter() - t0 - spent[0])
+    return best / calls
 
 
 def engine_tick_run(sim: str, seed: int, duration: float, repo: Path = REPO) -> dict:
     """One lock-step run of ``sim``'s script, as ``playful run --sim SIM --fast`` makes it
     (geometric perception, no trace file), with every step, hook and user call timed; then raw
-    ``mj_step`` of the same model, as many steps. Seconds: step, hooks, user, raw."""
+    ``mj_step`` of the same model, as many steps. Seconds: step, hooks (with what timing the
+    hooks and user calls cost outside their timed part), user, raw."""
     import dataclasses
 
     from playful.sim import configure_gl, create
@@ -314,7 +337,7 @@ def engine_tick_run(sim: str, seed: int, duration: float, repo: Path = REPO) -> 
     driver = backend.driver
     start = (driver.data.qpos.copy(), driver.data.qvel.copy(), driver.data.ctrl.copy())
     loaded = load(repo / script, str(repo / script), (vocabulary,))
-    user = [0.0]
+    user = [0.0, 0]
     bindings = bind(loaded.ir)
     bindings.evaluations = {name: dataclasses.replace(ev, fn=_timed(ev.fn, user))
                             for name, ev in bindings.evaluations.items()}
@@ -328,11 +351,22 @@ def engine_tick_run(sim: str, seed: int, duration: float, repo: Path = REPO) -> 
     engine = Engine(loaded.ir, RunOptions(frequency=50.0, duration=duration, fast=True, watchdog=0),
                     bindings=bindings, robot=backend.robot, substitute=substitute)
     session = SimSession(engine, backend)
-    hooks = [0.0]
+    hooks = [0.0, 0]
     engine.before_tick[:] = [_timed(hook, hooks) for hook in engine.before_tick]
     engine.after_tick[:] = [_timed(hook, hooks) for hook in engine.after_tick]
-    steps = [0.0]
-    engine.step = _timed(engine.step, steps)
+    steps = [0.0, 0]
+    own: list[float] = []  # per tick: the step, less its hooks and user calls
+    step = engine.step
+
+    def timed_step(k: int) -> None:
+        before = hooks[0] + user[0]
+        t0 = time.perf_counter()
+        step(k)
+        spent = time.perf_counter() - t0
+        steps[0] += spent
+        own.append(spent - (hooks[0] + user[0] - before))
+
+    engine.step = timed_step
     engine.run()
     ticks = driver.ticks
     per = backend.check_period(engine.frequency)
@@ -346,7 +380,11 @@ def engine_tick_run(sim: str, seed: int, duration: float, repo: Path = REPO) -> 
     for _ in range(ticks):
         mujoco.mj_step(m, d, per)
     raw = time.perf_counter() - t0
-    return {"ticks": ticks, "step": steps[0], "hooks": hooks[0], "user": user[0], "raw": raw}
+    instrument = _instrument_cost()
+    calls = (user[1] + hooks[1]) / len(own)  # wrapped calls per tick
+    return {"ticks": ticks, "step": steps[0], "hooks": hooks[0] + instrument * calls * len(own),
+            "user": user[0], "raw": raw,
+            "own_median": statistics.median(own) - instrument * calls}
 
 
 def engine_ticks(duration: float, seeds: list[int], baseline: Path | None, rounds: int) -> int:
@@ -374,11 +412,12 @@ def engine_ticks(duration: float, seeds: list[int], baseline: Path | None, round
                 results[side, sim] += json.loads(done.stdout.strip().splitlines()[-1])
         print(f"round {round_ + 1}/{rounds}", file=sys.stderr)
     print(f"The engine's own work per tick (step - sim hooks - leaves and evaluations), lock-step 50 Hz, "
-          f"{duration:g} s of engine time, seeds {seeds}, {rounds} round(s); median [min-max] over runs\n")
-    header = ["sim", "side", "step us/tick", "user code us/tick", "engine own us/tick",
-              "raw mj_step us/tick", "engine own / raw mj_step"]
+          f"{duration:g} s of engine time, seeds {seeds}, {rounds} round(s); median [min-max] over runs; "
+          "'median tick': the median over a run's ticks (load spikes left out)\n")
+    header = ["sim", "side", "step us/tick", "user code us/tick", "engine own us/tick (mean)",
+              "engine own us/tick (median tick)", "raw mj_step us/tick", "engine own / raw mj_step"]
     if baseline is not None:
-        header.append("engine own, this / baseline")
+        header.append("engine own (median tick), this / baseline")
     print("| " + " | ".join(header) + " |")
     print("|" + "|".join("---" for _ in header) + "|")
 
@@ -391,13 +430,15 @@ def engine_ticks(duration: float, seeds: list[int], baseline: Path | None, round
             runs = results[side, sim]
             per_tick = lambda key: [r[key] / r["ticks"] * 1e6 for r in runs]  # noqa: E731
             own = [(r["step"] - r["hooks"] - r["user"]) / r["ticks"] * 1e6 for r in runs]
-            own_of[side] = own
+            typical = [r["own_median"] * 1e6 for r in runs]
+            own_of[side] = typical
             ratio = [(r["step"] - r["hooks"] - r["user"]) / r["raw"] for r in runs]
             cells = [sim, side, spread(per_tick("step"), "{:.1f}"), spread(per_tick("user"), "{:.1f}"),
-                     spread(own, "{:.1f}"), spread(per_tick("raw"), "{:.1f}"), spread(ratio, "{:.2f}x")]
+                     spread(own, "{:.1f}"), spread(typical, "{:.1f}"), spread(per_tick("raw"), "{:.1f}"),
+                     spread(ratio, "{:.2f}x")]
             if baseline is not None:
                 cells.append("1.00" if side == "baseline" else
-                             f"{statistics.median(own) / statistics.median(own_of['baseline']):.2f}")
+                             f"{statistics.median(typical) / statistics.median(own_of['baseline']):.2f}")
             print("| " + " | ".join(cells) + " |")
     return 0
 

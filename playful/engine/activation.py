@@ -69,25 +69,39 @@ class Activation:
         and composites —, whether any is a composite)."""
         machine = comp.body.machine
         current = self.step_machine(comp, machine, now) if machine is not None else -1
+        plan = comp.plan
+        if plan is None:
+            plan = comp.plan = [(slot.statement, slot.instances, slot.statement.fixed,
+                                 slot.statement.index if slot.statement.state else None)
+                                for slot in comp.slots]
         nodes: list = []
         ranks: list = []  # -priority of each node: the sort key, as it always was
         composites = False
         unsorted = False
         last = -math.inf
-        evaluate = self.evaluate
-        for slot in comp.slots:
-            statement = slot.statement
-            if statement.state and statement.index != current:
-                for inst in slot.instances:
+        for statement, instances, fixed, state in plan:
+            if state is not None and state != current:
+                for inst in instances:
                     if inst.active is not False:
                         self.set_active(inst, False)
                 continue
-            fixed = statement.fixed
-            for inst in slot.instances:
+            for inst in instances:
                 if fixed is not None and inst.fault_until <= now:
                     priority = fixed  # nothing to evaluate
                 else:
-                    priority = evaluate(inst, now)
+                    priority = None
+                    if inst.fault_until <= now:
+                        try:  # whenever first (False: nothing else is evaluated), then the priority
+                            whenever = statement.whenever
+                            if whenever is None or whenever(inst):
+                                priority = statement.constant_priority
+                                if priority is None:
+                                    priority = priority_of(inst)
+                                if priority < 0:
+                                    priority = None
+                        except BaseException as exc:  # an evaluation raised anything, or returned the wrong type
+                            self.fault(inst, exc)
+                            priority = None
                     if priority is None:
                         if inst.active is not False:
                             self.set_active(inst, False)
@@ -104,27 +118,9 @@ class Activation:
                 if rank < last:  # exactly when the stable sort below would move something
                     unsorted = True
                 last = rank
-        if unsorted:
-            ranked = sorted([(rank, n) for n, rank in enumerate(ranks)])
-            nodes = [nodes[n] for _, n in ranked]
+        if unsorted:  # stable: the same order as sorting (rank, declaration order) pairs
+            nodes = [nodes[n] for n in sorted(range(len(ranks)), key=ranks.__getitem__)]
         return nodes, composites
-
-    def evaluate(self, inst: StatementInstance, now: float) -> float | None:
-        """The priority of an active statement instance, or None when it is inactive."""
-        if inst.fault_until > now:
-            return None
-        statement = inst.statement
-        try:
-            whenever = statement.whenever
-            if whenever is not None and not whenever(inst):
-                return None
-            priority = statement.constant_priority
-            if priority is None:
-                priority = priority_of(inst)
-        except BaseException as exc:  # an evaluation raised anything, or returned the wrong type
-            self.fault(inst, exc)
-            return None
-        return None if priority < 0 else priority
 
     def step_machine(self, comp: Composite, machine, now: float) -> int:
         """The machine's current state for this tick (at most one switch per tick)."""

@@ -122,6 +122,11 @@ class _ExpressionCompiler:
         return self.operation(expr.op, expr.args)
 
     def evaluation(self, name: str, expected: str) -> Fn:
+        index = self.slot(name, expected)
+        return lambda inst: inst.calls[index]()
+
+    def slot(self, name: str, expected: str) -> int:
+        """The index of the statement's bound call of evaluation ``name`` (made on first use)."""
         index = self.slot_of.get(name)
         if index is None:
             index = self.slot_of[name] = len(self.statement.slots)
@@ -129,7 +134,7 @@ class _ExpressionCompiler:
             self.statement.slots.append(EvalSlot(
                 index, evaluation, expected,
                 {c.key: c.value for c in self.statement.config if c.key in evaluation.params}))
-        return lambda inst: inst.calls[index]()
+        return index
 
     def operation(self, op: str, args: tuple[ir.Expr, ...]) -> Fn:
         if op == "not":
@@ -146,6 +151,9 @@ class _ExpressionCompiler:
         fn = _BINARY[op]
         first, second = (_constant(arg) for arg in args)
         if second is not _NOT_CONSTANT and first is _NOT_CONSTANT:  # `time_ago < 2`
+            if type(args[0]) is ir.EvaluationRef:  # one call less
+                index = self.slot(args[0].name, NUMBER)
+                return lambda inst: fn(inst.calls[index](), second)
             left = self.compile(args[0], NUMBER)
             return lambda inst: fn(left(inst), second)
         if first is not _NOT_CONSTANT and second is _NOT_CONSTANT:  # `1 + time_not_seen`

@@ -101,7 +101,7 @@ class Slot:
 class Composite:
     """An instance of a composite body."""
 
-    __slots__ = ("body", "slots", "env", "path", "key", "current", "owner")
+    __slots__ = ("body", "slots", "env", "path", "key", "current", "owner", "plan")
 
     def __init__(self, body: CDefinition, env: dict[str, Any], path: str, key: Key | None,
                  owner: StatementInstance | None) -> None:
@@ -112,6 +112,7 @@ class Composite:
         self.owner = owner
         self.current: int | None = None  # the machine's current state (slot index)
         self.slots = [Slot(s) for s in body.statements]
+        self.plan: list | None = None  # what activation reads of the slots (activation.py)
 
 
 class TreeBuilder:
@@ -184,12 +185,13 @@ class TreeBuilder:
         clock = self.clock
         watch = self.watch
         mark = (EVALUATION, inst, evaluation.name)
-        cache = [-1, None]
+        last_tick, last_value = -1, None
 
         def call():
+            nonlocal last_tick, last_value
             tick = clock.tick
-            if cache[0] == tick:
-                return cache[1]
+            if last_tick == tick:
+                return last_value
             watch.call = mark
             value = fn(now=clock.now, **kwargs) if wants_now else fn(**kwargs)
             if boolean:
@@ -197,8 +199,7 @@ class TreeBuilder:
                     value = check(value)
             elif type(value) is not float:
                 value = check(value)
-            cache[0] = tick
-            cache[1] = value
+            last_tick, last_value = tick, value
             return value
 
         return call
