@@ -33,9 +33,25 @@ scenario ``full``, lock-step, 50 Hz engine, 2 ms physics, for ``--duration`` sec
   head camera rendered at 15 Hz, >= 4x).
 
 ``--overhead`` runs Algorithm 2 (geometric) beside raw ``mj_step`` of the same model in the
-same process, as many steps from the same start: the overhead is (run - raw) / raw (target
-<= 0.3x); set-up is building the model, compiling the script (cached) and the engine (target
-<= 0.3 s); also a whole cold ``playful run --sim nao --fast`` process of one tick.
+same process, as many calls of as many steps from the same start, twice: with the start's
+controls held (the robot stands still), and with the run's own controls replayed (the same
+trajectory, bit for bit: the physics the run did, contacts and all — a walking robot costs
+``mj_step`` about 15% more than a standing one). The overhead is (run - raw) / raw, the
+target <= 0.3x of the replayed physics; set-up is building the model, compiling the script
+(cached) and the engine (target <= 0.3 s); also a whole cold ``playful run --sim nao --fast``
+process of one tick.
+
+``--record-cost`` times the demo's recorded run (``scripts/demo.sh``: Algorithm 2, seed 1,
+two balls, the battery drained and charged fast, 640x480 at 25 fps, no shadows) in the
+process: the run without ``--record``, the same with it, what each video frame costs (ms)
+and its parts — the following camera's render, the head camera's inset, the caption, the
+encoder's pipe (``send``: ffmpeg encodes in a process of its own, so this is the time spent
+waiting for it).
+
+``--baseline DIR`` runs ``--overhead`` (or ``--record-cost``) in processes of each checkout,
+this one and DIR (its ``.venv`` if it has one, else this interpreter with DIR's code),
+alternated for ``--rounds`` rounds, and prints both with the spread over rounds and the
+ratio this / baseline.
 
 ``--engine`` measures the engine's own work per tick in those runs (Algorithm 2 on nao, geometric;
 ``interaction.play`` on apollo, geometric; lock-step, 50 Hz): each ``Engine.step`` is timed, and
@@ -174,39 +190,79 @@ def apollo_bench(duration: float, seeds: list[int]) -> int:
     return 0
 
 
-def nao_overhead_run(seed: int, duration: float) -> dict:
-    """Algorithm 2 as :func:`one_run` runs it (geometric), then raw ``mj_step`` of the same
-    model from the same start, as many calls of as many steps, in the same process."""
+def _nao_run(seed: int, duration: float, options: dict | None = None, before_run=None, recorder=None):
+    """Algorithm 2 on the Nao as ``playful run`` steps it: (backend, engine, session, seconds to
+    set up, seconds of ``engine.run()``). ``before_run(backend, engine)`` is called untimed;
+    ``recorder(backend)`` makes the session's recorder."""
     from playful.sim import configure_gl, create
 
     configure_gl()
-    import mujoco
-
     from playful.sim.session import SimSession
     from playful.testing import Scenario
 
     t0 = time.perf_counter()
-    backend = create("nao", seed=seed, options={"perception": "geometric"})
-    driver = backend.driver
-    start = (driver.data.qpos.copy(), driver.data.qvel.copy(), driver.data.ctrl.copy())
+    backend = create("nao", seed=seed, options={"perception": "geometric", **(options or {})})
     scenario = Scenario(REPO / "examples" / "algorithm2.play", imports=("nao",), robot=backend.robot)
     engine = scenario.engine(duration)
-    session = SimSession(engine, backend)
+    session = SimSession(engine, backend, recorder=None if recorder is None else recorder(backend))
     t1 = time.perf_counter()
+    if before_run is not None:
+        before_run(backend, engine)
+    t2 = time.perf_counter()
     engine.run()
-    run = time.perf_counter() - t1
+    return backend, engine, session, t1 - t0, time.perf_counter() - t2
+
+
+def nao_overhead_run(seed: int, duration: float) -> dict:
+    """Algorithm 2 as :func:`one_run` runs it (geometric), then raw ``mj_step`` of the same
+    model from the same start, as many calls of as many steps, in the same process: with the
+    start's controls held, and with the run's controls (recorded in a second, untimed run of
+    the same seed) replayed."""
+    import mujoco
+    import numpy as np
+
+    backend, engine, session, setup, run = _nao_run(seed, duration)
+    driver = backend.driver
     calls, steps = driver.ticks, backend.check_period(engine.frequency)
+    end = driver.data.qpos.copy()
     backend.set_event_sink(None)
     session.finish()
+    controls: list = []
+    start: list = []
+
+    def record(backend, engine) -> None:
+        d = backend.driver.data
+        start.extend((d.qpos.copy(), d.qvel.copy(), d.ctrl.copy()))
+        step = backend.driver.step
+
+        def recorded(period, steps):
+            step(period, steps)
+            controls.append(d.ctrl.copy())  # what this period's mj_step ran with
+
+        backend.driver.step = recorded
+
+    again, _, session2, _, _ = _nao_run(seed, duration, before_run=record)
+    session2.finish()
     m = driver.model
     d = mujoco.MjData(m)
-    d.qpos[:], d.qvel[:], d.ctrl[:] = start
-    mujoco.mj_forward(m, d)
-    t2 = time.perf_counter()
-    for _ in range(calls):
-        mujoco.mj_step(m, d, steps)
-    raw = time.perf_counter() - t2
-    return {"setup": t1 - t0, "run": run, "raw": raw}
+
+    def raw(replay: bool) -> float:
+        d.qpos[:], d.qvel[:], d.ctrl[:] = start
+        mujoco.mj_forward(m, d)
+        t = time.perf_counter()
+        if replay:
+            for ctrl in controls[:calls]:
+                d.ctrl[:] = ctrl
+                mujoco.mj_step(m, d, steps)
+        else:
+            for _ in range(calls):
+                mujoco.mj_step(m, d, steps)
+        return time.perf_counter() - t
+
+    held = raw(False)
+    replayed = raw(True)
+    same = bool(np.array_equal(d.qpos, end))  # the replay retraced the run exactly
+    return {"setup": setup, "run": run, "raw": held, "replayed": replayed, "same": same}
 
 
 def cold_first_tick(repeats: int = 3) -> float:
@@ -227,23 +283,183 @@ def cold_first_tick(repeats: int = 3) -> float:
     return min(times[1:])
 
 
+def overhead_summary(results: list[dict]) -> dict:
+    """Medians over the seeds of one ``--overhead`` measurement."""
+    med = lambda f: statistics.median(f(r) for r in results)  # noqa: E731
+    return {"run": med(lambda r: r["run"]), "raw": med(lambda r: r["raw"]), "replayed": med(lambda r: r["replayed"]),
+            "overhead": med(lambda r: (r["run"] - r["replayed"]) / r["replayed"]),
+            "overhead_held": med(lambda r: (r["run"] - r["raw"]) / r["raw"]),
+            "setup": med(lambda r: r["setup"]), "same": all(r["same"] for r in results)}
+
+
+OVERHEAD_TARGET = "overhead <= 0.30x, set-up <= 0.3 s"
+
+
 def nao_overhead(duration: float, seeds: list[int]) -> int:
     """``--overhead``: what the engine, driver and perception cost beside the physics."""
-    results = [nao_overhead_run(seed, duration) for seed in seeds]
-    run = statistics.median(r["run"] for r in results)
-    raw = statistics.median(r["raw"] for r in results)
-    overhead = statistics.median((r["run"] - r["raw"]) / r["raw"] for r in results)
-    setup = statistics.median(r["setup"] for r in results)
+    o = overhead_summary([nao_overhead_run(seed, duration) for seed in seeds])
     cold = cold_first_tick()
     print(f"Algorithm 2 on the MuJoCo Nao (geometric), {duration:g} s of engine time, seeds {seeds}, "
-          "50 Hz engine, 2 ms physics; raw mj_step: the same model, as many steps, same process\n")
-    header = ("run (s)", "raw mj_step (s)", "overhead / raw mj_step", "RTF", "raw mj_step RTF",
-              "set-up in process (s)", "cold process, one tick (s)", "target", "verdict")
+          "50 Hz engine, 2 ms physics; raw mj_step: the same model, as many steps, same process, with the run's "
+          "controls replayed (and held at the start's)\n")
+    header = ("run (s)", "raw mj_step, replayed (s)", "overhead / raw mj_step", "RTF", "raw mj_step RTF",
+              "raw mj_step, held (s)", "overhead / held", "set-up in process (s)", "cold process, one tick (s)",
+              "target", "verdict")
+    _table_head(header)
+    verdict = "ok" if o["overhead"] <= 0.3 and o["setup"] <= 0.3 else "MISSED"
+    print(f"| {o['run']:.2f} | {o['replayed']:.2f} | {o['overhead']:.2f}x | {duration / o['run']:.1f}x | "
+          f"{duration / o['replayed']:.1f}x | {o['raw']:.2f} | {o['overhead_held']:.2f}x | {o['setup']:.2f} | "
+          f"{cold:.2f} | {OVERHEAD_TARGET} | {verdict} |")
+    if not o["same"]:
+        print("\nwarning: the replayed controls did not retrace the run (not deterministic?)")
+    return 0
+
+
+def _table_head(header) -> None:
     print("| " + " | ".join(header) + " |")
     print("|" + "|".join("---" for _ in header) + "|")
-    verdict = "ok" if overhead <= 0.3 and setup <= 0.3 else "MISSED"
-    print(f"| {run:.2f} | {raw:.2f} | {overhead:.2f}x | {duration / run:.1f}x | {duration / raw:.1f}x | "
-          f"{setup:.2f} | {cold:.2f} | overhead <= 0.30x, set-up <= 0.3 s | {verdict} |")
+
+
+#: ``scripts/demo.sh``'s recorded run.
+DEMO = {"seed": 1, "options": {"balls": "2", "battery_drain": "0.02", "battery_charge": "0.1",
+                               "record_shadows": "false"}}
+
+
+class _Timed:
+    """Wall time spent in calls of ``function`` (as an attribute stand-in)."""
+
+    def __init__(self, function) -> None:
+        self.function, self.seconds, self.calls = function, 0.0, 0
+
+    def __call__(self, *args, **kwargs):
+        t = time.perf_counter()
+        try:
+            return self.function(*args, **kwargs)
+        finally:
+            self.seconds += time.perf_counter() - t
+            self.calls += 1
+
+
+class _TimedWriter:
+    """The encoder pipe (a generator) with its ``send`` timed."""
+
+    def __init__(self, writer) -> None:
+        self.writer = writer
+        self.send = _Timed(writer.send)
+        self.close = writer.close
+
+
+def record_cost_run(duration: float) -> dict:
+    """The demo's run without and with ``--record`` (wall seconds of the run and its end: the
+    safe posture, with its frames, and closing the file) and the recording's parts."""
+    import tempfile
+
+    from playful.sim.recording import Recorder
+
+    def timed(recorder=None):
+        _, _, session, _, run = _nao_run(DEMO["seed"], duration, DEMO["options"], recorder=recorder)
+        t = time.perf_counter()
+        session.finish()
+        return session, run + time.perf_counter() - t
+
+    _, plain = timed()
+    timers: dict[str, _Timed] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        def recorder(backend):
+            settings = backend.settings
+            rec = Recorder(Path(tmp) / "demo.mp4", settings["record_size"], settings["record_fps"])
+            for name in ("frame", "head_camera"):
+                timers[name] = _Timed(getattr(backend, name))
+                setattr(backend, name, timers[name])
+            timers["caption"] = rec._captioned = _Timed(rec._captioned)
+            if rec._writer is not None:
+                rec._writer = _TimedWriter(rec._writer)
+                timers["send"] = rec._writer.send
+            return rec
+
+        session, recorded = timed(recorder)
+        frames = session.recorder.frames
+    parts = {name: 1000 * t.seconds / frames for name, t in timers.items()}
+    parts["inset renders"] = timers["head_camera"].calls
+    return {"plain": plain, "recorded": recorded, "frames": frames,
+            "per_frame": 1000 * (recorded - plain) / frames, **parts}
+
+
+def record_cost(duration: float) -> int:
+    r = record_cost_run(duration)
+    print(f"scripts/demo.sh's recorded run: Algorithm 2, seed 1, 2 balls, {duration:g} s of engine time, "
+          "640x480 at 25 fps, no shadows; in the process (without the set-up)\n")
+    _record_table([("this checkout", r)])
+    return 0
+
+
+RECORD_HEADER = ("", "run (s)", "recorded run (s)", "frames", "ms per frame", "render (ms)", "inset (ms/frame)",
+                 "inset renders", "caption (ms)", "encoder pipe (ms)")
+
+
+def _record_table(rows) -> None:
+    _table_head(RECORD_HEADER)
+    for name, r in rows:
+        print(f"| {name} | {r['plain']:.2f} | {r['recorded']:.2f} | {r['frames']} | {r['per_frame']:.1f} | "
+              f"{r['frame']:.1f} | {r['head_camera']:.1f} | {r['inset renders']} | {r['caption']:.1f} | "
+              f"{r.get('send', 0.0):.1f} |")
+
+
+def _worker(kind: str, duration: float, seeds: list[int]) -> int:
+    """One side of ``--baseline``: the measurement as JSON on stdout."""
+    import json
+
+    if kind == "overhead":
+        result = overhead_summary([nao_overhead_run(seed, duration) for seed in seeds])
+    else:
+        result = record_cost_run(duration)
+    print(json.dumps(result))
+    return 0
+
+
+def _side(checkout: Path, kind: str, duration: float, seeds: list[int]) -> dict:
+    import json
+    import os
+    import subprocess
+
+    python = checkout / ".venv" / "bin" / "python"
+    python = python if python.exists() else Path(sys.executable)
+    env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
+    command = [str(python), str(Path(__file__).resolve()), "--worker", kind, "--repo", str(checkout),
+               "--duration", str(duration), "--seeds", *map(str, seeds)]
+    out = subprocess.run(command, check=True, capture_output=True, text=True, env=env, cwd=checkout).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def compare(baseline: Path, kind: str, duration: float, seeds: list[int], rounds: int) -> int:
+    """``--baseline``: each round measures both checkouts, in alternating order."""
+    sides = {"this": REPO, "baseline": baseline.resolve()}
+    results: dict[str, list[dict]] = {"this": [], "baseline": []}
+    for k in range(rounds):
+        for name in (("this", "baseline") if k % 2 == 0 else ("baseline", "this")):
+            results[name].append(_side(sides[name], kind, duration, seeds))
+    spread = lambda rs, key, f="{:.2f}": f"{f.format(statistics.median(r[key] for r in rs))} " \
+        f"({f.format(min(r[key] for r in rs))}-{f.format(max(r[key] for r in rs))})"  # noqa: E731
+    if kind == "overhead":
+        print(f"Algorithm 2 on the MuJoCo Nao (geometric), {duration:g} s, seeds {seeds}, {rounds} rounds alternated; "
+              "median over rounds (min-max); overhead against raw mj_step with the run's controls replayed\n")
+        _table_head(("checkout", "run (s)", "raw mj_step, replayed (s)", "overhead / raw mj_step", "overhead / held",
+                     "RTF", "set-up (s)"))
+        for name in ("baseline", "this"):
+            rs = results[name]
+            print(f"| {name} ({sides[name]}) | {spread(rs, 'run')} | {spread(rs, 'replayed')} | "
+                  f"{spread(rs, 'overhead')}x | {spread(rs, 'overhead_held')}x | "
+                  f"{duration / statistics.median(r['run'] for r in rs):.1f}x | {spread(rs, 'setup')} |")
+        key = "overhead"
+    else:
+        print(f"scripts/demo.sh's recorded run, {duration:g} s, {rounds} rounds alternated; medians\n")
+        _record_table([(f"{name} ({sides[name]})", {k: statistics.median(r[k] for r in results[name])
+                                                   for k in results[name][0]}) for name in ("baseline", "this")])
+        print("\nrecorded run (s), per round: " + "; ".join(
+            f"{name} " + ", ".join(f"{r['recorded']:.1f}" for r in results[name]) for name in ("baseline", "this")))
+        key = "recorded"
+    ratios = [t[key] / b[key] for t, b in zip(results["this"], results["baseline"])]
+    print(f"\nthis / baseline, {key}: {statistics.median(ratios):.2f}x ({min(ratios):.2f}-{max(ratios):.2f}x over rounds)")
     return 0
 
 
@@ -473,6 +689,7 @@ def kick_table() -> int:
 
 
 def main() -> int:
+    global REPO
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--duration", type=float, default=60.0)
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
@@ -482,26 +699,38 @@ def main() -> int:
                         help="the Nao run beside raw mj_step of the same model, and its set-up time")
     parser.add_argument("--engine", action="store_true",
                         help="the engine's own work per tick on nao and apollo, beside raw mj_step")
+    parser.add_argument("--record-cost", action="store_true", help="the demo's recorded run and what a frame costs")
     parser.add_argument("--baseline", type=Path, metavar="CHECKOUT",
-                        help="with --engine: the same measurement in another checkout, alternated")
-    parser.add_argument("--rounds", type=int, default=3, help="with --engine: rounds (default 3)")
+                        help="with --engine, --overhead or --record-cost: the same measurement in another "
+                             "checkout, alternated")
+    parser.add_argument("--rounds", type=int, default=3, help="with --baseline: rounds (default 3)")
     parser.add_argument("--engine-worker", choices=sorted(ENGINE_SCRIPTS), help=argparse.SUPPRESS)
+    parser.add_argument("--worker", choices=("overhead", "record"), help=argparse.SUPPRESS)
     parser.add_argument("--repo", type=Path, default=REPO, help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.engine_worker or args.worker:  # the checkout measured: its own code
+        sys.path.remove(str(REPO))
+        REPO = args.repo.resolve()
+        sys.path.insert(0, str(REPO))
     if args.engine_worker:
         import json
-
-        sys.path.remove(str(REPO))  # the checkout measured: its own code
-        sys.path.insert(0, str(args.repo.resolve()))
 
         print(json.dumps([engine_tick_run(args.engine_worker, seed, args.duration, args.repo)
                           for seed in args.seeds]))
         return 0
+    if args.worker:
+        return _worker(args.worker, args.duration, args.seeds)
     if args.engine:
         return engine_ticks(args.duration if "--duration" in sys.argv else 30.0, args.seeds,
                             args.baseline, args.rounds)
     if args.kick_table:
         return kick_table()
+    if args.baseline is not None:
+        kind = "record" if args.record_cost else "overhead"
+        duration = args.duration if "--duration" in sys.argv else (60.0 if kind == "record" else 30.0)
+        return compare(args.baseline, kind, duration, args.seeds if "--seeds" in sys.argv else [0, 1], args.rounds)
+    if args.record_cost:
+        return record_cost(args.duration)
     if args.overhead:
         return nao_overhead(args.duration, args.seeds)
     if args.apollo:

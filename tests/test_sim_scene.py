@@ -104,6 +104,39 @@ def test_head_pitch_limits_depend_on_yaw():
     assert yaw == pytest.approx(1.5, abs=0.02) and pitch <= pitch_limits(1.5)[1] + 0.02
 
 
+def test_pitch_limits_interpolate_as_numpy_does():
+    from playful.sim.nao.driver import _PITCH_TABLE
+
+    yaws = np.radians(_PITCH_TABLE[:, 0])
+    sweep = np.concatenate([np.linspace(-2.2, 2.2, 4001), yaws, -yaws, np.nextafter(yaws, 9), np.nextafter(yaws, -9)])
+    for yaw in sweep.tolist():
+        a = min(abs(math.degrees(yaw)), _PITCH_TABLE[-1, 0])
+        expected = tuple(math.radians(float(np.interp(a, _PITCH_TABLE[:, 0], _PITCH_TABLE[:, k]))) for k in (1, 2))
+        assert pitch_limits(yaw) == expected, yaw
+
+
+def test_commands_move_at_the_speed_limit_whatever_moves():
+    """The per-period update (head alone, or every motor while the body moves) is the
+    vectorised rule: each command moves toward its target by at most vmax x fraction x period."""
+    drv = NaoDriver(())
+    rng = np.random.default_rng(7)
+    command = drv.command.copy()
+    for k in range(150):
+        if k % 10 == 0:
+            drv.set_head(rng.uniform(-2, 2), rng.uniform(-0.6, 0.5), rng.uniform(0.05, 1.0))
+        if k in (20, 90):
+            drv.go_posture("sit" if k == 20 else "stand", 0.5)
+        if k == 60:
+            drv.set_joints(("LShoulderPitch", "RElbowRoll"), (0.3, 0.9), 0.7)
+        limit = drv.vmax * drv.fraction * 0.02
+        command += np.minimum(np.maximum(drv.target - command, -limit), limit)
+        drv.step(0.02, 10)
+        assert np.array_equal(drv.command, command), k
+        assert np.array_equal(drv.data.ctrl[drv.act_motors], command), k  # standing still: no gait
+    run(drv, 3.0)
+    assert np.array_equal(drv.command, drv.target)
+
+
 def test_a_kick_sends_the_ball_straight_ahead():
     drv = NaoDriver(("red",))
     sx, sy = KICK_SPOT["left"]

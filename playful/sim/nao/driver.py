@@ -8,6 +8,7 @@ Time is engine time: the driver counts periods, it never reads a clock.
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -81,8 +82,8 @@ KICK_TABLE = ((0.10, 0.10), (0.15, 0.16), (0.25, 0.29), (0.30, 0.40), (0.35, 0.4
 
 @dataclass
 class WalkState:
-    command: np.ndarray   # desired (vx, vy, wz), body frame, clipped
-    velocity: np.ndarray  # current (vx, vy, wz) after the acceleration limits
+    command: tuple[float, float, float] = (0.0, 0.0, 0.0)   # desired (vx, vy, wz), body frame, clipped
+    velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)  # current (vx, vy, wz) after the acceleration limits
 
 
 class NaoDriver:
@@ -134,9 +135,9 @@ class NaoDriver:
         self.cam_bottom = m.camera("CameraBottom").id
         # Command state.
         self.target = np.array([POSTURES["stand"][n] for n in scene.MOTORS])
-        self.command = self.target.copy()
+        self.command = self.target + 0.0  # a copy, without the mirrored postures' negative zeros
         self.fraction = np.full(len(scene.MOTORS), 0.3)
-        self.walk = WalkState(np.zeros(3), np.zeros(3))
+        self.walk = WalkState()
         self.posture = "stand"
         self.posture_settled = True
         self.gait_phase = 0.0
@@ -144,15 +145,36 @@ class NaoDriver:
         self.kick_state: dict | None = None
         self.time = 0.0
         self.ticks = 0
+        self.revision = 0  # changes with every change of the state (a step, a placement)
         self.events = None  # sink(ev, **fields)
         self.contacts_with: set[str] = set()
         self._legs = np.array([self.index[n] for n in scene.MOTORS if "Hip" in n or "Knee" in n or "Ankle" in n])
         self._arms = np.array([self.index[n] for n in scene.MOTORS if n[1:] in
                                ("ShoulderPitch", "ShoulderRoll", "ElbowYaw", "ElbowRoll", "WristYaw", "Hand")])
+        self._views(m, d)
         d.qpos[self.q_motors] = self.command
         d.ctrl[self.act_motors] = self.command
         d.ctrl[self.act_z] = self.torso_height_offset(self.command)
         mujoco.mj_forward(m, d)
+
+    def _views(self, m: mujoco.MjModel, d: mujoco.MjData) -> None:
+        """What ``step`` reads and writes every period, looked up once: views of ``MjData``'s
+        arrays (fixed for its life), plain-int indices, the motors' actuators as one slice."""
+        first = int(self.act_motors[0])
+        if not np.array_equal(self.act_motors, np.arange(first, first + len(scene.MOTORS))):
+            raise ValueError("the Nao scene's motor actuators must be consecutive, in MOTORS order")
+        self._qpos, self._ctrl = d.qpos, d.ctrl
+        self._ctrl_motors = d.ctrl[first:first + len(scene.MOTORS)]
+        self._i_yaw, self._i_z = int(self.q_yaw), int(self.act_z)
+        self._i_walk = tuple(int(a) for a in self.act_walk)
+        self._lower, self._upper = self.lower.tolist(), self.upper.tolist()
+        self._vmax_head = self.vmax[:2].tolist()
+        self._body = slice(2, len(scene.MOTORS))  # every motor but the head's two
+        self._body_moving = False  # a body motor's command has not reached its target yet
+        self._gait_joints = tuple(tuple(self.index[side + n] for n in ("HipPitch", "KneePitch", "AnklePitch",
+                                                                        "ShoulderPitch")) for side in ("L", "R"))
+        self._height_joints = tuple((self.index[side + "HipPitch"], self.index[side + "KneePitch"])
+                                    for side in ("L", "R"))
 
     def _under(self, body: int, root: int) -> bool:
         while body > 0:
@@ -167,6 +189,7 @@ class NaoDriver:
         d = self.data
         d.qpos[self.q_x], d.qpos[self.q_y], d.qpos[self.q_yaw] = x, y, yaw
         mujoco.mj_forward(self.model, d)
+        self.revision += 1
 
     def place_ball(self, color: str, x: float, y: float) -> None:
         adr = self.ball_qpos[color]
@@ -174,20 +197,21 @@ class NaoDriver:
         dof = self.ball_qvel[color]
         self.data.qvel[dof:dof + 6] = 0
         mujoco.mj_forward(self.model, self.data)
+        self.revision += 1
 
     def pose(self) -> tuple[float, float, float]:
-        q = self.data.qpos
-        yaw = math.atan2(math.sin(q[self.q_yaw]), math.cos(q[self.q_yaw]))
-        return float(q[self.q_x]), float(q[self.q_y]), yaw
+        q = self._qpos
+        yaw = float(q[self.q_yaw])
+        return float(q[self.q_x]), float(q[self.q_y]), math.atan2(math.sin(yaw), math.cos(yaw))
 
     def head(self) -> tuple[float, float]:
-        q = self.data.qpos[self.q_head]
-        return float(q[0]), float(q[1])
+        q = self._qpos
+        return float(q[self.q_head[0]]), float(q[self.q_head[1]])
 
     def ball_position(self, color: str) -> tuple[float, float, float]:
         adr = self.ball_qpos[color]
-        x, y, z = self.data.qpos[adr:adr + 3]
-        return float(x), float(y), float(z)
+        x, y, z = self._qpos[adr:adr + 3].tolist()
+        return x, y, z
 
     def ball_speed(self, color: str) -> float:
         dof = self.ball_qvel[color]
@@ -197,19 +221,25 @@ class NaoDriver:
 
     def set_joints(self, names, values, fraction: float) -> None:
         """NAOqi ``setAngles``: targets clipped to the limits, reached at ``fraction`` of max speed."""
+        target, fractions, lower, upper = self.target, self.fraction, self._lower, self._upper
         for name, value in zip(names, values):
             i = self.index[name]
-            self.target[i] = clamp(value, self.lower[i], self.upper[i], self.target[i])
-            self.fraction[i] = clamp(fraction, 0.01, 1.0, self.fraction[i])
+            target[i] = clamp(value, lower[i], upper[i], target[i])
+            fractions[i] = clamp(fraction, 0.01, 1.0, fractions[i])
+            if i >= 2:
+                self._body_moving = True
 
     def set_head(self, yaw: float, pitch: float, fraction: float = 0.3) -> None:
-        yaw = clamp(yaw, self.lower[0], self.upper[0], self.target[0])
+        target, fractions = self.target, self.fraction
+        yaw = clamp(yaw, self._lower[0], self._upper[0], target[0])
         lo, hi = pitch_limits(yaw)
-        self.set_joints(("HeadYaw", "HeadPitch"), (yaw, clamp(pitch, lo, hi, self.target[1])), fraction)
+        target[0], target[1] = yaw, clamp(pitch, lo, hi, target[1])
+        fractions[0] = clamp(fraction, 0.01, 1.0, fractions[0])
+        fractions[1] = clamp(fraction, 0.01, 1.0, fractions[1])
 
     def set_walk(self, vx: float, vy: float, wz: float) -> None:
-        self.walk.command[:] = (clamp(vx, *VX_RANGE, 0.0), clamp(vy, -VY_MAX, VY_MAX, 0.0),
-                                clamp(wz, -WZ_MAX, WZ_MAX, 0.0))
+        self.walk.command = (clamp(vx, *VX_RANGE, 0.0), clamp(vy, -VY_MAX, VY_MAX, 0.0),
+                             clamp(wz, -WZ_MAX, WZ_MAX, 0.0))
 
     def go_posture(self, name: str, fraction: float = 0.3) -> None:
         if name == self.posture and self.posture_settled:
@@ -221,6 +251,7 @@ class NaoDriver:
         for i in np.concatenate([self._legs, self._arms]):
             self.target[i] = goal[scene.MOTORS[i]]
             self.fraction[i] = fraction
+        self._body_moving = True
 
     @property
     def can_walk(self) -> bool:
@@ -237,7 +268,7 @@ class NaoDriver:
         side = "L" if foot == "left" else "R"
         fraction = clamp(fraction, 0.05, 1.0, 0.5)
         self.kick_state = {"side": side, "fraction": fraction, "phase": 0, "t": 0.0}
-        self.walk.command[:] = 0
+        self.walk.command = (0.0, 0.0, 0.0)
         self._emit("kick", foot=foot, strength=round(fraction, 3))
         return True
 
@@ -247,12 +278,12 @@ class NaoDriver:
 
     # ------------------------------------------------------------------ stepping
 
-    def torso_height_offset(self, command: np.ndarray) -> float:
-        """base_z servo target from leg forward kinematics (torso upright, feet on the floor)."""
+    def torso_height_offset(self, command) -> float:
+        """base_z servo target from leg forward kinematics (torso upright, feet on the floor);
+        ``command``: the motors' angles in MOTORS order (an array or a list)."""
         best = 0.0
-        for side in ("L", "R"):
-            h = command[self.index[side + "HipPitch"]]
-            k = command[self.index[side + "KneePitch"]]
+        for hip, knee in self._height_joints:
+            h, k = float(command[hip]), float(command[knee])
             best = max(best, 0.1 * math.cos(h) + 0.1029 * math.cos(h + k))
         return 0.085 + best + 0.04519 - scene.STAND_HEIGHT
 
@@ -286,51 +317,81 @@ class NaoDriver:
         # Posture transitions and the kick.
         if self.kick_state is not None:
             self._kick_update(period)
-        # Speed-limited joint commands (vectorised).
-        delta = self.target - self.command
-        limit = self.vmax * self.fraction * period
-        self.command += np.minimum(np.maximum(delta, -limit), limit)  # np.clip, without its overhead
+        self._rate_limit(period)
         if not self.posture_settled and np.all(np.abs(self.target[self._legs] - self.command[self._legs]) < 1e-9):
             q = d.qpos[self.q_motors[self._legs]]
             if np.all(np.abs(q - self.command[self._legs]) < 0.08):
                 self.posture_settled = True
                 self._emit("posture", posture=self.posture)
-        # Walking base: clip, acceleration limits, body -> world.
-        walk = self.walk
-        wanted = walk.command if self.can_walk else np.zeros(3)
-        dv = wanted - walk.velocity
-        lim = np.array((ACCEL, ACCEL, ACCEL_YAW)) * period
-        walk.velocity += np.minimum(np.maximum(dv, -lim), lim)
-        vx, vy, wz = walk.velocity
-        yaw = d.qpos[self.q_yaw]
-        c, s = math.cos(yaw), math.sin(yaw)
-        d.ctrl[self.act_walk[0]] = c * vx - s * vy
-        d.ctrl[self.act_walk[1]] = s * vx + c * vy
-        d.ctrl[self.act_walk[2]] = wz
-        # Cosmetic gait: leg swing in phase with the walk speed (the base carries the robot).
-        command = self.command
-        amp_goal = min(1.0, max(abs(vx) / 0.1, abs(vy) / VY_MAX, abs(wz) / WZ_MAX))
-        self.gait_amp += max(-4 * period, min(4 * period, amp_goal - self.gait_amp))
-        if self.gait_amp > 1e-3:
-            self.gait_phase = (self.gait_phase + 2 * math.pi * 1.8 * period) % (2 * math.pi)
-            command = command.copy()
-            phase, amp = self.gait_phase, self.gait_amp
-            swing = 0.10 * amp * math.cos(phase) * (1.0 if vx >= -1e-3 else -1.0)
-            for side, lift, sw in (("L", max(0.0, math.sin(phase)), swing), ("R", max(0.0, -math.sin(phase)), -swing)):
-                lift *= amp
-                ih, ik, ia = (self.index[side + n] for n in ("HipPitch", "KneePitch", "AnklePitch"))
-                command[ih] += -0.25 * lift - sw
-                command[ik] += 0.50 * lift
-                command[ia] += -0.25 * lift + sw
-                command[self.index[side + "ShoulderPitch"]] += 2.0 * sw
-        d.ctrl[self.act_motors] = command
-        d.ctrl[self.act_z] = min(0.03, max(-0.12, self.torso_height_offset(self.command)))
+        vx, vy, wz = self._walk_base(period)
+        command = self.command.tolist()
+        self._ctrl_motors[:] = self.command
+        self._gait(period, vx, vy, wz, command)
+        ctrl = self._ctrl
+        ctrl[self._i_z] = min(0.03, max(-0.12, self.torso_height_offset(command)))
         mujoco.mj_step(m, d, steps)
         # Positions of the new state for cameras, rays and renderers.
         mujoco.mj_kinematics(m, d)
         mujoco.mj_camlight(m, d)
         self.ticks += 1
+        self.revision += 1
         self._contacts()
+
+    def _rate_limit(self, period: float) -> None:
+        """Move each motor's command toward its target by at most ``vmax * fraction * period``.
+        The body's motors rest at their targets most of the time: then only the head's two
+        are moved, as plain floats (the same arithmetic as the vectorised update)."""
+        if self._body_moving:
+            command = self.command
+            delta = self.target - command
+            limit = self.vmax * self.fraction * period
+            command += np.minimum(np.maximum(delta, -limit), limit)  # np.clip, without its overhead
+            body = self._body
+            self._body_moving = bool((command[body] != self.target[body]).any())
+            return
+        command, target, fraction = self.command, self.target, self.fraction
+        for i in (0, 1):
+            c = float(command[i])
+            limit = self._vmax_head[i] * float(fraction[i]) * period
+            command[i] = c + min(max(float(target[i]) - c, -limit), limit)
+
+    def _walk_base(self, period: float) -> tuple[float, float, float]:
+        """The walking base: acceleration limits toward the (clipped) command, body -> world into
+        the ``walk_*`` actuators; the body-frame velocity now."""
+        walk = self.walk
+        wanted = walk.command if self.can_walk else (0.0, 0.0, 0.0)
+        lim, lim_yaw = ACCEL * period, ACCEL_YAW * period
+        vx, vy, wz = walk.velocity
+        vx += min(max(wanted[0] - vx, -lim), lim)
+        vy += min(max(wanted[1] - vy, -lim), lim)
+        wz += min(max(wanted[2] - wz, -lim_yaw), lim_yaw)
+        walk.velocity = (vx, vy, wz)
+        yaw = float(self._qpos[self._i_yaw])
+        c, s = math.cos(yaw), math.sin(yaw)
+        ctrl, (ix, iy, iyaw) = self._ctrl, self._i_walk
+        ctrl[ix] = c * vx - s * vy
+        ctrl[iy] = s * vx + c * vy
+        ctrl[iyaw] = wz
+        return vx, vy, wz
+
+    def _gait(self, period: float, vx: float, vy: float, wz: float, command: list[float]) -> None:
+        """Cosmetic gait: leg swing in phase with the walk speed (the base carries the robot),
+        added to the legs' and shoulders' actuators (``command``: the motors' commands)."""
+        amp_goal = min(1.0, max(abs(vx) / 0.1, abs(vy) / VY_MAX, abs(wz) / WZ_MAX))
+        self.gait_amp += max(-4 * period, min(4 * period, amp_goal - self.gait_amp))
+        if self.gait_amp <= 1e-3:
+            return
+        self.gait_phase = (self.gait_phase + 2 * math.pi * 1.8 * period) % (2 * math.pi)
+        phase, amp = self.gait_phase, self.gait_amp
+        swing = 0.10 * amp * math.cos(phase) * (1.0 if vx >= -1e-3 else -1.0)
+        ctrl = self._ctrl_motors
+        lifts = (max(0.0, math.sin(phase)), max(0.0, -math.sin(phase)))
+        for (ih, ik, ia, shoulder), lift, sw in zip(self._gait_joints, lifts, (swing, -swing)):
+            lift *= amp
+            ctrl[ih] = command[ih] + (-0.25 * lift - sw)
+            ctrl[ik] = command[ik] + 0.50 * lift
+            ctrl[ia] = command[ia] + (-0.25 * lift + sw)
+            ctrl[shoulder] = command[shoulder] + 2.0 * sw
 
     def _contacts(self) -> None:
         """``bump`` events when the robot starts touching an obstacle (the base pushes, it cannot fall)."""
@@ -353,11 +414,22 @@ class NaoDriver:
             self.events(ev, **fields)
 
 
+_PITCH_YAWS = tuple(_PITCH_TABLE[:, 0].tolist())
+_PITCH_SEGMENTS = tuple(  # (yaw from, lo, hi, lo slope, hi slope) per interval of the table
+    (x0, lo0, hi0, (lo1 - lo0) / (x1 - x0), (hi1 - hi0) / (x1 - x0))
+    for (x0, lo0, hi0), (x1, lo1, hi1) in zip(_PITCH_TABLE.tolist(), _PITCH_TABLE[1:].tolist()))
+
+
 def pitch_limits(yaw: float) -> tuple[float, float]:
-    """(min, max) HeadPitch (rad) at this HeadYaw, interpolated in NAOqi's table."""
-    a = min(abs(math.degrees(yaw)), _PITCH_TABLE[-1, 0])
-    lo = float(np.interp(a, _PITCH_TABLE[:, 0], _PITCH_TABLE[:, 1]))
-    hi = float(np.interp(a, _PITCH_TABLE[:, 0], _PITCH_TABLE[:, 2]))
+    """(min, max) HeadPitch (rad) at this HeadYaw, interpolated in NAOqi's table (``np.interp``'s
+    arithmetic, in plain floats: this runs at every head command)."""
+    a = min(abs(math.degrees(yaw)), _PITCH_YAWS[-1])
+    if a >= _PITCH_YAWS[-1]:
+        lo, hi = _PITCH_TABLE[-1, 1:].tolist()
+    else:
+        x0, lo, hi, lo_slope, hi_slope = _PITCH_SEGMENTS[bisect.bisect_right(_PITCH_YAWS, a) - 1]
+        if a != x0:
+            lo, hi = lo_slope * (a - x0) + lo, hi_slope * (a - x0) + hi
     return math.radians(lo), math.radians(hi)
 
 

@@ -55,36 +55,51 @@ class CameraModel:
         self.f = (height / 2) / math.tan(FOVY / 2)
         self.tan_x = (width / 2) / self.f
         self.tan_y = (height / 2) / self.f
+        self._pose: tuple | None = None  # (driver revision, position, rotation, its transpose)
+
+    def pose(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(position, camera-to-world rotation, world-to-camera rotation) now, read from MjData
+        once per state of the simulation (several leaves ask in one tick); not to be modified."""
+        revision = self.driver.revision
+        cached = self._pose
+        if cached is None or cached[0] != revision:
+            d = self.driver.data
+            r = d.cam_xmat[self.cam].reshape(3, 3).copy()
+            cached = self._pose = (revision, d.cam_xpos[self.cam].copy(), r, r.T)
+        return cached[1], cached[2], cached[3]
 
     def frame(self) -> tuple[np.ndarray, np.ndarray]:
-        d = self.driver.data
-        return d.cam_xpos[self.cam].copy(), d.cam_xmat[self.cam].reshape(3, 3).copy()
+        """(position, camera-to-world rotation): the camera now, the caller's copies."""
+        c, r, _ = self.pose()
+        return c.copy(), r.copy()
+
+    def local(self, point) -> tuple[float, float, float]:
+        """A world point in the camera's frame (x right, y up, the camera looks along -z)."""
+        c, _, rt = self.pose()
+        x, y, z = (rt @ (np.asarray(point, dtype=float) - c)).tolist()
+        return x, y, z
 
     def project(self, point) -> tuple[float, float, float] | None:
         """(u, v, depth) of a world point, or None behind the camera."""
-        c, r = self.frame()
-        local = r.T @ (np.asarray(point, dtype=float) - c)
-        depth = -local[2]
+        x, y, z = self.local(point)
+        depth = -z
         if depth <= 1e-6:
             return None
-        return (self.width / 2 + self.f * local[0] / depth, self.height / 2 - self.f * local[1] / depth, depth)
+        return (self.width / 2 + self.f * x / depth, self.height / 2 - self.f * y / depth, depth)
 
     def angles(self, point) -> tuple[float, float]:
         """(ang_x, ang_y) of a world point from the optical axis (+ right, + up), any depth."""
-        c, r = self.frame()
-        local = r.T @ (np.asarray(point, dtype=float) - c)
-        return math.atan2(local[0], -local[2]), math.atan2(local[1], math.hypot(local[0], local[2]))
+        x, y, z = self.local(point)
+        return math.atan2(x, -z), math.atan2(y, math.hypot(x, z))
 
     def in_view(self, point, margin: float = 0.0) -> bool:
-        c, r = self.frame()
-        local = r.T @ (np.asarray(point, dtype=float) - c)
-        depth = -local[2]
-        return (depth > 0.05 and abs(local[0]) < (self.tan_x - margin) * depth
-                and abs(local[1]) < (self.tan_y - margin) * depth)
+        x, y, z = self.local(point)
+        depth = -z
+        return depth > 0.05 and abs(x) < (self.tan_x - margin) * depth and abs(y) < (self.tan_y - margin) * depth
 
     def sighting(self, color: str, u: float, v: float) -> Sighting | None:
         """Back-project pixel (u, v) onto the ball plane."""
-        c, r = self.frame()
+        c, r, _ = self.pose()
         return back_project(c, r, self.width, self.height, self.name, color, u, v)
 
 
@@ -101,8 +116,9 @@ def back_project(position, rotation, width: int, height: int, camera: str, color
         return None  # at or above the horizon: no ground intersection
     t = (scene.BALL_RADIUS - c[2]) / direction[2]
     p = c + t * direction
-    return Sighting(color, (float(p[0]), float(p[1]), scene.BALL_RADIUS), camera, float(u), float(v),
-                    math.atan(x), math.atan(y), float(t * np.linalg.norm(direction)))
+    px, py, _ = p.tolist()
+    return Sighting(color, (px, py, scene.BALL_RADIUS), camera, float(u), float(v),
+                    math.atan(x), math.atan(y), float(t * math.sqrt(direction.dot(direction))))  # = norm
 
 
 class Perception:
@@ -177,25 +193,26 @@ class GeometricPerception(Perception):
         return near + (min(distance, MAX_RANGE) - 2.5) / 1.5 * (min(near, 0.5) - near)
 
     def detect(self, camera: CameraModel, colors: list[str]) -> list[Sighting]:
-        m, d = self.driver.model, self.driver.data
+        driver = self.driver
+        m, d = driver.model, driver.data
         self.frames += 1
-        c, r = camera.frame()
+        c, _, rt = camera.pose()
+        xpos = d.xpos
         out = []
         for color in colors:
-            p = d.xpos[self.driver.ball_bodies[color]]
-            rel = p - c
-            dist = float(np.linalg.norm(rel))
-            local = r.T @ rel
-            depth = -local[2]
+            rel = xpos[driver.ball_bodies[color]] - c
+            dist = math.sqrt(rel.dot(rel))  # = np.linalg.norm(rel)
+            lx, ly, lz = (rt @ rel).tolist()
+            depth = -lz
             if depth < 0.05 or dist > MAX_RANGE:
                 continue
-            if abs(local[0]) >= camera.tan_x * depth or abs(local[1]) >= camera.tan_y * depth:
+            if abs(lx) >= camera.tan_x * depth or abs(ly) >= camera.tan_y * depth:
                 continue
-            hit = mujoco.mj_ray(m, d, c, rel / dist, None, 1, self.driver.head_body, self._geomid)
-            if hit < 0 or self._geomid[0] != self.driver.ball_geoms[color]:
+            hit = mujoco.mj_ray(m, d, c, rel / dist, None, 1, driver.head_body, self._geomid)
+            if hit < 0 or self._geomid[0] != driver.ball_geoms[color]:
                 continue
-            u = camera.width / 2 + camera.f * local[0] / depth
-            v = camera.height / 2 - camera.f * local[1] / depth
+            u = camera.width / 2 + camera.f * lx / depth
+            v = camera.height / 2 - camera.f * ly / depth
             if self.noise > 0 or self.dropout > 0:
                 # Always draw the same numbers per candidate, so runs stay comparable.
                 du, dv, roll = self.rng.normal(0.0, 1.0), self.rng.normal(0.0, 1.0), self.rng.random()
