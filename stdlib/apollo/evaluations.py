@@ -13,6 +13,20 @@ PRESENTED_REACH = 0.70  # m from the right shoulder
 SEEN_ANGLE = 0.05       # rad from the optical axis
 
 _gazes: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+_last_gazes: list = [None, None]  # (weak reference to the memory, its table): the one a run asks for
+
+
+def _gaze_table(memory) -> dict:
+    """When each (target, part) was last looked at, per memory."""
+    ref, table = _last_gazes
+    if ref is not None and ref() is memory:
+        return table
+    try:
+        table = _gazes.setdefault(memory, {})
+        _last_gazes[:] = [weakref.ref(memory), table]
+    except TypeError:  # a memory that cannot be weakly referenced keeps its own table
+        table = memory.__dict__.setdefault("_apollo_gazes", {})
+    return table
 
 
 def point_of(scheme, part: str = ""):
@@ -52,10 +66,7 @@ def distance(target: Key, memory) -> float:
 def time_not_seen(target: Key, memory, robot, now: float, part: str = "") -> float:
     """Seconds since the target's point was last within 0.05 rad of the camera's optical axis
     (0 while it is; before it was first looked at, seconds since this evaluation first met it)."""
-    try:
-        seen = _gazes.setdefault(memory, {})
-    except TypeError:  # a memory that cannot be weakly referenced keeps its own table
-        seen = memory.__dict__.setdefault("_apollo_gazes", {})
+    seen = _gaze_table(memory)
     key = (target, part)
     point = point_of(memory.pull(target), part)
     if key not in seen:

@@ -63,7 +63,8 @@ def settings(options: dict[str, str] | None = None) -> dict[str, Any]:
 
 
 def _point(p) -> list[float]:
-    return [round(float(p[0]), 4), round(float(p[1]), 4), round(float(p[2]), 4)]
+    x, y, z = p.tolist() if isinstance(p, np.ndarray) else p
+    return [round(float(x), 4), round(float(y), 4), round(float(z), 4)]
 
 
 class ApolloBackend(Backend):

@@ -118,6 +118,7 @@ class ApolloDriver:
         # Cups and welds.
         self.cup_body = {c: m.body(f"cup_{c}").id for c in cups}
         self.cup_geom = {c: m.geom(f"cup_{c}").id for c in cups}
+        self.cup_geoms = {c: frozenset((g,)) for c, g in self.cup_geom.items()}
         self.cup_qpos = {c: m.jnt_qposadr[m.joint(f"cup_{c}").id] for c in cups}
         self.cup_qvel = {c: m.jnt_dofadr[m.joint(f"cup_{c}").id] for c in cups}
         self.grasp_weld = {c: m.equality(f"grasp_{c}").id for c in cups}
@@ -516,8 +517,9 @@ class ApolloDriver:
         d = self.data
         now: set[tuple[str, str]] = set()
         links, others = self.link_of_geom, self.other_of_geom
-        for i in range(d.ncon):
-            g1, g2 = d.contact.geom1[i], d.contact.geom2[i]
+        n = d.ncon
+        contact = d.contact
+        for g1, g2 in zip(contact.geom1[:n].tolist(), contact.geom2[:n].tolist()):
             if g1 in links and g2 in others:
                 now.add((links[g1], others[g2]))
             elif g2 in links and g1 in others:

@@ -51,12 +51,14 @@ class ArmIK:
         self._jacp, self._jacr = self._jac_full[:3], self._jac_full[3:]
         self._jac = {3: self._jac_full[:3, v0:v0 + 7], 6: self._jac_full[:, v0:v0 + 7]}
         self._gram = {k: np.zeros((k, k)) for k in (3, 6)}
+        self._damping = {k: np.eye(k) * DAMPING ** 2 for k in (3, 6)}
         self._err = {k: np.zeros(k) for k in (3, 6)}
         self._rhs = {k: np.zeros(k) for k in (3, 6)}
         self._y = {k: np.zeros(k) for k in (3, 6)}
         self._q = np.zeros(7)
         self._pull = np.zeros(7)
         self._dq = np.zeros(7)
+        self._size = np.zeros(7)
 
     def forward(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Grasp-site position and rotation matrix for arm joints ``q``."""
@@ -71,14 +73,15 @@ class ArmIK:
         error (m, orientation weighted by ``weight`` m per rad)."""
         m, d = self.model, self.data
         q = self._q
-        np.clip(np.asarray(q0, dtype=float), self.lower, self.upper, out=q)
+        np.asarray(q0, dtype=float).clip(self.lower, self.upper, out=q)
         tx, ty, tz = (float(v) for v in position)
         k = 3 if approach is None else 6
         firm = approach is not None and weight >= 0.1 * ROT_WEIGHT  # else a preference: stop on position
         if approach is not None:
             ax, ay, az = (float(v) for v in approach)
         jac, gram, e, rhs, y = self._jac[k], self._gram[k], self._err[k], self._rhs[k], self._y[k]
-        pull, dq, qpos, x, z = self._pull, self._dq, self._qpos, self._site_pos, self._site_mat
+        damping, lower, upper = self._damping[k], self.lower, self.upper
+        pull, dq, size, qpos, x, z = self._pull, self._dq, self._size, self._qpos, self._site_pos, self._site_mat
         error = math.inf
         for _ in range(iterations):
             qpos[:] = q
@@ -105,14 +108,14 @@ class ArmIK:
             np.dot(jac, pull, out=rhs)
             np.subtract(e, rhs, out=rhs)
             np.dot(jac, jac.T, out=gram)
-            gram.flat[::k + 1] += DAMPING ** 2
+            np.add(gram, damping, out=gram)
             mujoco.mju_cholFactor(gram, 0.0)
             mujoco.mju_cholSolve(y, gram, rhs)
             np.dot(jac.T, y, out=dq)
             dq += pull
-            step = max(dq.max(), -dq.min())
+            step = float(np.abs(dq, out=size).max())
             if step > MAX_STEP:
                 dq *= MAX_STEP / step
             q += dq
-            np.clip(q, self.lower, self.upper, out=q)
+            q.clip(lower, upper, out=q)
         return q.copy(), error

@@ -38,6 +38,14 @@ def smooth(u: float) -> float:
     return u * u * (3 - 2 * u)
 
 
+def lerp(a, b, u: float) -> np.ndarray:
+    """``a + u (b - a)`` for three-vectors (plain floats inside: the timeline does this for every
+    hand at every tick, where numpy's per-call cost would dominate)."""
+    ax, ay, az = a.tolist() if isinstance(a, np.ndarray) else a
+    bx, by, bz = b.tolist() if isinstance(b, np.ndarray) else b
+    return np.array((ax + u * (bx - ax), ay + u * (by - ay), az + u * (bz - az)))
+
+
 def elbow_of(shoulder: np.ndarray, hand: np.ndarray, bend: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(elbow, hand) of a two-link arm reaching for ``hand``: the elbow bends towards ``bend``; a
     hand out of reach is pulled back onto the reachable sphere. (Plain floats: numpy's per-call
@@ -116,7 +124,8 @@ class Person:
         """The key points: head, both shoulders, elbows and hands (``moved``, ``changed``: since
         the last call)."""
         body = (float(self.base[0]), float(self.base[1]), self.yaw)
-        left, right = tuple(map(float, self.left_target)), tuple(map(float, self.right_target))
+        left = np.asarray(self.left_target, dtype=float).tobytes()
+        right = np.asarray(self.right_target, dtype=float).tobytes()
         old = self._key or (None, None, None)
         changed = {"body", "left", "right"} if body != old[0] else \
             {name for name, now, then in (("left", left, old[1]), ("right", right, old[2])) if now != then}
@@ -199,8 +208,10 @@ class Timeline:
         a, b = self.wave_phase
         azimuth = 0.6 + 0.35 * math.sin(2 * math.pi / 5.0 * t + a)
         elevation = 0.22 + 0.12 * math.sin(2 * math.pi / 3.7 * t + b)
-        horizontal = math.cos(azimuth) * p.left + math.sin(azimuth) * p.forward
-        return p.shoulder("left") + WAVE_RADIUS * (math.cos(elevation) * horizontal + math.sin(elevation) * UP)
+        ca, sa, ce, se = math.cos(azimuth), math.sin(azimuth), math.cos(elevation), math.sin(elevation)
+        horizontal = [ca * lv + sa * fv for lv, fv in zip(p.left.tolist(), p.forward.tolist())]
+        return np.array([s + WAVE_RADIUS * (ce * h + se * u)
+                         for s, h, u in zip(p.shoulder("left").tolist(), horizontal, (0.0, 0.0, 1.0))])
 
     def _presentation(self, t: float) -> np.ndarray:
         w = self.wobble
@@ -236,7 +247,7 @@ class Timeline:
         if part == "mirror":
             rest = anna.rest_hand("left")
             ramp = smooth(tp / WAVE_RAMP) * smooth((MIRROR_SECONDS - tp) / WAVE_RAMP)
-            anna.left_target = rest + ramp * (self._wave(anna, t) - rest)
+            anna.left_target = lerp(rest, self._wave(anna, t), ramp)
             if tp >= MIRROR_SECONDS:
                 anna.left_target = rest
                 if self.scenario == "full":
@@ -264,7 +275,7 @@ class Timeline:
             self._swap(anna, tp, t, world)
         elif part == "done_pointing":
             start = self._aim(anna)
-            anna.left_target = start + smooth(tp / POINT_SECONDS) * (anna.rest_hand("left") - start)
+            anna.left_target = lerp(start, anna.rest_hand("left"), smooth(tp / POINT_SECONDS))
 
     def _start(self, part: str, t: float) -> None:
         anna = self.people[0]
@@ -286,7 +297,7 @@ class Timeline:
         # The hand holds the cup from the far side and a little below its centre.
         goal = self._presentation(t) - HOLD_OFFSET[0] * self._unit(self.present - anna.shoulder("right")) * \
             np.array((1, 1, 0)) - HOLD_OFFSET[1] * UP
-        anna.right_target = rest + smooth((tp - 0.3) / RAISE_SECONDS) * (goal - rest)
+        anna.right_target = lerp(rest, goal, smooth((tp - 0.3) / RAISE_SECONDS))
         if world.robot_holds(cup):
             self.held_since = t
             self.handovers += 1
@@ -297,12 +308,12 @@ class Timeline:
 
     def _lower_right(self, anna: Person, tp: float) -> None:
         start = self._right_from
-        anna.right_target = start + smooth(tp / LOWER_SECONDS) * (anna.rest_hand("right") - start)
+        anna.right_target = lerp(start, anna.rest_hand("right"), smooth(tp / LOWER_SECONDS))
 
     def _point(self, anna: Person, tp: float, world) -> None:
         aim = self._aim(anna)
         rest = anna.rest_hand("left")
-        anna.left_target = rest + smooth(tp / POINT_SECONDS) * (aim - rest)
+        anna.left_target = lerp(rest, aim, smooth(tp / POINT_SECONDS))
         self.spot = self.pointing_at.copy() if tp >= POINT_SECONDS else None
         for c in self.cups:
             p = world.cup_position(c)

@@ -157,10 +157,6 @@ class Perception:
         hit, geom = self.driver.ray(c, (vx / dist, vy / dist, vz / dist))
         return hit >= 0 and geom in geoms
 
-    def _noisy(self, p) -> np.ndarray:
-        n = self.rng.normal(0.0, 1.0, 3)
-        return np.asarray(p, float) + (self.noise * n if self.noise > 0 else 0.0)
-
     def people(self) -> list[PersonSighting]:
         return self._cached("people", self._people)
 
@@ -209,12 +205,16 @@ class GeometricPerception(Perception):
         self.frames += 1
         d = self.driver
         out = []
+        up = scene.CUP_HALF_HEIGHT * 0.8
         for c in d.cups:
             centre = d.cup_position(c)
-            noisy = self._noisy(centre)
-            geoms = {d.cup_geom[c]}
-            top = centre + d.data.xmat[d.cup_body[c]].reshape(3, 3)[:, 2] * (scene.CUP_HALF_HEIGHT * 0.8)
+            draw = self.rng.normal(0.0, 1.0, 3)  # whether seen or not: runs stay comparable
+            geoms = d.cup_geoms[c]
+            x, y, z = centre.tolist()
+            axis = d.data.xmat[d.cup_body[c]]
+            top = (x + float(axis[2]) * up, y + float(axis[5]) * up, z + float(axis[8]) * up)
             if self.visible(centre, geoms) or self.visible(top, geoms):
+                noisy = centre + self.noise * draw if self.noise > 0 else centre
                 out.append(CupSighting(c, _t(noisy), d.cup_held(c)))
         return out
 
