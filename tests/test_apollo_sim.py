@@ -90,6 +90,27 @@ def test_ik_reaches_cups_from_above(sim, target):
     assert rot[:, 2] @ np.array((0, 0, -1.0)) > 0.99
 
 
+def test_the_ik_arm_model_has_the_scene_s_kinematics(sim):
+    """The IK solves on a model of the arm alone: its grasp site must be where the scene's is."""
+    import mujoco
+
+    from playful.sim.apollo.driver import HOME
+
+    m = sim.driver.model
+    data = mujoco.MjData(m)
+    rng = np.random.default_rng(0)
+    for side in ("right", "left"):
+        ik, arm = sim.driver.ik[side], sim.driver.arms[side]
+        assert ik.model.nv == 7
+        for _ in range(20):
+            q = HOME[side] + rng.uniform(-1.0, 1.0, 7)
+            data.qpos[arm["qadr"]] = q
+            mujoco.mj_kinematics(m, data)
+            pos, rot = ik.forward(q)
+            assert np.allclose(pos, data.site_xpos[arm["site"]], atol=1e-12)
+            assert np.allclose(rot.ravel(), data.site_xmat[arm["site"]], atol=1e-12)
+
+
 def test_a_hand_closed_on_nothing_says_so_and_grasps_nothing():
     sim = create("apollo", seed=0, options={"scenario": "mirror"})
     sim.check_period(50)

@@ -99,7 +99,7 @@ class ApolloDriver:
         self._set_gains()
         self.target = {side: HOME[side].copy() for side in self.arms}
         self.desired = {side: HOME[side].copy() for side in self.arms}
-        self.ik = {side: ArmIK(m, side, HOME[side]) for side in self.arms}
+        self.ik = {side: ArmIK(None, side, HOME[side]) for side in self.arms}
         self._ik_warm = {side: HOME[side].copy() for side in self.arms}
         self._reseed_at = {side: 0.0 for side in self.arms}
         self._goal: dict[str, tuple[float, float, float] | None] = {}
@@ -130,6 +130,10 @@ class ApolloDriver:
         self.timeline = Timeline(scenario, people, cups, rng)
         self.mocap = {(n, part): m.body_mocapid[m.body(f"{n}_{part}").id] for n in people
                       for part in scene.PERSON_PARTS}
+        #: Per person and arm: the mocap rows of (upper arm, forearm) and of the hand.
+        self._arm_rows = {(n, side): (_span([self.mocap[(n, part)] for part in parts[:2]]), int(self.mocap[(n, parts[2])]))
+                          for n in people for side, (parts, _) in self._ARM_PARTS.items()}
+        self._segment_pos = np.zeros((2, 3))
         self.person_body = {m.body(f"{n}_{part}").id: n for n in people for part in scene.PERSON_PARTS}
         # Contacts: which geoms are arm links, the table, a person.
         self.link_of_geom = {m.geom(f"{s}_link{k}").id: f"{s}_link{k}" for s in "rl" for k in range(2, 8)}
@@ -144,7 +148,7 @@ class ApolloDriver:
                             for robot in (False, True)}
         self._ray_geom = np.zeros(1, dtype=np.int32)
         self._ray_origin, self._ray_direction = np.zeros(3), np.zeros(3)
-        self._segment_quat = np.zeros((4, 4))
+        self._segment_quat = np.zeros((2, 4))
         self._segment_axis = np.zeros(3)
         self._place_people_and_cups()
 
@@ -275,7 +279,7 @@ class ApolloDriver:
         """Joints for the hand at ``position`` (approach axis along ``approach``, that error
         weighted ``weight`` times the default), warm-started, the goal slewed."""
         try:
-            x, y, z = (float(v) for v in position)
+            x, y, z = map(float, position)
         except (TypeError, ValueError):
             return self.target[side].copy(), math.inf
         if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
@@ -376,7 +380,7 @@ class ApolloDriver:
                 continue
             delta = self.target[side] - old
             # One factor for all joints: the desired state moves straight towards the target.
-            over = float((np.abs(delta) / lim).max())
+            over = max(map(abs, (delta / lim).tolist()))
             still = over == 0.0
             new = old + (delta / over if over > 1.0 else delta)
             self.desired[side] = new
@@ -385,13 +389,15 @@ class ApolloDriver:
             # Inverse-dynamics feed-forward: gravity and Coriolis now, and the damping term's
             # desired velocity (the actuator's bias only sees -Kd qd).
             d.qfrc_applied[ds] = d.qfrc_bias[ds] + arm["kd"] * ((new - old) / period)
-            if still and float(np.abs(d.qvel[ds]).max()) < 1e-3:
+            if still and max(map(abs, d.qvel[ds].tolist())) < 1e-3:
                 self._settled[side] = SETTLED_TICKS
 
     def _head_command(self, period: float) -> None:
         """The head's position command moved towards its target at most at the head speed."""
-        lim = self.head_speed * period
         command = self.head_command
+        if command == self.head_target and self.ticks:
+            return
+        lim = self.head_speed * period
         for i in (0, 1):
             command[i] += max(-lim, min(lim, self.head_target[i] - command[i]))
         ctrl = self.data.ctrl
@@ -463,7 +469,12 @@ class ApolloDriver:
         d.eq_active[eq] = 1
 
     def _sync_person_welds(self) -> None:
+        """The people's welds to cups as their hands hold them (looked at when that changed)."""
         d = self.data
+        holds = tuple(tuple(person.holds.items()) for person in self.timeline.people)
+        if holds == getattr(self, "_welded", None):
+            return
+        self._welded = holds
         for person in self.timeline.people:
             for hand in ("r_hand", "l_hand"):
                 held = person.holds.get(hand)
@@ -494,30 +505,35 @@ class ApolloDriver:
                 d.mocap_pos[mid[(n, "torso")]] = (base[0], base[1], 0.0)
                 d.mocap_quat[mid[(n, "torso")]] = (math.cos(yaw / 2), 0, 0, math.sin(yaw / 2))
                 d.mocap_pos[mid[(n, "head")]] = pts["head"]
-            for side, (parts, (a, b, c)) in self._ARM_PARTS.items():
+            for side, (_, (a, b, c)) in self._ARM_PARTS.items():
                 if side in changed or "body" in changed:
-                    self._pose_arm(tuple(mid[(n, part)] for part in parts), pts[a], pts[b], pts[c])
+                    self._pose_arm(self._arm_rows[(n, side)], pts[a], pts[b], pts[c])
 
-    def _pose_arm(self, ids: tuple, shoulder, elbow, hand) -> None:
+    def _pose_arm(self, rows: tuple, shoulder, elbow, hand) -> None:
         """An arm's upper arm and forearm (capsules between the points) and hand."""
         d = self.data
-        quat, axis = self._segment_quat, self._segment_axis
-        sx, sy, sz = float(shoulder[0]), float(shoulder[1]), float(shoulder[2])
-        ex, ey, ez = float(elbow[0]), float(elbow[1]), float(elbow[2])
-        hx, hy, hz = float(hand[0]), float(hand[1]), float(hand[2])
-        d.mocap_pos[list(ids)] = (((sx + ex) / 2, (sy + ey) / 2, (sz + ez) / 2),
-                                  ((ex + hx) / 2, (ey + hy) / 2, (ez + hz) / 2), (hx, hy, hz))
+        segments, hand_row = rows
+        quat, axis, pos = self._segment_quat, self._segment_axis, self._segment_pos
+        sx, sy, sz = shoulder.tolist()
+        ex, ey, ez = elbow.tolist()
+        hx, hy, hz = hand.tolist()
+        pos[0, 0], pos[0, 1], pos[0, 2] = (sx + ex) / 2, (sy + ey) / 2, (sz + ez) / 2
+        pos[1, 0], pos[1, 1], pos[1, 2] = (ex + hx) / 2, (ey + hy) / 2, (ez + hz) / 2
+        d.mocap_pos[segments] = pos
+        d.mocap_pos[hand_row] = hand
         axis[0], axis[1], axis[2] = ex - sx, ey - sy, ez - sz
         mujoco.mju_quatZ2Vec(quat[0], axis)
         axis[0], axis[1], axis[2] = hx - ex, hy - ey, hz - ez
         mujoco.mju_quatZ2Vec(quat[1], axis)
-        d.mocap_quat[list(ids[:2])] = quat[:2]
+        d.mocap_quat[segments] = quat[:2]
 
     def _contacts(self) -> None:
         d = self.data
         now: set[tuple[str, str]] = set()
         links, others = self.link_of_geom, self.other_of_geom
         n = d.ncon
+        if n == 0 and not self.contacts_now:
+            return
         contact = d.contact
         for g1, g2 in zip(contact.geom1[:n].tolist(), contact.geom2[:n].tolist()):
             if g1 in links and g2 in others:

@@ -69,6 +69,11 @@ def elbow_of(shoulder: np.ndarray, hand: np.ndarray, bend: np.ndarray) -> tuple[
     return elbow, np.array((sx + d * ux, sy + d * uy, sz + d * uz))
 
 
+_EVERYTHING = frozenset(("body", "left", "right"))
+_ARMS = {(False, False): frozenset(), (True, False): frozenset(("left",)), (False, True): frozenset(("right",)),
+         (True, True): frozenset(("left", "right"))}
+
+
 @dataclass
 class Person:
     """One simulated person: where they stand, which way they face, where their hands are."""
@@ -83,7 +88,7 @@ class Person:
     moved: bool = True
     #: What moved at the last ``pose()``: ``"body"`` (where they stand or face; then everything),
     #: ``"left"``, ``"right"`` (that arm).
-    changed: frozenset = frozenset(("body", "left", "right"))
+    changed: frozenset = _EVERYTHING
     _key: tuple = ()
     _frame: tuple = ()
 
@@ -127,10 +132,12 @@ class Person:
         left = np.asarray(self.left_target, dtype=float).tobytes()
         right = np.asarray(self.right_target, dtype=float).tobytes()
         old = self._key or (None, None, None)
-        changed = {"body", "left", "right"} if body != old[0] else \
-            {name for name, now, then in (("left", left, old[1]), ("right", right, old[2])) if now != then}
+        if body != old[0]:
+            changed = _EVERYTHING
+        else:
+            changed = _ARMS[(left != old[1], right != old[2])]
         self.moved = bool(changed)
-        self.changed = frozenset(changed)
+        self.changed = changed
         if not changed:
             return self.points
         self._key = (body, left, right)
@@ -205,7 +212,7 @@ class Timeline:
     def _wave(self, p: Person, t: float) -> np.ndarray:
         """The left hand waving slowly between shoulder and head height (hand <= 0.3 m/s): on a
         sphere of 0.5 m around the shoulder, swinging between out to the side and forward."""
-        a, b = self.wave_phase
+        a, b = self.wave_phase.tolist()
         azimuth = 0.6 + 0.35 * math.sin(2 * math.pi / 5.0 * t + a)
         elevation = 0.22 + 0.12 * math.sin(2 * math.pi / 3.7 * t + b)
         ca, sa, ce, se = math.cos(azimuth), math.sin(azimuth), math.cos(elevation), math.sin(elevation)
@@ -325,7 +332,17 @@ class Timeline:
 
     def _aim(self, anna: Person) -> np.ndarray:
         """The pointing hand: on the line from the shoulder to the spot, the arm 0.72 stretched and
-        the hand at least 0.22 m short of the spot (clear of the robot's hand placing a cup there)."""
+        the hand at least 0.22 m short of the spot (clear of the robot's hand placing a cup there).
+        Computed when the spot or the person moves."""
+        key = (self.pointing_at.tobytes(), float(anna.base[0]), float(anna.base[1]), float(anna.yaw))
+        cached = getattr(self, "_aimed", None)
+        if cached is None or cached[0] != key:
+            aim = self._aim_now(anna)
+            aim.setflags(write=False)
+            self._aimed = cached = (key, aim)
+        return cached[1]
+
+    def _aim_now(self, anna: Person) -> np.ndarray:
         s = anna.shoulder("left")
         to_spot = self.pointing_at - s
         reach = min(POINT_STRETCH * (scene.PERSON_UPPER + scene.PERSON_FORE), float(np.linalg.norm(to_spot)) - 0.22)

@@ -101,7 +101,7 @@ def _finger(side: str, name: str, x: float, y: float, sign: float) -> str:
                 </body>"""
 
 
-def _arm(side: str) -> str:
+def _arm(side: str, fingers: bool = True) -> str:
     s = side[0]
     x, y, z = SHOULDER[side]
     quat = "0.707107 0.707107 0 0" if side == "right" else "0.707107 -0.707107 0 0"
@@ -138,8 +138,9 @@ def _arm(side: str) -> str:
                     <geom name="{s}_palm" class="link" type="box" size="0.05 0.045 0.015" pos="0 0 0.015"
                           rgba="0.25 0.25 0.28 1" mass="{HAND_MASS - 0.39}"/>
                     <site name="{s}_grasp" pos="0 0 {GRASP_OFFSET}" size="0.01" rgba="0 0 0 0"/>{
-                        _finger(s, "f1", 0.05, 0.025, -1.0)}{_finger(s, "f2", 0.05, -0.025, -1.0)}{
-                        _finger(s, "thumb", -0.05, 0.0, 1.0)}
+                        _finger(s, "f1", 0.05, 0.025, -1.0) if fingers else ""}{
+                        _finger(s, "f2", 0.05, -0.025, -1.0) if fingers else ""}{
+                        _finger(s, "thumb", -0.05, 0.0, 1.0) if fingers else ""}
                   </body>
                 </body>
               </body>
@@ -223,6 +224,39 @@ def _actuators(kp, kd) -> str:
     return "\n    ".join(lines)
 
 
+def _defaults() -> str:
+    return f"""<default>
+    <default class="arm">
+      <joint damping="0.2" armature="0.1"/>
+    </default>
+    <default class="finger">
+      <joint damping="0.002" armature="0.001"/>
+      <geom type="capsule" size="0.011" contype="0" conaffinity="0" group="2" rgba="0.3 0.3 0.33 1"/>
+    </default>
+    <default class="link">
+      <geom type="capsule" {_cat(ARMS)} group="2" rgba="0.92 0.92 0.90 1"/>
+    </default>
+    <default class="shell">
+      <geom contype="0" conaffinity="0" group="2" rgba="0.80 0.80 0.82 1"/>
+    </default>
+  </default>"""
+
+
+def arm_model(side: str) -> str:
+    """The MJCF of one arm alone on the torso's frame, fingers left out: the scene's kinematic
+    chain to the grasp site, for the inverse kinematics (a forward pass over its 9 bodies costs
+    a fraction of one over the whole scene, and its Jacobian has the arm's 7 columns only)."""
+    return f"""<mujoco model="playful_apollo_{side}_arm">
+  <compiler angle="radian" autolimits="true"/>
+  {_defaults()}
+  <worldbody>
+    <body name="torso" pos="0 0 0">{_arm(side, fingers=False)}
+    </body>
+  </worldbody>
+</mujoco>
+"""
+
+
 #: Per-joint PD gains are scaled by the joint's inertia at the home posture (stiffness
 #: omega^2 * M_ii, damping 2 * zeta * omega * M_ii); the builder needs them before the model
 #: exists, so the driver computes them from a first build and builds again.
@@ -256,21 +290,7 @@ def build(cups=("red",), people=("anna",), timestep: float = 0.002, gains=DEFAUL
     <texture name="sky" type="skybox" builtin="gradient" rgb1="0.62 0.68 0.74" rgb2="0.92 0.93 0.94"
              width="64" height="64"/>
   </asset>
-  <default>
-    <default class="arm">
-      <joint damping="0.2" armature="0.1"/>
-    </default>
-    <default class="finger">
-      <joint damping="0.002" armature="0.001"/>
-      <geom type="capsule" size="0.011" contype="0" conaffinity="0" group="2" rgba="0.3 0.3 0.33 1"/>
-    </default>
-    <default class="link">
-      <geom type="capsule" {_cat(ARMS)} group="2" rgba="0.92 0.92 0.90 1"/>
-    </default>
-    <default class="shell">
-      <geom contype="0" conaffinity="0" group="2" rgba="0.80 0.80 0.82 1"/>
-    </default>
-  </default>
+  {_defaults()}
   <worldbody>
     <light name="sun" pos="0.5 -1 3" dir="0 0.3 -1" directional="true" castshadow="false"
            diffuse="0.4 0.4 0.4" specular="0.05 0.05 0.05"/>
