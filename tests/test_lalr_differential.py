@@ -11,6 +11,7 @@ file of ``tests/cases``: the same tokens, and for every logical line the same AS
 
 from __future__ import annotations
 
+import json
 from importlib import resources
 from pathlib import Path
 
@@ -137,3 +138,83 @@ def test_lark_is_pinned_below_2():
                            if d.startswith("lark") and not d[4:5].isalnum()]
     assert lark_requirement == "lark>=1.1.9,<2"
     assert lark.__version__.split(".")[0] == "1"
+
+
+def _kept_tables() -> dict:
+    """The tables in the JSON form the cache keeps."""
+    from playful.syntax.parser import _tables_from_lark
+
+    grammar = resources.files("playful.syntax").joinpath("grammar.lark").read_text("utf-8")
+    tables = _tables_from_lark(grammar)
+    return json.loads(json.dumps({**tables, "states": [[s, a] for s, a in tables["states"].items()]}))
+
+
+def _spoiled(kept: dict, how: str) -> dict:
+    state, actions = kept["states"][0]
+    term = next(iter(actions))
+    reductions = [a for _, acts in kept["states"] for a in acts.values() if len(a) == 3]
+    named = next(r for r in kept["rules"] if r is not None)
+    if how == "shift to a missing state":
+        actions[term] = [10_000]
+    elif how == "reduce by a missing rule":
+        reductions[0][2] = len(kept["rules"])
+    elif how == "a negative reduction":
+        reductions[0][0] = -1
+    elif how == "a dunder callback":
+        named[0] = "__class__"
+    elif how == "a filter of another kind":
+        next(r for r in kept["rules"] if r is not None and r[2] is not None)[2][0] = "exec"
+    elif how == "huge placeholders":
+        next(r for r in kept["rules"] if r is not None and r[2] and r[2][0] == "placeholders")[2][2] = 10**9
+    elif how == "a state that is not a number":
+        kept["states"][0][0] = "0"
+    elif how == "another format":
+        kept["format"] = 1
+    elif how == "no pattern":
+        del kept["pattern"]
+    return kept
+
+
+@pytest.mark.parametrize("how", ["shift to a missing state", "reduce by a missing rule", "a negative reduction",
+                                 "a dunder callback", "a filter of another kind", "huge placeholders",
+                                 "a state that is not a number", "another format", "no pattern"])
+def test_kept_tables_are_used_only_when_whole(how):
+    """The cache is not trusted (SPEC §14): a sealed entry whose tables are out of shape is
+    refused (and built afresh with lark), never run."""
+    from playful.syntax.parser import _plain_tables
+
+    kept = _kept_tables()
+    assert _plain_tables(kept)["rules"]  # the whole tables are read back
+    with pytest.raises((ValueError, KeyError, TypeError)):
+        _plain_tables(_spoiled(kept, how))
+
+
+def test_a_refused_entry_is_rebuilt_and_the_parser_still_parses(tmp_path, monkeypatch):
+    from playful import fs
+    from playful.source import SourceFile
+    from playful.syntax import parser as parsing
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    grammar = resources.files("playful.syntax").joinpath("grammar.lark").read_text("utf-8")
+    parsing._tables(grammar)  # kept
+    entry = parsing.grammar_cache_file()
+    key, _, payload = fs.unsealed(entry.read_bytes()).partition(b"\n")
+    forged = json.loads(payload)
+    forged["states"][0][1]["NAME"] = [99_999]  # a shift to no state
+    forged = fs.sealed(key + b"\n" + json.dumps(forged).encode())  # sealed anew: only the shape is wrong
+    entry.write_bytes(forged)
+    tables = parsing._tables(grammar)
+    assert 99_999 not in tables["states"][forged_state(payload)].get("NAME", ())
+    assert entry.read_bytes() != forged and parsing._plain_tables(json_of(entry))  # rebuilt, kept again
+    module, diagnostics = parsing.Parser().parse(SourceFile("t.play", "act, whenever x\n"))
+    assert not diagnostics and module.statements[0].node.text == "act"
+
+
+def forged_state(payload: bytes) -> int:
+    return json.loads(payload)["states"][0][0]
+
+
+def json_of(entry):
+    from playful import fs
+
+    return json.loads(fs.unsealed(entry.read_bytes()).partition(b"\n")[2])

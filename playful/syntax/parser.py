@@ -16,13 +16,11 @@ lark's own ``cache=``, which follows links and reads whatever the path names.
 
 from __future__ import annotations
 
-import io
-import math
+import json
 import os
-import pickle
 import re
 import sys
-import threading
+from _thread import allocate_lock
 from importlib.util import find_spec
 from pathlib import Path
 from typing import NamedTuple
@@ -89,7 +87,10 @@ class _KeepLayoutTokens:
 
 
 _LARK_OPTIONS = {"parser": "lalr", "lexer": "basic", "maybe_placeholders": True}
-TABLES_FORMAT = 2  # of the kept tables below: a change makes every kept entry a miss
+TABLES_FORMAT = 3  # of the kept tables below: a change makes every kept entry a miss
+
+
+_INFINITY = float("inf")
 
 
 def _lark_stamp() -> str:
@@ -108,30 +109,74 @@ def grammar_cache_file() -> Path:
 
 
 def _tables(grammar: str) -> dict:
-    """The grammar as plain data (see :func:`_tables_from_lark`): kept in the cache for this
-    grammar, lark and Python, else built with lark (and kept). Loading it needs no lark."""
+    """The grammar as plain data (see :func:`_tables_from_lark`): kept in the cache (as JSON)
+    for this grammar, lark and Python, else built with lark (and kept). Loading it needs no
+    lark, and a kept entry is used only when :func:`_plain_tables` finds it whole."""
     key = fs.digest(repr((grammar, _LARK_OPTIONS, TABLES_FORMAT, _lark_stamp(), sys.version_info[:2]))
                     .encode("utf-8")).encode() + b"\n"
     path = grammar_cache_file()
     payload = fs.unsealed(fs.read_cache_file(path))
     if payload is not None and payload.startswith(key):
         try:
-            tables = _PlainData(io.BytesIO(payload[len(key):])).load()
-            if isinstance(tables, dict) and tables.get("format") == TABLES_FORMAT:
-                return tables
+            return _plain_tables(json.loads(payload[len(key):]))
         except Exception:  # noqa: BLE001 - an entry that cannot be read is built afresh
             pass
     tables = _tables_from_lark(grammar)
-    fs.write_cache_file(path, fs.sealed(key + pickle.dumps(tables, protocol=pickle.HIGHEST_PROTOCOL)))
+    kept = {**tables, "states": [[state, actions] for state, actions in tables["states"].items()]}
+    fs.write_cache_file(path, fs.sealed(key + json.dumps(kept, separators=(",", ":")).encode("utf-8")))
     return tables
 
 
-class _PlainData(pickle.Unpickler):
-    """Reads dicts, lists, tuples, strings and numbers only: an entry naming any class or
-    function (lark's, or anything else) is refused, so loading the tables imports nothing."""
+def _plain_tables(data) -> dict:
+    """The tables as :func:`_tables_from_lark` made them, from their JSON form (states as
+    ``[state, actions]`` pairs, tuples as lists); raises ValueError unless every part has its
+    shape: each action leads to a state or reduces by a rule of the table, and each rule's
+    recipe is one :func:`_rule_callback` reads."""
+    if not isinstance(data, dict) or data.get("format") != TABLES_FORMAT:
+        raise ValueError("not this format's tables")
+    rules = [_plain_rule(rule) for rule in data["rules"]]
+    ids = {state for state, _ in data["states"]}
+    _expect(all(type(state) is int for state in ids))
+    states = {}
+    for state, actions in data["states"]:
+        plain = states[state] = {}
+        for term, action in actions.items():
+            if len(action) == 1:
+                _expect(action[0] in ids)
+            else:
+                size, origin, rule = action
+                _expect(type(size) is int and size >= 0 and type(origin) is str and type(rule) is int
+                        and 0 <= rule < len(rules))
+            plain[term] = tuple(action)
+    tables = {"format": TABLES_FORMAT, "pattern": data["pattern"], "ignored": data["ignored"],
+              "start": data["start"], "end": data["end"], "states": states, "rules": rules}
+    _expect(isinstance(tables["pattern"], str) and tables["start"] in states and tables["end"] in states)
+    _expect(isinstance(tables["ignored"], list) and all(isinstance(x, str) for x in tables["ignored"]))
+    return tables
 
-    def find_class(self, module: str, name: str):
-        raise pickle.UnpicklingError(f"not plain data: {module}.{name}")
+
+def _plain_rule(rule):
+    """One rule's recipe (see :func:`_tables_from_lark`) from its JSON form, checked."""
+    if rule is None:
+        return None
+    name, expand1, child_filter = rule
+    _expect(isinstance(name, str) and name.isidentifier() and type(expand1) is bool
+            and not (name.startswith("__") and name.endswith("__")))  # a rule's, never a dunder
+    if child_filter is None:
+        return name, expand1, None
+    kind, include, *trailing = child_filter
+    _expect(kind in ("placeholders", "plain") and len(trailing) == (kind == "placeholders"))
+    include = [tuple(item) for item in include]
+    width = 3 if kind == "placeholders" else 2
+    _expect(all(len(item) == width and type(item[0]) is int and item[0] >= 0 and type(item[1]) is bool
+                and all(type(n) is int and 0 <= n < 64 for n in item[2:]) for item in include))
+    _expect(all(type(n) is int and 0 <= n < 64 for n in trailing))
+    return name, expand1, (kind, include, *trailing)
+
+
+def _expect(condition: bool) -> None:
+    if not condition:
+        raise ValueError("the kept tables are not whole")
 
 
 def _tables_from_lark(grammar: str) -> dict:
@@ -175,7 +220,7 @@ def _tables_from_lark(grammar: str) -> dict:
                 raise RuntimeError(f"unsupported parse-tree wrapper {wrapper!r}")
         name = rule.alias or rule.options.template_source or rule.origin.name
         specs.append((str(name), expand1, child_filter))
-    # str(): lark's names can be its own Token, a str subclass that would need lark to unpickle
+    # str(): lark's names can be its own Token, a str subclass
     states = {state: {str(term): (arg,) if action is Shift else (len(arg.expansion), str(arg.origin.name), index[arg])
                       for term, (action, arg) in actions.items()}
               for state, actions in conf.states.items()}
@@ -250,7 +295,7 @@ class Parser:
         grammar = (fs.package_dir(__package__) / "grammar.lark").read_text("utf-8")
         self._builder = AstBuilder()
         tables = _tables(grammar)
-        self._lock = threading.Lock()
+        self._lock = allocate_lock()
         self._scanner, self._ignored = re.compile(tables["pattern"]), frozenset(tables["ignored"])
         self._start_state, self._end_state = tables["start"], tables["end"]
         self._table = self._flatten(tables, self._builder)
@@ -427,7 +472,7 @@ class _FileParse:
             if tok.type == "STRING" and (len(tok.value) < 2 or tok.value[-1] != tok.value[0]):
                 self.error(codes.PF001, tok.start_pos, tok.end_pos, variant="unterminated-string")
                 return None
-            if tok.type == "NUMBER" and math.isinf(float(tok.value)):
+            if tok.type == "NUMBER" and abs(float(tok.value)) == _INFINITY:
                 self.error(codes.PF001, tok.start_pos, tok.end_pos,
                            variant="number-too-large", number=tok.value)
                 return None
