@@ -67,7 +67,7 @@ class Activation:
     def active_children(self, comp: Composite, now: float) -> tuple[list, bool]:
         """The active children of an active composite, ranked: (their nodes — leaf instances
         and composites —, whether any is a composite)."""
-        machine = comp.body.machine
+        machine = comp.machine
         current = self.step_machine(comp, machine, now) if machine is not None else -1
         plan = comp.plan
         if plan is None:

@@ -61,7 +61,7 @@ _BINARY = {
 }
 
 
-@dataclass
+@dataclass(slots=True)
 class EvalSlot:
     """One distinct evaluation a statement calls, with its config kwargs and result check."""
 
@@ -71,7 +71,7 @@ class EvalSlot:
     config: dict[str, ir.Value]  # key -> IR value (a literal, or a parameter of the definition)
 
 
-@dataclass
+@dataclass(slots=True)
 class CStatement:
     """A compiled statement, shared by all its instances."""
 
@@ -92,7 +92,7 @@ class CStatement:
     state: bool = False              # a state of its body's machine
 
 
-@dataclass
+@dataclass(slots=True)
 class CDefinition:
     """A compiled composite body (a definition, an included root, or the program root)."""
 

@@ -41,6 +41,39 @@ def key_text(key: Key) -> str:
     return paths.key_text(key.type, key.id)
 
 
+class EvaluationCall:
+    """An evaluation bound to one statement instance; :meth:`value` calls it at most once per
+    engine tick (later calls in the tick get the same value), its result type checked.
+
+    One object holds what a call needs (one of these per instance and evaluation: a tick
+    reads few objects)."""
+
+    __slots__ = ("fn", "kwargs", "wants_now", "boolean", "check", "clock", "watch", "mark",
+                 "tick", "last")
+
+    def __init__(self, fn, kwargs: dict[str, Any], wants_now: bool, boolean: bool,
+                 check: Callable[[Any], Any], clock, watch: Watch, mark: tuple) -> None:
+        self.fn, self.kwargs, self.wants_now, self.boolean = fn, kwargs, wants_now, boolean
+        self.check, self.clock, self.watch, self.mark = check, clock, watch, mark
+        self.tick, self.last = -1, None
+
+    def value(self) -> Any:
+        clock = self.clock
+        tick = clock.tick
+        if self.tick == tick:
+            return self.last
+        self.watch.call = self.mark
+        value = self.fn(now=clock.now, **self.kwargs) if self.wants_now else self.fn(**self.kwargs)
+        if self.boolean:
+            if value is not True and value is not False:  # else nothing to check
+                value = self.check(value)
+        elif type(value) is not float:
+            value = self.check(value)
+        self.tick = tick
+        self.last = value
+        return value
+
+
 class LeafInstance:
     """One leaf object and its run state."""
 
@@ -101,11 +134,12 @@ class Slot:
 class Composite:
     """An instance of a composite body."""
 
-    __slots__ = ("body", "slots", "env", "path", "key", "current", "owner", "plan")
+    __slots__ = ("body", "machine", "slots", "env", "path", "key", "current", "owner", "plan")
 
     def __init__(self, body: CDefinition, env: dict[str, Any], path: str, key: Key | None,
                  owner: StatementInstance | None) -> None:
         self.body = body
+        self.machine = body.machine
         self.env = env
         self.path = path
         self.key = key
@@ -178,31 +212,9 @@ class TreeBuilder:
             kwargs["memory"] = self.memory
         if "robot" in injected:
             kwargs["robot"] = self.robot
-        wants_now = "now" in injected
-        check = checker(slot.expected, evaluation.name)
-        boolean = slot.expected == BOOLEAN
-        fn = evaluation.fn
-        clock = self.clock
-        watch = self.watch
-        mark = (EVALUATION, inst, evaluation.name)
-        last_tick, last_value = -1, None
-
-        def call():
-            nonlocal last_tick, last_value
-            tick = clock.tick
-            if last_tick == tick:
-                return last_value
-            watch.call = mark
-            value = fn(now=clock.now, **kwargs) if wants_now else fn(**kwargs)
-            if boolean:
-                if value is not True and value is not False:  # else nothing to check
-                    value = check(value)
-            elif type(value) is not float:
-                value = check(value)
-            last_tick, last_value = tick, value
-            return value
-
-        return call
+        return EvaluationCall(evaluation.fn, kwargs, "now" in injected, slot.expected == BOOLEAN,
+                              checker(slot.expected, evaluation.name), self.clock, self.watch,
+                              (EVALUATION, inst, evaluation.name)).value
 
     def spawn_into(self, comp: Composite, slot: Slot, key: Key) -> StatementInstance:
         inst = self.instance(slot.statement, comp, key)
