@@ -7,7 +7,6 @@ import weakref
 
 from playful import Key, evaluation
 
-from .geometry import norm, sub
 
 PRESENTED_REACH = 0.70  # m from the right shoulder
 SEEN_ANGLE = 0.05       # rad from the optical axis
@@ -84,7 +83,7 @@ def presented(target: Key, memory, robot) -> bool:
     cup = memory.pull(target)
     if cup is None or getattr(cup, "held", None) != "person" or robot.held_cup == getattr(cup, "color", None):
         return False  # (a detection older than the grasp still says "person")
-    return norm(sub(cup.position, robot.shoulder("right"))) <= PRESENTED_REACH
+    return math.dist(cup.position, robot.shoulder("right")) <= PRESENTED_REACH
 
 
 @evaluation

@@ -22,10 +22,6 @@ def add(a, b):
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
 
 
-def scale(a, k: float):
-    return (a[0] * k, a[1] * k, a[2] * k)
-
-
 def dot(a, b) -> float:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
@@ -37,15 +33,19 @@ def norm(a) -> float:
 def mirror_offset(shoulder, elbow, hand, robot_shoulder):
     """SPEC §11: the robot's hand offset from its shoulder that mirrors a person's left arm:
     (v - 2 (v.n) n) * 0.79 / L, at most 0.72 m long."""
-    nx, ny = robot_shoulder[0] - shoulder[0], robot_shoulder[1] - shoulder[1]
+    sx, sy, sz = shoulder
+    nx, ny = robot_shoulder[0] - sx, robot_shoulder[1] - sy
     length = math.hypot(nx, ny) or 1.0
-    n = (nx / length, ny / length, 0.0)
-    v = sub(hand, shoulder)
-    arm = norm(sub(shoulder, elbow)) + norm(sub(elbow, hand))
-    reflected = sub(v, scale(n, 2 * dot(v, n)))
-    off = scale(reflected, ROBOT_ARM / arm if arm > 1e-6 else 0.0)
-    size = norm(off)
-    return scale(off, MAX_REACH / size) if size > MAX_REACH else off
+    nx, ny = nx / length, ny / length
+    vx, vy, vz = hand[0] - sx, hand[1] - sy, hand[2] - sz
+    arm = math.dist(shoulder, elbow) + math.dist(elbow, hand)
+    k = 2 * (vx * nx + vy * ny)
+    scale_to = ROBOT_ARM / arm if arm > 1e-6 else 0.0
+    ox, oy, oz = (vx - nx * k) * scale_to, (vy - ny * k) * scale_to, vz * scale_to
+    size = math.sqrt(ox * ox + oy * oy + oz * oz)
+    if size > MAX_REACH:
+        return (ox * (MAX_REACH / size), oy * (MAX_REACH / size), oz * (MAX_REACH / size))
+    return (ox, oy, oz)
 
 
 def within_reach(point, shoulder):

@@ -64,11 +64,13 @@ class ArmIK:
         self._q = np.zeros(7)
         self._pull = np.zeros(7)
         self._dq = np.zeros(7)
+        self._at = b""  # the joints (bytes) whose forward pass ``data`` holds now
 
     def forward(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Grasp-site position and rotation matrix for arm joints ``q``."""
         self._qpos[:] = q
         mujoco.mj_kinematics(self.model, self.data)
+        self._at = self._qpos.tobytes()
         return self._site_pos.copy(), self._site_mat.reshape(3, 3).copy()
 
     def solve(self, q0: np.ndarray, position, approach=None, iterations: int = 8,
@@ -90,8 +92,11 @@ class ArmIK:
         pull, dq, qpos, x, z = self._pull, self._dq, self._qpos, self._site_pos, self._site_mat
         error = math.inf
         for _ in range(iterations):
-            qpos[:] = q
-            mujoco.mj_kinematics(m, d)
+            at = q.tobytes()
+            if at != self._at:  # (a warm start from the last answer has its forward pass done)
+                qpos[:] = q
+                mujoco.mj_kinematics(m, d)
+                self._at = at
             px, py, pz = x.tolist()
             ex, ey, ez = tx - px, ty - py, tz - pz
             error = math.sqrt(ex * ex + ey * ey + ez * ez)

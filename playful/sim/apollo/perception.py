@@ -81,24 +81,28 @@ class Camera:
         self._frame = None
 
     def frame(self) -> tuple[np.ndarray, np.ndarray]:
-        """Optical centre and rotation now (read once per engine tick)."""
-        return self._now()[1:3]
+        """Optical centre and rotation now."""
+        return self.driver.camera_frame()
 
     def _now(self) -> tuple:
+        """(tick, centre, world-to-camera rotation by rows), plain floats, read once per engine tick."""
+        frame = self._frame
         tick = self.driver.ticks
-        if self._frame is None or self._frame[0] != tick:
-            c, r = self.driver.camera_frame()
-            self._frame = (tick, c, r, tuple(c.tolist()), tuple(r.T.reshape(9).tolist()))
-        return self._frame
+        if frame is None or frame[0] != tick:
+            d, cam = self.driver.data, self.driver.camera
+            m = d.cam_xmat[cam].tolist()  # camera-to-world, by rows: its transpose maps world to camera
+            self._frame = frame = (tick, tuple(d.cam_xpos[cam].tolist()),
+                                   (m[0], m[3], m[6], m[1], m[4], m[7], m[2], m[5], m[8]))
+        return frame
 
     def centre(self) -> tuple[float, float, float]:
         """The optical centre now, as plain floats."""
-        return self._now()[3]
+        return self._now()[1]
 
     def local(self, point) -> tuple[float, float, float]:
         """A world point in the camera frame (x right, y up, z backwards). Plain floats: this runs
         for every gaze evaluation, where numpy's per-call cost would dominate."""
-        _, _, _, (cx, cy, cz), r = self._now()
+        _, (cx, cy, cz), r = self._now()
         dx, dy, dz = float(point[0]) - cx, float(point[1]) - cy, float(point[2]) - cz
         return (r[0] * dx + r[1] * dy + r[2] * dz, r[3] * dx + r[4] * dy + r[5] * dz,
                 r[6] * dx + r[7] * dy + r[8] * dz)
@@ -172,10 +176,8 @@ class Perception:
             if not any(self.visible(pts[k], geoms) for k in ("head", "hand", "right_hand", "shoulder")):
                 continue
             noisy = (np.array([pts[k] for k in self.SKELETON]) + draws).tolist()
-            head, shoulder, elbow, hand, right_hand = (
-                (round(x, 5), round(y, 5), round(z, 5)) for x, y, z in noisy)
-            out.append(PersonSighting(person.name, head, shoulder, elbow, hand, right_hand,
-                                      distance=round(math.hypot(noisy[0][0], noisy[0][1]), 5)))
+            rounded = [(round(x, 5), round(y, 5), round(z, 5)) for x, y, z in noisy]
+            out.append(PersonSighting(person.name, *rounded, distance=round(math.hypot(noisy[0][0], noisy[0][1]), 5)))
         return out
 
     def pointings(self) -> dict[str, tuple[float, float, float] | None]:
