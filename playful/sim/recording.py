@@ -19,6 +19,10 @@ import numpy as np
 SUFFIXES = (".mp4", ".gif")  # what --record writes: MP4 (H.264), or a GIF
 MARK_RGBA = {"gaze": (0.1, 0.85, 1.0, 0.35), "body": (1.0, 0.55, 0.1, 0.35)}
 MARK_RADIUS = 0.09  # m
+INSET_RATE = 12.5   # Hz: how often the head camera's inset is rendered
+#: x264 at "veryfast" on one thread: half the encoder's CPU time of its default "medium" for
+#: files of the same size (measured on these scenes); ffmpeg shares the machine with the run.
+ENCODER_OPTIONS = ("-preset", "veryfast", "-threads", "1")
 
 
 def targets(engine) -> list[tuple[tuple[float, float, float], str]]:
@@ -108,9 +112,9 @@ class Recorder:
         self._gif: list[Any] = []
         self._font = None
         self._inset: np.ndarray | None = None
-        # The head camera's inset is rendered at about 5 Hz and kept between: a render costs about
-        # half a frame's, and the head moves little in a fifth of a second.
-        self.inset_every = max(1, round(self.fps / 5))
+        # The head camera's inset is rendered at about 12 Hz and kept between (without shadows a
+        # render costs a sixth of a frame's; a head sweeping at full speed turns 7 degrees meanwhile).
+        self.inset_every = max(1, round(self.fps / INSET_RATE))
         exe = mp4_encoder() if self.requested.suffix.lower() != ".gif" else None
         if exe is not None:
             import imageio_ffmpeg
@@ -122,7 +126,7 @@ class Recorder:
             self._writer = imageio_ffmpeg.write_frames(
                 str(self.path), (self.width, self.height), fps=self.fps, codec="libx264", quality=7,
                 pix_fmt_in="rgb24", pix_fmt_out="yuv420p", macro_block_size=16, ffmpeg_log_level="error",
-                output_params=["-movflags", "+faststart"])
+                output_params=["-movflags", "+faststart", *ENCODER_OPTIONS])
             self._writer.send(None)
         else:
             self.path = self.requested.with_suffix(".gif")
@@ -186,13 +190,17 @@ class Recorder:
         status = getattr(robot, "status", None)
         if status:
             line1 += f"   {status}"
-        image = Image.fromarray(frame)
-        draw = ImageDraw.Draw(image, "RGBA")
         size = self._font.size if hasattr(self._font, "size") else 12
+        # Drawn on the top rows only (the band and the text's descenders), not a copy of the frame.
+        rows = min(frame.shape[0], 3 * size + 16)
+        image = Image.fromarray(frame[:rows])
+        draw = ImageDraw.Draw(image, "RGBA")
         draw.rectangle((0, 0, self.width, 2 * size + 14), fill=(0, 0, 0, 120))
         draw.text((8, 4), line1, fill=(255, 255, 255, 255), font=self._font)
         draw.text((8, size + 9), state, fill=(255, 235, 160, 255), font=self._font)
-        return np.asarray(image)
+        out = np.array(frame)
+        out[:rows] = np.asarray(image)
+        return out
 
     def _fail(self, what: str, exc: BaseException) -> None:
         self.failed = True

@@ -273,17 +273,13 @@ class NaoBackend(Backend):
         import mujoco
 
         from ..recording import add_marks
+        from ..rendering import picture_renderer
 
         m, d = self.driver.model, self.driver.data
         if self._frame is None or self._frame[0].width != width or self._frame[0].height != height:
             if self._frame is not None:
                 self._frame[0].close()
-            m.vis.quality.offsamples = 0  # MSAA doubles the cost of a frame in software GL
-            try:
-                renderer = mujoco.Renderer(m, height, width)
-            except Exception as exc:
-                raise SimError(f"--record needs headless OpenGL (MUJOCO_GL=egl or osmesa): {exc}") from None
-            renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = int(self.settings.get("record_shadows", True))
+            renderer = picture_renderer(m, width, height, shadows=self.settings.get("record_shadows", True))
             camera = mujoco.MjvCamera()
             camera.type = mujoco.mjtCamera.mjCAMERA_FREE
             camera.azimuth, camera.elevation = 215.0, -32.0
@@ -301,16 +297,16 @@ class NaoBackend(Backend):
         return renderer.render()
 
     def head_camera(self, width: int, height: int):
-        """The top head camera's RGB image (H x W x 3 uint8) now (the web view's picture)."""
-        import mujoco
+        """The top head camera's RGB image (H x W x 3 uint8) now (the video's inset, the web
+        view's picture): a picture to look at, without shadows (a robot's camera image)."""
+        from ..rendering import picture_renderer
 
         m, d = self.driver.model, self.driver.data
         renderer = getattr(self, "_head_renderer", None)
         if renderer is None or renderer.width != width or renderer.height != height:
             if renderer is not None:
                 renderer.close()
-            m.vis.quality.offsamples = 0
-            renderer = self._head_renderer = mujoco.Renderer(m, height, width)
+            renderer = self._head_renderer = picture_renderer(m, width, height, what="the head camera's picture")
         renderer.update_scene(d, camera=self.driver.cam_top)
         return renderer.render()
 
