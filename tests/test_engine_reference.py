@@ -17,7 +17,6 @@ from pathlib import Path
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 from playful.engine import Engine, RunOptions
-from playful.engine.activation import priority_of
 from playful.engine.instances import LeafInstance
 from playful.engine.memory import CREATED
 from playful.pipeline import load
@@ -26,6 +25,17 @@ from helpers import DATA
 from test_engine_properties import programs
 
 PROBE = str(DATA / "vocab" / "probe.py")
+
+
+def priority_of(inst) -> float:
+    """No clause: 1 (the compiled constant, as a literal's); else the first clause whose `if`
+    holds gives the value; none holding gives 0."""
+    if inst.statement.constant_priority is not None:
+        return inst.statement.constant_priority
+    for condition, value in inst.statement.priorities:
+        if condition is None or condition(inst):
+            return value(inst)
+    return 0.0
 
 
 def reference_children(engine, comp, now):

@@ -20,17 +20,6 @@ if TYPE_CHECKING:
     from .trace import Trace
 
 
-def priority_of(inst: StatementInstance) -> float:
-    """The statement's priority: first clause whose `if` holds; none holding gives 0."""
-    statement = inst.statement
-    if statement.constant_priority is not None:
-        return statement.constant_priority
-    for condition, value in statement.priorities:
-        if condition is None or condition(inst):
-            return value(inst)
-    return 0.0
-
-
 class Activation:
     """Runs the activation walk: switches and (in)activations go to ``trace``, an
     evaluation that raises anything (any ``BaseException``: user code cannot end the
@@ -49,13 +38,68 @@ class Activation:
         order: list[LeafInstance] = []
         stack: list = [root]
         pop, push, extend = stack.pop, stack.append, order.extend
-        children_of = self.active_children
+        set_active = self.set_active
         while stack:
-            item = pop()
-            if type(item) is LeafInstance:
-                order.append(item)
+            comp = pop()
+            if type(comp) is LeafInstance:
+                order.append(comp)
                 continue
-            nodes, composites = children_of(item, now)
+            # the active children of an active composite, ranked
+            machine = comp.machine
+            current = self.step_machine(comp, machine, now) if machine is not None else -1
+            plan = comp.plan
+            if plan is None:
+                plan = comp.plan = _plan(comp)
+            nodes: list = []
+            ranks: list = []  # -priority of each node: the sort key, as it always was
+            composites = False
+            unsorted = False
+            last = -math.inf
+            for statement, instances, fixed, state in plan:
+                if state is not None and state != current:
+                    for inst in instances:
+                        if inst.active is not False:
+                            set_active(inst, False)
+                    continue
+                for inst in instances:
+                    if fixed is not None and inst.fault_until <= now:
+                        priority = fixed  # nothing to evaluate
+                    else:
+                        priority = None
+                        if inst.fault_until <= now:
+                            try:  # whenever first (False: nothing else is evaluated), then the priority
+                                whenever = statement.whenever
+                                if whenever is None or whenever(inst):
+                                    priority = statement.constant_priority
+                                    if priority is None:  # the first clause whose `if` holds; none: 0
+                                        priority = 0.0
+                                        for condition, value in statement.priorities:
+                                            if condition is None or condition(inst):
+                                                priority = value(inst)
+                                                break
+                                    if priority < 0:
+                                        priority = None
+                            except BaseException as exc:  # an evaluation raised anything, or returned the wrong type
+                                self.fault(inst, exc)
+                                priority = None
+                        if priority is None:
+                            if inst.active is not False:
+                                set_active(inst, False)
+                            continue
+                    if inst.active is not True:
+                        set_active(inst, True)
+                    node = inst.leaf
+                    if node is None:
+                        node = inst.child
+                        composites = True
+                    nodes.append(node)
+                    rank = -priority
+                    ranks.append(rank)
+                    if rank < last:  # exactly when the stable sort below would move something
+                        unsorted = True
+                    last = rank
+            if unsorted:  # stable: the same order as sorting (rank, declaration order) pairs
+                nodes = [nodes[n] for n in sorted(range(len(ranks)), key=ranks.__getitem__)]
             if not composites:
                 extend(nodes)
             elif len(nodes) == 1:
@@ -63,64 +107,6 @@ class Activation:
             else:
                 stack.extend(reversed(nodes))
         return order
-
-    def active_children(self, comp: Composite, now: float) -> tuple[list, bool]:
-        """The active children of an active composite, ranked: (their nodes — leaf instances
-        and composites —, whether any is a composite)."""
-        machine = comp.machine
-        current = self.step_machine(comp, machine, now) if machine is not None else -1
-        plan = comp.plan
-        if plan is None:
-            plan = comp.plan = [(slot.statement, slot.instances, slot.statement.fixed,
-                                 slot.statement.index if slot.statement.state else None)
-                                for slot in comp.slots]
-        nodes: list = []
-        ranks: list = []  # -priority of each node: the sort key, as it always was
-        composites = False
-        unsorted = False
-        last = -math.inf
-        for statement, instances, fixed, state in plan:
-            if state is not None and state != current:
-                for inst in instances:
-                    if inst.active is not False:
-                        self.set_active(inst, False)
-                continue
-            for inst in instances:
-                if fixed is not None and inst.fault_until <= now:
-                    priority = fixed  # nothing to evaluate
-                else:
-                    priority = None
-                    if inst.fault_until <= now:
-                        try:  # whenever first (False: nothing else is evaluated), then the priority
-                            whenever = statement.whenever
-                            if whenever is None or whenever(inst):
-                                priority = statement.constant_priority
-                                if priority is None:
-                                    priority = priority_of(inst)
-                                if priority < 0:
-                                    priority = None
-                        except BaseException as exc:  # an evaluation raised anything, or returned the wrong type
-                            self.fault(inst, exc)
-                            priority = None
-                    if priority is None:
-                        if inst.active is not False:
-                            self.set_active(inst, False)
-                        continue
-                if inst.active is not True:
-                    self.set_active(inst, True)
-                node = inst.leaf
-                if node is None:
-                    node = inst.child
-                    composites = True
-                nodes.append(node)
-                rank = -priority
-                ranks.append(rank)
-                if rank < last:  # exactly when the stable sort below would move something
-                    unsorted = True
-                last = rank
-        if unsorted:  # stable: the same order as sorting (rank, declaration order) pairs
-            nodes = [nodes[n] for n in sorted(range(len(ranks)), key=ranks.__getitem__)]
-        return nodes, composites
 
     def step_machine(self, comp: Composite, machine, now: float) -> int:
         """The machine's current state for this tick (at most one switch per tick)."""
@@ -166,3 +152,9 @@ class Activation:
                             self.trace.event("inactive", path=inst.path)
                             stack.append(inst.child)
 
+
+def _plan(comp: Composite) -> list[tuple]:
+    """What the walk reads of a composite's slots: (statement, its instances, its fixed
+    priority, its index if it is a state of the machine)."""
+    return [(slot.statement, slot.instances, slot.statement.fixed,
+             slot.statement.index if slot.statement.state else None) for slot in comp.slots]

@@ -136,8 +136,15 @@ class _ExpressionCompiler:
                 {c.key: c.value for c in self.statement.config if c.key in evaluation.params}))
         return index
 
+    def direct(self, expr: ir.Expr, expected: str) -> int | None:
+        """The slot index of an evaluation operand (called in place: one closure less), else None."""
+        return self.slot(expr.name, expected) if type(expr) is ir.EvaluationRef else None
+
     def operation(self, op: str, args: tuple[ir.Expr, ...]) -> Fn:
         if op == "not":
+            index = self.direct(args[0], BOOLEAN)
+            if index is not None:  # `not holding`
+                return lambda inst: not inst.calls[index]()
             inner = self.compile(args[0], BOOLEAN)
             return lambda inst: not inner(inst)
         if op == "neg":
@@ -151,12 +158,15 @@ class _ExpressionCompiler:
         fn = _BINARY[op]
         first, second = (_constant(arg) for arg in args)
         if second is not _NOT_CONSTANT and first is _NOT_CONSTANT:  # `time_ago < 2`
-            if type(args[0]) is ir.EvaluationRef:  # one call less
-                index = self.slot(args[0].name, NUMBER)
+            index = self.direct(args[0], NUMBER)
+            if index is not None:
                 return lambda inst: fn(inst.calls[index](), second)
             left = self.compile(args[0], NUMBER)
             return lambda inst: fn(left(inst), second)
         if first is not _NOT_CONSTANT and second is _NOT_CONSTANT:  # `1 + time_not_seen`
+            index = self.direct(args[1], NUMBER)
+            if index is not None:
+                return lambda inst: fn(first, inst.calls[index]())
             right = self.compile(args[1], NUMBER)
             return lambda inst: fn(first, right(inst))
         left, right = self.compile(args[0], NUMBER), self.compile(args[1], NUMBER)
