@@ -13,10 +13,13 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import Any
 
 from . import fs
 from .records import record, replace
+
+TYPE_CHECKING = False  # typing's, without importing typing (3 ms of a cold check)
+if TYPE_CHECKING:
+    from typing import Any
 
 # Every key [tool.playful] may hold; any other is reported (with a did-you-mean).
 LIST_KEYS = ("vocabularies", "include-path", "paths", "select", "extend-select", "ignore")

@@ -16,7 +16,8 @@ stages: the checker (on the AST) and the IR validator (on an IR document) share 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import NamedTuple
+
+from .records import named_tuple
 
 __all__ = ["MAX_INSTANCES", "Overflow", "chain_text", "expanded_size", "subtree_sizes"]
 
@@ -30,7 +31,8 @@ EXACT_UP_TO = 10**18
 _ON_PATH, _DONE = 1, 2
 
 
-class Overflow(NamedTuple):
+@named_tuple
+class Overflow:
     """A tree over the budget.
 
     ``count`` is the number of statement instances of the expanded tree when ``exact``;

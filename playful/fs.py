@@ -23,10 +23,10 @@ from __future__ import annotations
 
 import os
 import stat
+from collections.abc import Iterator
 from contextlib import contextmanager
 from contextvars import ContextVar
 from pathlib import Path
-from typing import Iterator
 
 try:  # the interpreter's own SHA-256: hashlib loads OpenSSL first, a few ms of a cold check
     from _sha256 import sha256 as _small_sha256

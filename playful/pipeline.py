@@ -18,11 +18,13 @@ reading an IR needs neither it nor the parser.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
 
 from .records import field, record
 
+TYPE_CHECKING = False  # typing's, without importing typing (3 ms of a cold check)
 if TYPE_CHECKING:
+    from typing import Any
+
     from .check import CheckResult
     from .ir.model import Program
     from .source import SourceMap

@@ -4,7 +4,7 @@ A ``playc check`` of a small script defines some fifty classes of records (the s
 tree's nodes, diagnostics, the checker's tables) before it reads a line, and
 :func:`dataclasses.dataclass` spends most of a cold check's import time on them: it
 compiles each method apart and inspects the class, and importing :mod:`dataclasses`
-imports :mod:`inspect`. :func:`record` makes the same class from one compiled source:
+imports :mod:`inspect`. :func:`record` makes the same class, compiling little:
 
 * ``__init__`` with the fields in order (defaults, ``field(default_factory=...)``),
   calling ``__post_init__`` when the class has one;
@@ -18,6 +18,8 @@ imports :mod:`inspect`. :func:`record` makes the same class from one compiled so
 * ``__match_args__``, and :func:`fields` and :func:`replace` for what
   :func:`dataclasses.fields` and :func:`dataclasses.replace` did.
 
+:func:`named_tuple` does the same for a ``typing.NamedTuple`` class.
+
 Only what the toolchain uses is supported: no inheritance between records, no
 ordering, no ``kw_only`` and no ``InitVar``; an annotation naming ``ClassVar`` is not a field.
 """
@@ -25,8 +27,9 @@ ordering, no ``kw_only`` and no ``InitVar``; an annotation naming ``ClassVar`` i
 from __future__ import annotations
 
 from operator import attrgetter
+from types import CodeType, FunctionType
 
-__all__ = ["FrozenInstanceError", "field", "fields", "record", "replace"]
+__all__ = ["FrozenInstanceError", "field", "fields", "named_tuple", "record", "replace"]
 
 
 class FrozenInstanceError(AttributeError):
@@ -139,33 +142,51 @@ def _make(cls, frozen: bool, slots: bool):
 
 
 def _init(cls, own: list[Field], frozen: bool):
-    """The record's ``__init__``: the one method compiled for each class (its parameters
-    are the fields)."""
-    ns = {"_object_setattr": object.__setattr__, "MISSING": MISSING}
-    params, body, defaulted = [], [], False
+    """The record's ``__init__``, its parameters the fields: a function of one compiled
+    template per shape (how many fields, which have a default factory, frozen or not, with
+    or without ``__post_init__``), its placeholder names replaced by the fields' (the
+    compiler costs more than the rest of a record's making)."""
+    defaults, factories, defaulted = [], {}, False
     for i, f in enumerate(own):
-        value = f.name
         if f.default_factory is not MISSING:
-            ns[f"_factory{i}"] = f.default_factory
-            params.append(f"{f.name}=MISSING")
-            value = f"_factory{i}() if {f.name} is MISSING else {f.name}"
+            factories[f"__record_factory{i}__"] = f.default_factory
+            defaults.append(MISSING)
         elif f.default is not MISSING:
-            ns[f"_default{i}"] = f.default
-            params.append(f"{f.name}=_default{i}")
+            defaults.append(f.default)
         elif defaulted:
             raise TypeError(f"non-default argument {f.name!r} follows default argument")
-        else:
-            params.append(f.name)
         defaulted = defaulted or f.default_factory is not MISSING or f.default is not MISSING
-        body.append(f"    _object_setattr(self, {f.name!r}, {value})" if frozen
-                    else f"    self.{f.name} = {value}")
-    if hasattr(cls, "__post_init__"):
-        body.append("    self.__post_init__()")
-    source = "\n".join([f"def __init__(self, {', '.join(params)}):", *(body or ["    pass"])])
-    exec(source, ns)  # noqa: S102 - the source is made here, from the field names
-    init = ns["__init__"]
+    shape = (len(own), frozen, tuple(f.default_factory is not MISSING for f in own),
+             hasattr(cls, "__post_init__"))
+    template = _TEMPLATES.get(shape) or _TEMPLATES.setdefault(shape, _template(*shape))
+    names = {f"_p{i}_": f.name for i, f in enumerate(own)}
+    code = template.replace(co_varnames=tuple(names.get(n, n) for n in template.co_varnames),
+                            co_names=tuple(names.get(n, n) for n in template.co_names),
+                            co_consts=tuple(names.get(c, c) if type(c) is str else c
+                                            for c in template.co_consts),
+                            co_qualname=f"{cls.__qualname__}.__init__")
+    ns = {"__record_set__": object.__setattr__, "__record_missing__": MISSING, **factories}
+    init = FunctionType(code, ns, "__init__", tuple(defaults))
     init.__qualname__ = f"{cls.__qualname__}.__init__"
     return init
+
+
+_TEMPLATES: dict[tuple, CodeType] = {}
+
+
+def _template(count: int, frozen: bool, factories: tuple[bool, ...], post_init: bool) -> CodeType:
+    """The code of ``__init__`` for one shape, with ``_pN_`` for the Nth field's name."""
+    body = []
+    for i in range(count):
+        value = f"__record_factory{i}__() if _p{i}_ is __record_missing__ else _p{i}_" if factories[i] else f"_p{i}_"
+        body.append(f"    __record_set__(self, '_p{i}_', {value})" if frozen else f"    self._p{i}_ = {value}")
+    if post_init:
+        body.append("    self.__post_init__()")
+    params = "".join(f", _p{i}_" for i in range(count))
+    source = "\n".join([f"def __init__(self{params}):", *(body or ["    pass"])])
+    ns: dict = {}
+    exec(source, ns)  # noqa: S102 - the source is made here, from the shape alone
+    return ns["__init__"].__code__
 
 
 def _with_slots(cls, names: tuple[str, ...]):
@@ -229,3 +250,20 @@ def _getstate(self):
 def _setstate(self, state) -> None:
     for f, value in zip(self.__record_fields__, state):
         object.__setattr__(self, f.name, value)
+
+
+def named_tuple(cls):
+    """``cls`` (fields annotated, defaults given, methods) as a ``typing.NamedTuple`` class
+    body makes it, without importing :mod:`typing` (3 ms of a cold check): a subclass of
+    :func:`collections.namedtuple` of its fields, with no ``__dict__``."""
+    from collections import namedtuple
+
+    names = [n for n, a in cls.__dict__.get("__annotations__", {}).items() if "ClassVar" not in str(a)]
+    defaults = [cls.__dict__[n] for n in names if n in cls.__dict__]
+    if any(n not in cls.__dict__ for n in names[len(names) - len(defaults):]):
+        raise TypeError(f"{cls.__name__}: a field without a default follows one with a default")
+    base = namedtuple(cls.__name__, names, defaults=defaults, module=cls.__module__)
+    body = {k: v for k, v in cls.__dict__.items() if k not in names and k not in ("__dict__", "__weakref__")}
+    made = type(cls.__name__, (base,), {**body, "__slots__": ()})
+    made.__qualname__ = cls.__qualname__
+    return made

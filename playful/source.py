@@ -11,10 +11,9 @@ from __future__ import annotations
 import bisect
 import functools
 from pathlib import Path
-from typing import NamedTuple
 
 from . import fs
-from .records import field, record
+from .records import field, named_tuple, record
 
 
 SCRIPT_SUFFIX = ".play"
@@ -27,7 +26,8 @@ def is_script_name(path: str | Path) -> bool:
     return Path(path).suffix == SCRIPT_SUFFIX
 
 
-class Span(NamedTuple):
+@named_tuple
+class Span:
     """A half-open range ``[start, end)`` of code points in the file named ``file``.
 
     ``file`` is the display path of the source (see :func:`display_path`), which is

@@ -12,7 +12,7 @@ the check taking time that grows with their product.
 
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 
 def closest(name: str, candidates: Iterable[str], cutoff: float = 0.7) -> str | None:

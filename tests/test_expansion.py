@@ -127,7 +127,8 @@ def test_the_module_imports_no_stage_of_the_toolchain():
     code = ("import sys, playful.expansion; "
             "print(sorted(m for m in sys.modules if m.startswith(('playful.', 'lark'))))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert json.loads(out.stdout.replace("'", '"')) == ["playful.expansion"]
+    # playful.records makes its named tuple: a helper of the standard library's kind, no stage
+    assert json.loads(out.stdout.replace("'", '"')) == ["playful.expansion", "playful.records"]
 
 
 # ----------------------------------------------------------------- cost

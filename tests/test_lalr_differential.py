@@ -150,7 +150,7 @@ def _kept_tables() -> dict:
 
 
 def _spoiled(kept: dict, how: str) -> dict:
-    state, actions = kept["states"][0]
+    actions = next(acts for _, acts in kept["states"] if acts)  # the end state has none
     term = next(iter(actions))
     reductions = [a for _, acts in kept["states"] for a in acts.values() if len(a) == 3]
     named = next(r for r in kept["rules"] if r is not None)
@@ -200,18 +200,15 @@ def test_a_refused_entry_is_rebuilt_and_the_parser_still_parses(tmp_path, monkey
     entry = parsing.grammar_cache_file()
     key, _, payload = fs.unsealed(entry.read_bytes()).partition(b"\n")
     forged = json.loads(payload)
-    forged["states"][0][1]["NAME"] = [99_999]  # a shift to no state
+    forged_actions = next(acts for _, acts in forged["states"] if "NAME" in acts)
+    forged_actions["NAME"] = [99_999]  # a shift to no state
     forged = fs.sealed(key + b"\n" + json.dumps(forged).encode())  # sealed anew: only the shape is wrong
     entry.write_bytes(forged)
     tables = parsing._tables(grammar)
-    assert 99_999 not in tables["states"][forged_state(payload)].get("NAME", ())
+    assert all(action != (99_999,) for actions in tables["states"].values() for action in actions.values())
     assert entry.read_bytes() != forged and parsing._plain_tables(json_of(entry))  # rebuilt, kept again
     module, diagnostics = parsing.Parser().parse(SourceFile("t.play", "act, whenever x\n"))
     assert not diagnostics and module.statements[0].node.text == "act"
-
-
-def forged_state(payload: bytes) -> int:
-    return json.loads(payload)["states"][0][0]
 
 
 def json_of(entry):

@@ -6,8 +6,6 @@ node identity; they report through :meth:`Context.report`.
 
 from __future__ import annotations
 
-from typing import Any
-
 from ..diagnostics.codes import Code
 from ..diagnostics.model import Diagnostic, Label, make
 from ..records import field, record
@@ -16,6 +14,10 @@ from ..syntax import ast
 from ..vocab.model import EvaluationInfo, LeafInfo, Vocabulary
 from .load import IncludedRoot, Program
 from .names import Symbol
+
+TYPE_CHECKING = False  # typing's, without importing typing (3 ms of a cold check)
+if TYPE_CHECKING:
+    from typing import Any
 
 ROOT, DEFINITION_SCOPE, INCLUDED_SCOPE = "root", "definition", "included"
 

@@ -7,7 +7,7 @@ later one is PF103, shown with the first as a label.
 
 from __future__ import annotations
 
-from typing import Callable, Iterable
+from collections.abc import Callable, Iterable
 
 from ..diagnostics import codes
 from ..diagnostics.model import Diagnostic, label, make

@@ -8,7 +8,7 @@ suppression that suppressed nothing is reported too.
 from __future__ import annotations
 
 import re
-from typing import Iterable
+from collections.abc import Iterable
 
 from ..diagnostics import codes as registry
 from ..diagnostics.model import Diagnostic, make

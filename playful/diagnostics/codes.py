@@ -22,9 +22,9 @@ its text form reads as one line (:attr:`Code.one_line`).
 from __future__ import annotations
 
 import string
+from collections.abc import Iterator, Mapping
 from enum import Enum
 from types import MappingProxyType
-from typing import Iterator, Mapping
 
 from ..records import field, record
 

@@ -6,8 +6,6 @@ mutated: later passes keep their facts in side tables keyed by node identity.
 
 from __future__ import annotations
 
-from typing import Union
-
 from ..records import record
 from ..source import Span
 
@@ -68,7 +66,7 @@ class Binary:
     span: Span
 
 
-Expr = Union[Number, Bool, Ref, Unary, Binary]
+Expr = Number | Bool | Ref | Unary | Binary
 
 BOOLEAN_OPS = frozenset({"and", "or"})
 COMPARISON_OPS = frozenset({"<", "<=", ">", ">=", "==", "!="})
@@ -105,7 +103,7 @@ class NameValue:
     span: Span
 
 
-Value = Union[NumberValue, StringValue, BoolValue, NameValue]
+Value = NumberValue | StringValue | BoolValue | NameValue
 
 
 @record(frozen=True, slots=True)
@@ -147,7 +145,7 @@ class SwitchTo:
     span: Span
 
 
-Clause = Union[Whenever, Priority, SwitchTo]
+Clause = Whenever | Priority | SwitchTo
 
 
 # ----------------------------------------------------------------- structure

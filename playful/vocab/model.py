@@ -7,9 +7,11 @@ dataclass to define, and ``playful run`` imports this module to verify what it b
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple
+from ..records import field, named_tuple, record
 
-from ..records import field, record
+TYPE_CHECKING = False  # typing's, without importing typing (3 ms of a cold check)
+if TYPE_CHECKING:
+    from typing import Any
 
 # Parameter types the checker understands; None means untyped.
 BOOL, INT, FLOAT, STR, SCHEME, KEY, OPTIONAL_KEY = "bool", "int", "float", "str", "SchemeType", "Key", "Key?"
@@ -19,7 +21,8 @@ TARGET_REQUIRED, TARGET_OPTIONAL, TARGET_NONE = "required", "optional", "none"
 RETURNS_BOOL, RETURNS_NUMBER = "bool", "number"
 
 
-class Param(NamedTuple):
+@named_tuple
+class Param:
     """A config parameter: name, recognised type (None: untyped), literal default."""
 
     name: str
@@ -28,7 +31,8 @@ class Param(NamedTuple):
     default_known: bool = True
 
 
-class Location(NamedTuple):
+@named_tuple
+class Location:
     """Where a symbol is defined in its Python file (1-based line, column)."""
 
     file: str
@@ -36,7 +40,8 @@ class Location(NamedTuple):
     column: int
 
 
-class LeafInfo(NamedTuple):
+@named_tuple
+class LeafInfo:
     """A leaf class as the checker read it."""
 
     name: str
@@ -62,7 +67,8 @@ class LeafInfo(NamedTuple):
         return next((p for p in self.params if p.name == name), None)
 
 
-class EvaluationInfo(NamedTuple):
+@named_tuple
+class EvaluationInfo:
     """An evaluation function as the checker read it."""
 
     name: str

@@ -6,9 +6,12 @@ from __future__ import annotations
 
 import io
 import re
-from typing import Any
 
 from ..records import field, record
+
+TYPE_CHECKING = False  # typing's, without importing typing (3 ms of a cold check)
+if TYPE_CHECKING:
+    from typing import Any
 
 
 def decode_python(data: bytes) -> str:

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Sequence
+from collections.abc import Sequence
+
+TYPE_CHECKING = False  # typing's, without importing typing (3 ms of a cold check)
 
 if TYPE_CHECKING:  # the package is imported by every run; a clean run renders nothing
     from ...source import SourceMap

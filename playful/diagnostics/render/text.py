@@ -10,7 +10,7 @@ they are (fast for thousands of diagnostics); with colour (a terminal, or
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 from ...source import SourceMap, Span
 from ..model import Diagnostic
