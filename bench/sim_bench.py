@@ -30,7 +30,9 @@ scenario ``full``, lock-step, 50 Hz engine, 2 ms physics, for ``--duration`` sec
 - "raw mj_step": the same model stepped alone, as many steps, from the same start, arms held
   at home (what the physics costs without anything around it);
 - RTF = engine seconds / wall seconds of the run (targets: >= 10x geometric; with the RGB-D
-  head camera rendered at 15 Hz, >= 4x).
+  head camera rendered at 15 Hz, >= 4x);
+- "mirror error": the median over the samples of the mirror part (3-13 s) of SPEC §11's
+  formula, as the run summary computes it (what a speed-up must not cost).
 
 ``--overhead`` runs Algorithm 2 (geometric) beside raw ``mj_step`` of the same model in the
 same process, as many calls of as many steps from the same start, twice: with the start's
@@ -48,7 +50,7 @@ and its parts — the following camera's render, the head camera's inset, the ca
 encoder's pipe (``send``: ffmpeg encodes in a process of its own, so this is the time spent
 waiting for it).
 
-``--baseline DIR`` runs ``--overhead`` (or ``--record-cost``) in processes of each checkout,
+``--baseline DIR`` runs ``--overhead`` (or ``--record-cost``, or ``--apollo``) in processes of each checkout,
 this one and DIR (its ``.venv`` if it has one, else this interpreter with DIR's code),
 alternated for ``--rounds`` rounds, and prints both with the spread over rounds and the
 ratio this / baseline.
@@ -152,6 +154,7 @@ def apollo_run(mode: str, seed: int, duration: float) -> dict:
     grasped = next((e["t"] for e in engine.trace.events if e["ev"] == "grasped"), None)
     released = next((e["t"] for e in engine.trace.events if e["ev"] == "released"), None)
     frames = backend.perception.renders
+    mirror = _apollo_mirror_error(engine.trace.events)
     backend.set_event_sink(None)
     session.finish()
     # Raw mj_step of the same model, as many steps, from the same start.
@@ -165,28 +168,73 @@ def apollo_run(mode: str, seed: int, duration: float) -> dict:
         mujoco.mj_step(m, d)
     raw = time.perf_counter() - t0
     return {"run": run, "physics": physics, "raw": raw, "grasped": grasped, "released": released,
-            "frames": frames / duration}
+            "frames": frames / duration, "mirror": mirror}
+
+
+def _apollo_mirror_error(events) -> float | None:
+    """The median mirror error (m, SPEC §11's formula as ``playful run``'s summary computes it) of
+    the samples in the mirror part of scenario ``full`` (3-13 s)."""
+    from playful.sim.summary import _mirror_error
+
+    errors = [e for e in (_mirror_error(s) for s in events if s["ev"] == "sample" and 3.0 <= s["t"] <= 13.0)
+              if e is not None]
+    return statistics.median(errors) if errors else None
+
+
+APOLLO_HEADER = ("perception", "RTF", "physics in run (s)", "raw mj_step (s)", "raw mj_step RTF", "overhead / physics",
+                 "mirror error median (cm)", "RGB-D images/s", "grasped, released at (s)")
+
+
+def _apollo_row(mode: str, results: list[dict], duration: float, spread: bool = False) -> list[str]:
+    """Medians over ``results`` (runs of one checkout in one mode); with ``spread`` also min-max."""
+    def cell(values, fmt: str, unit: str = "") -> str:
+        values = [v for v in values if v is not None]
+        if not values:
+            return "-"
+        text = f"{statistics.median(values):{fmt}}{unit}"
+        return text + (f" ({min(values):{fmt}}-{max(values):{fmt}})" if spread else "")
+
+    events = "; ".join(f"{r['grasped'] or '-'}, {r['released'] or '-'}" for r in results[:3])
+    return [mode, cell([duration / r["run"] for r in results], ".1f", "x"), cell([r["physics"] for r in results], ".2f"),
+            cell([r["raw"] for r in results], ".2f"), cell([duration / r["raw"] for r in results], ".1f", "x"),
+            cell([(r["run"] - r["physics"]) / r["physics"] for r in results], ".2f", "x"),
+            cell([None if r.get("mirror") is None else 100 * r["mirror"] for r in results], ".2f"),
+            cell([r["frames"] for r in results], ".1f"), events]
 
 
 def apollo_bench(duration: float, seeds: list[int]) -> int:
     print(f"interaction.play on the MuJoCo Apollo (scenario full), {duration:g} s of engine time per run, "
           f"seeds {seeds}, 50 Hz engine, 2 ms physics; medians over the seeds\n")
-    header = ("perception", "RTF", "physics in run (s)", "raw mj_step (s)", "raw mj_step RTF", "overhead / physics",
-              "RGB-D images/s", "grasped, released at (s)", "target", "verdict")
-    print("| " + " | ".join(header) + " |")
-    print("|" + "|".join("---" for _ in header) + "|")
+    _table_head(APOLLO_HEADER + ("target", "verdict"))
     for mode in ("geometric", "render"):
         results = [apollo_run(mode, seed, duration) for seed in seeds]
         rtf = statistics.median(duration / r["run"] for r in results)
-        physics = statistics.median(r["physics"] for r in results)
-        raw = statistics.median(r["raw"] for r in results)
         overhead = statistics.median((r["run"] - r["physics"]) / r["physics"] for r in results)
-        events = "; ".join(f"{r['grasped'] or '-'}, {r['released'] or '-'}" for r in results)
         target = APOLLO_TARGETS[mode]
         verdict = "ok" if rtf >= target and (mode == "render" or overhead <= 1.0) else "MISSED"
         goal = f">= {target:g}x" + (", overhead <= 1.0x" if mode == "geometric" else "")
-        print(f"| {mode} | {rtf:.1f}x | {physics:.2f} | {raw:.2f} | {duration / raw:.1f}x | {overhead:.2f}x | "
-              f"{statistics.median(r['frames'] for r in results):.1f} | {events} | {goal} | {verdict} |")
+        print("| " + " | ".join(_apollo_row(mode, results, duration) + [goal, verdict]) + " |")
+    return 0
+
+
+def apollo_compare(results: dict[str, list[dict]], sides: dict[str, Path], duration: float, seeds: list[int],
+                   rounds: int) -> int:
+    """``--apollo --baseline``'s table: per checkout and mode, the median over rounds and seeds
+    (min-max), and this / baseline of the geometric overhead, round by round."""
+    print(f"interaction.play on the MuJoCo Apollo (scenario full), {duration:g} s, seeds {seeds}, {rounds} rounds "
+          "alternated; median over rounds and seeds (min-max)\n")
+    _table_head(("checkout",) + APOLLO_HEADER)
+    for name in ("baseline", "this"):
+        for mode in ("geometric", "render"):
+            runs = [r for side in results[name] for r in side[mode]]
+            print(f"| {name} ({sides[name]}) | " + " | ".join(_apollo_row(mode, runs, duration, spread=True)) + " |")
+
+    def overhead(side: dict) -> float:
+        return statistics.median((r["run"] - r["physics"]) / r["physics"] for r in side["geometric"])
+
+    ratios = [overhead(t) / overhead(b) for t, b in zip(results["this"], results["baseline"])]
+    print(f"\nthis / baseline, geometric overhead / physics: {statistics.median(ratios):.2f}x "
+          f"({min(ratios):.2f}-{max(ratios):.2f}x over rounds)")
     return 0
 
 
@@ -411,6 +459,8 @@ def _worker(kind: str, duration: float, seeds: list[int]) -> int:
 
     if kind == "overhead":
         result = overhead_summary([nao_overhead_run(seed, duration) for seed in seeds])
+    elif kind == "apollo":
+        result = {mode: [apollo_run(mode, seed, duration) for seed in seeds] for mode in ("geometric", "render")}
     else:
         result = record_cost_run(duration)
     print(json.dumps(result))
@@ -438,6 +488,8 @@ def compare(baseline: Path, kind: str, duration: float, seeds: list[int], rounds
     for k in range(rounds):
         for name in (("this", "baseline") if k % 2 == 0 else ("baseline", "this")):
             results[name].append(_side(sides[name], kind, duration, seeds))
+    if kind == "apollo":
+        return apollo_compare(results, sides, duration, seeds, rounds)
     spread = lambda rs, key, f="{:.2f}": f"{f.format(statistics.median(r[key] for r in rs))} " \
         f"({f.format(min(r[key] for r in rs))}-{f.format(max(r[key] for r in rs))})"  # noqa: E731
     if kind == "overhead":
@@ -688,6 +740,27 @@ def kick_table() -> int:
     return 0
 
 
+def _import_from(checkout: Path) -> None:
+    """``playful`` imported from ``checkout`` even by an interpreter whose editable install points
+    at another one: ``playful.stdlib`` and ``playful.cli`` are the install's mapping of the
+    checkout's ``stdlib`` and ``cli``, which ``sys.path`` alone does not redirect."""
+    import importlib.util
+    from importlib.machinery import PathFinder
+
+    parts = {f"playful.{name}": checkout / name for name in ("stdlib", "cli") if (checkout / name / "__init__.py").exists()}
+
+    class Finder:
+        @staticmethod
+        def find_spec(name, path=None, target=None):
+            if name in parts:
+                return importlib.util.spec_from_file_location(name, parts[name] / "__init__.py",
+                                                              submodule_search_locations=[str(parts[name])])
+            parent = name.rpartition(".")[0]
+            return PathFinder.find_spec(name, [str(parts[parent])]) if parent in parts else None
+
+    sys.meta_path.insert(0, Finder)
+
+
 def main() -> int:
     global REPO
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -705,13 +778,14 @@ def main() -> int:
                              "checkout, alternated")
     parser.add_argument("--rounds", type=int, default=3, help="with --baseline: rounds (default 3)")
     parser.add_argument("--engine-worker", choices=sorted(ENGINE_SCRIPTS), help=argparse.SUPPRESS)
-    parser.add_argument("--worker", choices=("overhead", "record"), help=argparse.SUPPRESS)
+    parser.add_argument("--worker", choices=("overhead", "record", "apollo"), help=argparse.SUPPRESS)
     parser.add_argument("--repo", type=Path, default=REPO, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.engine_worker or args.worker:  # the checkout measured: its own code
         sys.path.remove(str(REPO))
         REPO = args.repo.resolve()
         sys.path.insert(0, str(REPO))
+        _import_from(REPO)
     if args.engine_worker:
         import json
 
@@ -726,8 +800,10 @@ def main() -> int:
     if args.kick_table:
         return kick_table()
     if args.baseline is not None:
-        kind = "record" if args.record_cost else "overhead"
-        duration = args.duration if "--duration" in sys.argv else (60.0 if kind == "record" else 30.0)
+        kind = "record" if args.record_cost else "apollo" if args.apollo else "overhead"
+        duration = args.duration if "--duration" in sys.argv else {"record": 60.0, "apollo": 36.0}.get(kind, 30.0)
+        if kind == "apollo":
+            return compare(args.baseline, kind, duration, args.seeds, args.rounds)
         return compare(args.baseline, kind, duration, args.seeds if "--seeds" in sys.argv else [0, 1], args.rounds)
     if args.record_cost:
         return record_cost(args.duration)
