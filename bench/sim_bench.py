@@ -520,39 +520,14 @@ ENGINE_SCRIPTS = {"nao": ("examples/algorithm2.play", "nao"),
 
 
 def _timed_leaf_class(cls, spent: list):
-    """A subclass of a leaf class whose hooks add their wall time to ``spent[0]``."""
-    clock = time.perf_counter
-
-    class Timed(cls):
-        def start(self):
-            t0 = clock()
-            try:
-                return super().start()
-            finally:
-                spent[0] += clock() - t0
-                spent[1] += 1
-
-        def tick(self):
-            t0 = clock()
-            try:
-                return super().tick()
-            finally:
-                spent[0] += clock() - t0
-                spent[1] += 1
-
-        def stop(self):
-            t0 = clock()
-            try:
-                return super().stop()
-            finally:
-                spent[0] += clock() - t0
-                spent[1] += 1
-
-    Timed.__name__ = Timed.__qualname__ = cls.__name__
-    return Timed
+    """A subclass of a leaf class whose hooks add their wall time to ``spent[0]`` (and count in
+    ``spent[1]``)."""
+    hooks = {name: _timed(getattr(cls, name), spent) for name in ("start", "tick", "stop")}
+    return type(cls)(cls.__name__, (cls,), hooks)
 
 
 def _timed(fn, spent: list):
+    """``fn``, its wall time added to ``spent[0]`` and its calls counted in ``spent[1]``."""
     clock = time.perf_counter
 
     def timed(*args, **kwargs):
