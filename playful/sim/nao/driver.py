@@ -146,6 +146,7 @@ class NaoDriver:
         self.time = 0.0
         self.ticks = 0
         self.revision = 0  # changes with every change of the state (a step, a placement)
+        self._pose: tuple = (-1, None)  # (revision, pose())
         self.events = None  # sink(ev, **fields)
         self.contacts_with: set[str] = set()
         self._legs = np.array([self.index[n] for n in scene.MOTORS if "Hip" in n or "Knee" in n or "Ankle" in n])
@@ -200,9 +201,14 @@ class NaoDriver:
         self.revision += 1
 
     def pose(self) -> tuple[float, float, float]:
-        q = self._qpos
-        yaw = float(q[self.q_yaw])
-        return float(q[self.q_x]), float(q[self.q_y]), math.atan2(math.sin(yaw), math.cos(yaw))
+        """(x, y, yaw) of the robot's base, world frame (leaves and evaluations ask several times a tick)."""
+        revision, pose = self._pose
+        if revision != self.revision:
+            q = self._qpos
+            yaw = float(q[self.q_yaw])
+            pose = float(q[self.q_x]), float(q[self.q_y]), math.atan2(math.sin(yaw), math.cos(yaw))
+            self._pose = (self.revision, pose)
+        return pose
 
     def head(self) -> tuple[float, float]:
         q = self._qpos
@@ -385,7 +391,8 @@ class NaoDriver:
         phase, amp = self.gait_phase, self.gait_amp
         swing = 0.10 * amp * math.cos(phase) * (1.0 if vx >= -1e-3 else -1.0)
         ctrl = self._ctrl_motors
-        lifts = (max(0.0, math.sin(phase)), max(0.0, -math.sin(phase)))
+        sin = math.sin(phase)
+        lifts = (max(0.0, sin), max(0.0, -sin))
         for (ih, ik, ia, shoulder), lift, sw in zip(self._gait_joints, lifts, (swing, -swing)):
             lift *= amp
             ctrl[ih] = command[ih] + (-0.25 * lift - sw)
@@ -399,7 +406,7 @@ class NaoDriver:
         touching = set()
         if d.ncon:
             robot, obstacle = self._robot_geoms, self._obstacle_geoms
-            for g1, g2 in d.contact.geom[: d.ncon].tolist():
+            for g1, g2 in d.contact.geom.tolist():  # ncon pairs
                 if g1 in robot and g2 in obstacle:
                     touching.add(g2)
                 elif g2 in robot and g1 in obstacle:

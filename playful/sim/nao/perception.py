@@ -55,29 +55,28 @@ class CameraModel:
         self.f = (height / 2) / math.tan(FOVY / 2)
         self.tan_x = (width / 2) / self.f
         self.tan_y = (height / 2) / self.f
-        self._pose: tuple | None = None  # (driver revision, position, rotation, its transpose)
+        self._pose: tuple | None = None  # (driver revision, position, rotation), read once per state
 
-    def pose(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(position, camera-to-world rotation, world-to-camera rotation) now, read from MjData
-        once per state of the simulation (several leaves ask in one tick); not to be modified."""
+    def pose(self) -> tuple[tuple[float, float, float], tuple[float, ...]]:
+        """(position, camera-to-world rotation, row-major) now as plain floats, read from MjData
+        once per state of the simulation (several leaves ask in one tick)."""
         revision = self.driver.revision
         cached = self._pose
         if cached is None or cached[0] != revision:
             d = self.driver.data
-            r = d.cam_xmat[self.cam].reshape(3, 3).copy()
-            cached = self._pose = (revision, d.cam_xpos[self.cam].copy(), r, r.T)
-        return cached[1], cached[2], cached[3]
+            cached = self._pose = (revision, tuple(d.cam_xpos[self.cam].tolist()),
+                                   tuple(d.cam_xmat[self.cam].tolist()))
+        return cached[1], cached[2]
 
     def frame(self) -> tuple[np.ndarray, np.ndarray]:
-        """(position, camera-to-world rotation): the camera now, the caller's copies."""
-        c, r, _ = self.pose()
-        return c.copy(), r.copy()
+        """(position, camera-to-world rotation 3x3): the camera now, as arrays of the caller's."""
+        c, r = self.pose()
+        return np.array(c), np.array(r).reshape(3, 3)
 
     def local(self, point) -> tuple[float, float, float]:
         """A world point in the camera's frame (x right, y up, the camera looks along -z)."""
-        c, _, rt = self.pose()
-        x, y, z = (rt @ (np.asarray(point, dtype=float) - c)).tolist()
-        return x, y, z
+        (cx, cy, cz), r = self.pose()
+        return _to_camera(r, float(point[0]) - cx, float(point[1]) - cy, float(point[2]) - cz)
 
     def project(self, point) -> tuple[float, float, float] | None:
         """(u, v, depth) of a world point, or None behind the camera."""
@@ -99,26 +98,34 @@ class CameraModel:
 
     def sighting(self, color: str, u: float, v: float) -> Sighting | None:
         """Back-project pixel (u, v) onto the ball plane."""
-        c, r, _ = self.pose()
+        c, r = self.pose()
         return back_project(c, r, self.width, self.height, self.name, color, u, v)
+
+
+def _to_camera(r, dx: float, dy: float, dz: float) -> tuple[float, float, float]:
+    """A world-frame vector in the camera's frame: R^T (dx, dy, dz), R row-major (9 floats).
+    Plain floats: a 3x3 product costs numpy more to set up than to do."""
+    return (r[0] * dx + r[3] * dy + r[6] * dz, r[1] * dx + r[4] * dy + r[7] * dz,
+            r[2] * dx + r[5] * dy + r[8] * dz)
 
 
 def back_project(position, rotation, width: int, height: int, camera: str, color: str, u: float,
                  v: float) -> Sighting | None:
     """The sighting of a ball whose centre is at pixel (u, v) of a camera at ``position`` (world,
-    3) with ``rotation`` (camera-to-world, 3x3; the camera looks along its -z): the ray through
-    the pixel intersected with the plane z = ball radius (None above the horizon)."""
-    c, r = np.asarray(position, dtype=float), np.asarray(rotation, dtype=float).reshape(3, 3)
+    3) with ``rotation`` (camera-to-world, 3x3 or its 9 values row-major; the camera looks along
+    its -z): the ray through the pixel intersected with the plane z = ball radius (None above the
+    horizon)."""
+    cx, cy, cz = (float(value) for value in position)
+    r = rotation if len(rotation) == 9 else np.asarray(rotation, dtype=float).reshape(9).tolist()
     f = (height / 2) / math.tan(FOVY / 2)
     x, y = (u - width / 2) / f, -(v - height / 2) / f
-    direction = r @ np.array((x, y, -1.0))
-    if direction[2] > -1e-6:
+    # direction = R (x, y, -1)
+    dx, dy, dz = r[0] * x + r[1] * y - r[2], r[3] * x + r[4] * y - r[5], r[6] * x + r[7] * y - r[8]
+    if dz > -1e-6:
         return None  # at or above the horizon: no ground intersection
-    t = (scene.BALL_RADIUS - c[2]) / direction[2]
-    p = c + t * direction
-    px, py, _ = p.tolist()
-    return Sighting(color, (px, py, scene.BALL_RADIUS), camera, float(u), float(v),
-                    math.atan(x), math.atan(y), float(t * math.sqrt(direction.dot(direction))))  # = norm
+    t = (scene.BALL_RADIUS - cz) / dz
+    return Sighting(color, (cx + t * dx, cy + t * dy, scene.BALL_RADIUS), camera, float(u), float(v),
+                    math.atan(x), math.atan(y), t * math.sqrt(dx * dx + dy * dy + dz * dz))
 
 
 class Perception:
@@ -185,6 +192,7 @@ class GeometricPerception(Perception):
         self.noise = noise
         self.dropout = dropout
         self._geomid = np.zeros(1, dtype=np.int32)
+        self._ray = (np.zeros(3), np.zeros(3))  # mj_ray's start and direction
 
     def detection_probability(self, distance: float) -> float:
         near = 1.0 - self.dropout
@@ -196,26 +204,31 @@ class GeometricPerception(Perception):
         driver = self.driver
         m, d = driver.model, driver.data
         self.frames += 1
-        c, _, rt = camera.pose()
+        (cx, cy, cz), r = camera.pose()
+        start, direction = self._ray
+        start[:] = cx, cy, cz
         xpos = d.xpos
         out = []
         for color in colors:
-            rel = xpos[driver.ball_bodies[color]] - c
-            dist = math.sqrt(rel.dot(rel))  # = np.linalg.norm(rel)
-            lx, ly, lz = (rt @ rel).tolist()
+            px, py, pz = xpos[driver.ball_bodies[color]].tolist()
+            rx, ry, rz = px - cx, py - cy, pz - cz
+            dist = math.sqrt(rx * rx + ry * ry + rz * rz)
+            lx, ly, lz = _to_camera(r, rx, ry, rz)
             depth = -lz
             if depth < 0.05 or dist > MAX_RANGE:
                 continue
             if abs(lx) >= camera.tan_x * depth or abs(ly) >= camera.tan_y * depth:
                 continue
-            hit = mujoco.mj_ray(m, d, c, rel / dist, None, 1, driver.head_body, self._geomid)
+            direction[:] = rx / dist, ry / dist, rz / dist
+            hit = mujoco.mj_ray(m, d, start, direction, None, 1, driver.head_body, self._geomid)
             if hit < 0 or self._geomid[0] != driver.ball_geoms[color]:
                 continue
             u = camera.width / 2 + camera.f * lx / depth
             v = camera.height / 2 - camera.f * ly / depth
             if self.noise > 0 or self.dropout > 0:
                 # Always draw the same numbers per candidate, so runs stay comparable.
-                du, dv, roll = self.rng.normal(0.0, 1.0), self.rng.normal(0.0, 1.0), self.rng.random()
+                du, dv = self.rng.standard_normal(2).tolist()  # = two rng.normal(0.0, 1.0)
+                roll = self.rng.random()
                 if roll >= self.detection_probability(dist):
                     continue
                 u += self.noise * du

@@ -11,6 +11,9 @@ from . import driver as drv
 from .perception import Perception
 
 
+_VX_MAX = drv.VX_RANGE[1]
+
+
 class Battery:
     """State of charge 0..1. Drains while not sitting, at least ``drain`` per second, more with
     activity (walking at full speed doubles it, turning and kicking add); charges ``charge`` per
@@ -25,12 +28,12 @@ class Battery:
     def update(self, driver: drv.NaoDriver, seconds: float) -> bool:
         """Advance; True when the battery just became empty."""
         if driver.sitting:
-            self.level = float(min(1.0, self.level + self.charge * seconds))
+            self.level = min(1.0, self.level + self.charge * seconds)
         else:
             vx, vy, wz = driver.walk.velocity
-            activity = abs(vx) / drv.VX_RANGE[1] + 0.5 * abs(vy) / drv.VY_MAX + 0.5 * abs(wz) / drv.WZ_MAX
+            activity = abs(vx) / _VX_MAX + 0.5 * abs(vy) / drv.VY_MAX + 0.5 * abs(wz) / drv.WZ_MAX
             activity += 1.0 if driver.kicking else 0.0
-            self.level = float(max(0.0, self.level - self.drain * (1.0 + min(activity, 2.0)) * seconds))
+            self.level = max(0.0, self.level - self.drain * (1.0 + min(activity, 2.0)) * seconds)
         was_empty, self.empty = self.empty, self.level <= 0.0
         return self.empty and not was_empty
 
