@@ -60,19 +60,19 @@ def code_fingerprint() -> str:
     """Stamps of the toolchain's own files and of the parser library's: a changed
     checker, stdlib or lark compiles afresh."""
     stamps: list[bytes] = []
-    pending, seen = _code_folders(), set()
+    pending, seen = [str(f) for f in _code_folders()], set()
     while pending:
         folder = pending.pop()
         try:
-            real = folder.resolve()
-            if real in seen:
+            info = os.stat(folder)  # a folder met again (through a link) is its device and inode
+            if (info.st_dev, info.st_ino) in seen:
                 continue
-            seen.add(real)
+            seen.add((info.st_dev, info.st_ino))
             entries = sorted(os.scandir(folder), key=lambda e: e.name)
             for entry in entries:
                 if entry.is_dir():  # symlinked folders too: a stdlib package may be a link
                     if entry.name != "__pycache__":
-                        pending.append(Path(entry.path))
+                        pending.append(entry.path)
                 elif entry.name.endswith((".py", ".lark", ".json")):
                     stamps.append(_stamp(entry.path, entry.stat()))
         except OSError:

@@ -28,7 +28,7 @@ KNOWN_KEYS = frozenset({*LIST_KEYS, "per-file-ignores",
                         "memory", "zenoh-listen", "zenoh-connect", "zenoh-config", "system",
                         "on-writer-lost"})
 
-_TOML_WHERE = re.compile(r"\s*\(at (?:line (\d+), column (\d+)|end of document)\)\s*$")
+_TOML_WHERE = r"\s*\(at (?:line (\d+), column (\d+)|end of document)\)\s*$"  # compiled when used
 
 
 @record(frozen=True)
@@ -106,7 +106,7 @@ def load_config(script_dir: Path) -> ProjectConfig:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         message = str(exc)
-        where = _TOML_WHERE.search(message)
+        where = re.search(_TOML_WHERE, message)
         problem = ConfigProblem.of("invalid-toml", file=pyproject.name,
                                    error=message[:where.start()] if where else message)
         if where and where.group(1):

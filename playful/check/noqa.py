@@ -16,9 +16,9 @@ from ..records import field, record
 from ..source import SourceMap, Span
 from ..syntax import ast
 
-_NOQA = re.compile(r"#\s*noqa(?::\s*(?P<codes>[A-Za-z][\w-]*(?:\s*,\s*[A-Za-z][\w-]*)*))?\s*$",
-                   re.IGNORECASE)
-_CODE = re.compile(r"[A-Za-z][\w-]*")
+# Patterns, compiled (by re) on first use: a check of a file without a noqa compiles neither.
+_NOQA = r"#\s*noqa(?::\s*(?P<codes>[A-Za-z][\w-]*(?:\s*,\s*[A-Za-z][\w-]*)*))?\s*$"
+_CODE = r"[A-Za-z][\w-]*"
 
 
 @record
@@ -41,7 +41,8 @@ def suppressions(module: ast.Module, sources: SourceMap) -> dict[int, Suppressio
     if source is None:
         return out
     for comment in module.comments:
-        match = _NOQA.search(comment.text)
+        # "noqa" in any case: re's IGNORECASE knows no other spelling of these four letters
+        match = "noqa" in comment.text.lower() and re.search(_NOQA, comment.text, re.IGNORECASE)
         if not match:
             continue
         line, _ = source.line_col(comment.span.start)
@@ -53,7 +54,7 @@ def suppressions(module: ast.Module, sources: SourceMap) -> dict[int, Suppressio
             continue
         entry = Suppression(span, {})
         base = comment.span.start + match.start("codes")
-        for token in _CODE.finditer(listed):
+        for token in re.finditer(_CODE, listed):
             where = Span(comment.span.file, base + token.start(), base + token.end())
             found = registry.lookup(token.group())
             if found is None:
