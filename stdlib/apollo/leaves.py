@@ -104,16 +104,21 @@ class Mirror(Leaf):
     frequency = 50.0
     target: Key
 
+    def start(self) -> None:
+        self._seen, self._goal = None, None
+
     def tick(self) -> None:
         person = self.memory.pull(self.target)
         if person is None:
             return
         robot = self.robot
-        shoulder = robot.shoulder("right")
-        goal = add(shoulder, mirror_offset(person.shoulder, person.elbow, person.hand, shoulder))
         people = [p for p in (self.memory.pull(k) for k in self.memory.keys(self.target.type)) if p is not None]
-        goal = within_reach(clear_with_cup(robot, goal, people), shoulder)
-        robot.reach("right", goal, DOWN, 0.03)
+        seen = (person, people) if not robot.holding else None  # (a held cup's offset moves)
+        if seen is None or seen != self._seen:  # new detections: a new goal
+            shoulder = robot.shoulder("right")
+            goal = add(shoulder, mirror_offset(person.shoulder, person.elbow, person.hand, shoulder))
+            self._seen, self._goal = seen, within_reach(clear_with_cup(robot, goal, people), shoulder)
+        robot.reach("right", self._goal, DOWN, 0.03)
 
 
 def clear_with_cup(robot, goal, people):

@@ -510,13 +510,13 @@ class ApolloDriver:
                     self._pose_arm(self._arm_rows[(n, side)], pts[a], pts[b], pts[c])
 
     def _pose_arm(self, rows: tuple, shoulder, elbow, hand) -> None:
-        """An arm's upper arm and forearm (capsules between the points) and hand."""
+        """An arm's upper arm and forearm (capsules between the points, float triples) and hand."""
         d = self.data
         segments, hand_row = rows
         quat, axis, pos = self._segment_quat, self._segment_axis, self._segment_pos
-        sx, sy, sz = shoulder.tolist()
-        ex, ey, ez = elbow.tolist()
-        hx, hy, hz = hand.tolist()
+        sx, sy, sz = shoulder
+        ex, ey, ez = elbow
+        hx, hy, hz = hand
         pos[0, 0], pos[0, 1], pos[0, 2] = (sx + ex) / 2, (sy + ey) / 2, (sz + ez) / 2
         pos[1, 0], pos[1, 1], pos[1, 2] = (ex + hx) / 2, (ey + hy) / 2, (ez + hz) / 2
         d.mocap_pos[segments] = pos

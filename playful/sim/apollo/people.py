@@ -46,27 +46,27 @@ def lerp(a, b, u: float) -> np.ndarray:
     return np.array((ax + u * (bx - ax), ay + u * (by - ay), az + u * (bz - az)))
 
 
-def elbow_of(shoulder: np.ndarray, hand: np.ndarray, bend: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def elbow_of(shoulder, hand, bend) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
     """(elbow, hand) of a two-link arm reaching for ``hand``: the elbow bends towards ``bend``; a
     hand out of reach is pulled back onto the reachable sphere. (Plain floats: numpy's per-call
     cost would dominate on three-vectors.)"""
     l1, l2 = scene.PERSON_UPPER, scene.PERSON_FORE
-    sx, sy, sz = float(shoulder[0]), float(shoulder[1]), float(shoulder[2])
-    vx, vy, vz = float(hand[0]) - sx, float(hand[1]) - sy, float(hand[2]) - sz
+    sx, sy, sz = shoulder
+    hx, hy, hz = hand
+    vx, vy, vz = hx - sx, hy - sy, hz - sz
     d = math.sqrt(vx * vx + vy * vy + vz * vz)
     ux, uy, uz = (vx / d, vy / d, vz / d) if d > 1e-9 else (0.0, 0.0, -1.0)
     d = min(max(d, abs(l1 - l2) + 0.02), l1 + l2 - 1e-4)
     a = (l1 * l1 - l2 * l2 + d * d) / (2 * d)
     h = math.sqrt(max(0.0, l1 * l1 - a * a))
-    bx, by, bz = float(bend[0]), float(bend[1]), float(bend[2])
+    bx, by, bz = bend
     k = bx * ux + by * uy + bz * uz
     bx, by, bz = bx - k * ux, by - k * uy, bz - k * uz
     nb = math.sqrt(bx * bx + by * by + bz * bz)
     if nb < 1e-9:  # bending straight along the arm: any perpendicular
         bx, by, bz, nb = uy, -ux, 0.0, max(1e-9, math.hypot(ux, uy))
     bx, by, bz = bx / nb, by / nb, bz / nb
-    elbow = np.array((sx + a * ux + h * bx, sy + a * uy + h * by, sz + a * uz + h * bz))
-    return elbow, np.array((sx + d * ux, sy + d * uy, sz + d * uz))
+    return (sx + a * ux + h * bx, sy + a * uy + h * by, sz + a * uz + h * bz), (sx + d * ux, sy + d * uy, sz + d * uz)
 
 
 _EVERYTHING = frozenset(("body", "left", "right"))
@@ -84,7 +84,7 @@ class Person:
     left_target: np.ndarray = field(default_factory=lambda: np.zeros(3))
     right_target: np.ndarray = field(default_factory=lambda: np.zeros(3))
     holds: dict[str, str] = field(default_factory=dict)   # "l_hand"/"r_hand" -> cup colour
-    points: dict[str, np.ndarray] = field(default_factory=dict)  # computed by pose()
+    points: dict[str, tuple] = field(default_factory=dict)  # computed by pose(): (x, y, z) floats
     moved: bool = True
     #: What moved at the last ``pose()``: ``"body"`` (where they stand or face; then everything),
     #: ``"left"``, ``"right"`` (that arm).
@@ -125,7 +125,7 @@ class Person:
         """A hand hanging at the person's side."""
         return self._axes()[3][side]
 
-    def pose(self) -> dict[str, np.ndarray]:
+    def pose(self) -> dict[str, tuple]:
         """The key points: head, both shoulders, elbows and hands (``moved``, ``changed``: since
         the last call)."""
         body = (float(self.base[0]), float(self.base[1]), self.yaw)
@@ -143,12 +143,13 @@ class Person:
         self._key = (body, left, right)
         out = dict(self.points)
         if "body" in changed:
-            out["head"] = np.array((self.base[0], self.base[1], scene.PERSON_HEAD_HEIGHT))
+            out["head"] = (float(self.base[0]), float(self.base[1]), scene.PERSON_HEAD_HEIGHT)
         _, _, shoulders, _, bends = self._axes()
         for side, target, key in (("left", self.left_target, ""), ("right", self.right_target, "right_")):
             if side in changed:
-                elbow, hand = elbow_of(shoulders[side], target, bends[side])
-                out[key + "shoulder"], out[key + "elbow"], out[key + "hand"] = shoulders[side], elbow, hand
+                shoulder = tuple(shoulders[side].tolist())
+                elbow, hand = elbow_of(shoulder, np.asarray(target, dtype=float).tolist(), bends[side].tolist())
+                out[key + "shoulder"], out[key + "elbow"], out[key + "hand"] = shoulder, elbow, hand
         self.points = out
         return out
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 import threading
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -30,8 +30,9 @@ from . import scene
 MAX_RANGE = 3.0  # m
 
 
-@dataclass(frozen=True)
-class PersonSighting:
+class PersonSighting(NamedTuple):
+    """A person the skeleton tracker sees (a named tuple: one is made per person 30 times a second)."""
+
     name: str
     head: tuple[float, float, float]
     shoulder: tuple[float, float, float]
@@ -41,8 +42,9 @@ class PersonSighting:
     distance: float
 
 
-@dataclass(frozen=True)
-class CupSighting:
+class CupSighting(NamedTuple):
+    """A cup the camera sees."""
+
     color: str
     position: tuple[float, float, float]
     held: str | None
