@@ -11,6 +11,7 @@ included — and the same leaf hook calls, in the same order.
 
 from __future__ import annotations
 
+import io
 import tempfile
 from pathlib import Path
 
@@ -136,7 +137,8 @@ def run(script: Path, events, step) -> tuple[list, list]:
     assert loaded.ir is not None
     log = Log()
     engine = Engine(loaded.ir, RunOptions(frequency=50.0, duration=1.0, fast=True, keep_trace=True,
-                                          watchdog=0, trace_values=True), robot=log)
+                                          watchdog=0, trace_values=True, fault_backoff=0.2,
+                                          stderr=io.StringIO()), robot=log)
     pending = sorted(events, key=lambda e: e[1])
 
     def inject(engine) -> None:
@@ -162,6 +164,8 @@ crossings = st.sampled_from([
     ["head, priority of 1", "legs, priority of ramp | rate=2", "head, priority of 1 - ramp"],
     ["head, whenever before | seconds=0.5", "legs, priority of 2 - ramp | rate=3",
      "head, priority of ramp | rate=3"],
+    # faults and their back-off (0.2 s here): an evaluation from 0.3 s, a leaf's tick from 0.5 s
+    ["head, whenever explode | at=0.3", "legs, priority of 2", "broken, priority of 3 | after=0.5"],
 ])
 
 

@@ -6,6 +6,20 @@ active, it is not backing off from a fault, it is its machine's current state
 composite's active children are ordered by priority, higher first, stably
 (declaration order, then key creation order). The walk returns the active
 leaves in that depth-first order, which is the arbitration order.
+
+A tick whose evaluations all give what they gave last tick gives last tick's answer: so
+each walk keeps its *schedule* — every machine whose transitions it tried and every
+statement instance whose ``whenever`` and priority it evaluated, in the order it did, with
+the priority found — and the next tick first evaluates that schedule, in that order (the
+evaluations SPEC §3 calls for, no more), comparing. All the same: the last walk's leaves,
+nothing to rank, nothing to (de)activate. At the first difference (a switch, another
+priority, a fault) the tick walks the tree as always; what was evaluated meanwhile is not
+called again (an evaluation is called once per tick per statement instance). After a
+difference the next try comes 2, 4, 8 ... 64 ticks later, after one found the same again
+the next tick (a tree whose priorities change every tick, such as one ranked by
+``time_not_seen``, would try in vain). A schedule
+is kept only from a walk during which no statement instance backed off from a fault, and
+is dropped at a fault or a memory event (a spawn or despawn).
 """
 
 from __future__ import annotations
@@ -20,6 +34,9 @@ if TYPE_CHECKING:
     from .trace import Trace
 
 
+MAX_MISSES = 6
+
+
 class Activation:
     """Runs the activation walk: switches and (in)activations go to ``trace``, an
     evaluation that raises anything (any ``BaseException``: user code cannot end the
@@ -28,9 +45,67 @@ class Activation:
     def __init__(self, trace: "Trace", fault: Fault) -> None:
         self.trace = trace
         self.fault = fault
+        self.replay: tuple | None = None  # (root, schedule, leaves) of the last walk, while it holds
+        self.faults = 0                   # faults so far
+        self.backoff_until = -math.inf    # the latest end of a fault's back-off
+        self.misses = 0                   # schedules found changed in a row (at most MAX_MISSES)
+        self.skip = 0                     # walks to do before the next try of a schedule
+
+    def faulted(self, until: float) -> None:
+        """A statement instance backs off from a fault until engine time ``until``."""
+        self.faults += 1
+        self.backoff_until = max(self.backoff_until, until)
+        self.replay = None
 
     def active_leaves(self, root: Composite, now: float) -> list[LeafInstance]:
-        """The active leaves at engine time ``now``, in arbitration order.
+        """The active leaves at engine time ``now``, in arbitration order (last tick's very
+        list when its schedule gives the same again)."""
+        replay = self.replay
+        if self.skip:
+            self.skip -= 1
+        elif replay is not None and replay[0] is root:
+            if self.unchanged(replay[1]):
+                self.misses = 0
+                return replay[2]
+            # a tree whose values keep changing: the next try 2, 4, 8 ... 64 ticks later
+            self.misses = min(self.misses + 1, MAX_MISSES)
+            self.skip = (1 << self.misses) - 1
+        if self.skip:  # no try next tick: nothing to keep
+            self.replay = None
+            return self.walk(root, now, None)
+        faults = self.faults
+        schedule: list = []
+        order = self.walk(root, now, schedule)
+        valid = faults == self.faults and self.backoff_until <= now
+        self.replay = (root, schedule, order) if valid else None
+        return order
+
+    def unchanged(self, schedule: list) -> bool:
+        """Evaluate the last walk's schedule in its order: True when every machine stays in
+        its state and every priority is the one found then; False at the first difference
+        (what raised is a fault already)."""
+        for entry in schedule:
+            if type(entry) is tuple:
+                inst, last = entry
+                try:
+                    if priority_of(inst) != last:
+                        return False
+                except BaseException as exc:  # an evaluation raised anything, or returned the wrong type
+                    self.fault(inst, exc)
+                    return False
+            else:  # a machine: its current state's transitions, none taken
+                inst = entry.slots[entry.current].instances[0]
+                try:
+                    for _, condition in inst.statement.transitions:
+                        if condition(inst):
+                            return False
+                except BaseException as exc:  # user code: anything it raises is a fault
+                    self.fault(inst, exc)
+                    return False
+        return True
+
+    def walk(self, root: Composite, now: float, schedule: list | None) -> list[LeafInstance]:
+        """The active leaves, walking the tree; what it evaluates goes to ``schedule`` (if any).
 
         Depth first: a composite's active children are evaluated (in declaration order) when
         the walk reaches it, then walked in rank order. A composite whose ranked children are
@@ -38,6 +113,7 @@ class Activation:
         order: list[LeafInstance] = []
         stack: list = [root]
         pop, push, extend = stack.pop, stack.append, order.extend
+        record = schedule.append if schedule is not None else None
         set_active = self.set_active
         while stack:
             comp = pop()
@@ -46,7 +122,12 @@ class Activation:
                 continue
             # the active children of an active composite, ranked
             machine = comp.machine
-            current = self.step_machine(comp, machine, now) if machine is not None else -1
+            if machine is not None:
+                current = self.step_machine(comp, machine, now)
+                if record is not None:
+                    record(comp)
+            else:
+                current = -1
             plan = comp.plan
             if plan is None:
                 plan = comp.plan = _plan(comp)
@@ -55,7 +136,7 @@ class Activation:
             composites = False
             unsorted = False
             last = -math.inf
-            for statement, instances, fixed, state in plan:
+            for instances, fixed, state in plan:
                 if state is not None and state != current:
                     for inst in instances:
                         if inst.active is not False:
@@ -67,21 +148,12 @@ class Activation:
                     else:
                         priority = None
                         if inst.fault_until <= now:
-                            try:  # whenever first (False: nothing else is evaluated), then the priority
-                                whenever = statement.whenever
-                                if whenever is None or whenever(inst):
-                                    priority = statement.constant_priority
-                                    if priority is None:  # the first clause whose `if` holds; none: 0
-                                        priority = 0.0
-                                        for condition, value in statement.priorities:
-                                            if condition is None or condition(inst):
-                                                priority = value(inst)
-                                                break
-                                    if priority < 0:
-                                        priority = None
+                            try:
+                                priority = priority_of(inst)
                             except BaseException as exc:  # an evaluation raised anything, or returned the wrong type
                                 self.fault(inst, exc)
-                                priority = None
+                            if record is not None:
+                                record((inst, priority))
                         if priority is None:
                             if inst.active is not False:
                                 set_active(inst, False)
@@ -154,7 +226,25 @@ class Activation:
 
 
 def _plan(comp: Composite) -> list[tuple]:
-    """What the walk reads of a composite's slots: (statement, its instances, its fixed
-    priority, its index if it is a state of the machine)."""
-    return [(slot.statement, slot.instances, slot.statement.fixed,
-             slot.statement.index if slot.statement.state else None) for slot in comp.slots]
+    """What the walk reads of a composite's slots: (its instances, its statement's fixed
+    priority, its statement's index if it is a state of the machine)."""
+    return [(slot.instances, slot.statement.fixed, slot.statement.index if slot.statement.state else None)
+            for slot in comp.slots]
+
+
+def priority_of(inst: StatementInstance) -> float | None:
+    """An instance's priority this tick, None when it is inactive: its ``whenever`` first
+    (False: nothing else is evaluated), then the first priority clause whose ``if`` holds
+    (none: 0); negative is inactive. Raises what its evaluations raise."""
+    statement = inst.statement
+    whenever = statement.whenever
+    if whenever is not None and not whenever(inst):
+        return None
+    priority = statement.constant_priority
+    if priority is None:
+        priority = 0.0
+        for condition, value in statement.priorities:
+            if condition is None or condition(inst):
+                priority = value(inst)
+                break
+    return None if priority < 0 else priority

@@ -153,6 +153,7 @@ class Engine:
             tree = self.tree
             for kind, key in events:
                 (tree.key_created if kind == CREATED else tree.key_deleted)(key)
+            self.activation.replay = None  # the tree changed: walk it
         order = self.activation.active_leaves(self.root, now)
         self.watch.call = None  # the last evaluation has returned
         running = self.arbitrate(order)
@@ -230,6 +231,7 @@ class Engine:
         end of the run (but with ``on_fault="stop"``)."""
         now = self.clock.now
         inst.fault_until = now + self.options.fault_backoff
+        self.activation.faulted(inst.fault_until)
         error = error_text(exc)
         self.trace.event("fault", path=inst.path, error=error)
         self.faulted = True
