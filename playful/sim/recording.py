@@ -151,7 +151,7 @@ class Recorder:
         self.frames += 1
         if self._writer is not None:
             try:
-                self._writer.send(np.ascontiguousarray(frame).tobytes())
+                self._writer.send(np.ascontiguousarray(frame))  # written from its buffer, not copied
             except (StopIteration, OSError) as exc:  # the encoder died (disk full, killed): keep running
                 writer, self._writer = self._writer, None
                 self._fail("stopped: the video encoder failed", exc)
