@@ -64,7 +64,7 @@ def settings(options: dict[str, str] | None = None) -> dict[str, Any]:
 
 def _point(p) -> list[float]:
     x, y, z = p.tolist() if isinstance(p, np.ndarray) else p
-    return [round(float(x), 4), round(float(y), 4), round(float(z), 4)]
+    return [round(x, 4), round(y, 4), round(z, 4)]
 
 
 class ApolloBackend(Backend):
@@ -112,27 +112,29 @@ class ApolloBackend(Backend):
 
     def sample(self) -> dict[str, Any]:
         d = self.driver
+        data = d.data
         pan, tilt = d.head()
-        camera, rot = d.camera_frame()
-        axis = -rot[:, 2]
+        camera = data.cam_xpos[d.camera].tolist()
+        r = data.cam_xmat[d.camera].tolist()
+        axis = (-r[2], -r[5], -r[8])  # the optical axis: the camera frame's -z
         dist, _ = d.ray(camera, axis)
-        gaze = camera + (dist if dist >= 0 else 2.0) * axis
-        shoulder = d.shoulder("right")
+        reach = dist if dist >= 0 else 2.0
+        gaze = [c + reach * a for c, a in zip(camera, axis)]
+        shoulder = scene.SHOULDER["right"]
         robot = {"head_pan": round(pan, 4), "head_tilt": round(tilt, 4), "camera": _point(camera),
-                 "gaze": _point(gaze), "right_hand": _point(d.hand_position("right")),
-                 "right_shoulder": _point(shoulder), "left_hand": _point(d.hand_position("left")),
+                 "gaze": _point(gaze), "right_hand": _point(data.site_xpos[d.arms["right"]["site"]]),
+                 "right_shoulder": _point(shoulder), "left_hand": _point(data.site_xpos[d.arms["left"]["site"]]),
                  "hand_closed": d.hand_closed("right"), "holding": d.holding}
         people = [{"name": p.name, **{k: _point(p.points[k]) for k in ("head", "shoulder", "elbow", "hand",
                                                                            "right_hand")}}
                   for p in d.timeline.people]
         cups = []
         for c in d.cups:
-            pos = d.cup_position(c)
+            x, y, z = d.cup_position(c).tolist()
             held = d.cup_held(c)
-            presented = held == "person" and float(np.linalg.norm(pos - shoulder)) <= 0.70
-            cups.append({"color": c, "x": round(float(pos[0]), 4), "y": round(float(pos[1]), 4),
-                         "z": round(float(pos[2]), 4), "upright": d.cup_upright(c), "held": held,
-                         "presented": presented})
+            presented = held == "person" and math.dist((x, y, z), shoulder) <= 0.70
+            cups.append({"color": c, "x": round(x, 4), "y": round(y, 4), "z": round(z, 4),
+                         "upright": d.cup_upright(c), "held": held, "presented": presented})
         spot = d.timeline.spot
         return {"robot": robot, "people": people, "cups": cups, "place": None if spot is None else _point(spot)}
 
