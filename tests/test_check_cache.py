@@ -138,6 +138,22 @@ def test_a_check_after_an_edit_imports_only_what_it_needs(scripts):
     assert loaded.strip() == "[] True"
 
 
+def test_the_console_check_never_starts_the_cyclic_collector(scripts):
+    """Everything a check makes lives until the process ends; a collection after the check
+    (the report and the kept result allocate enough to start one) walked all of it: 0.1 s
+    of a 10,000-statement check."""
+    (scripts / "many.play").write_text("".join(f"part{i}:\n  wave\n" for i in range(300))
+                                       + 'import "nodes.py"\n' + "".join(f"part{i}\n" for i in range(300)))
+    probe = ("import atexit, gc, sys; runs = []; gc.callbacks.append(lambda phase, info: "
+             "runs.append(info['generation']) if phase == 'start' else None); "
+             "atexit.register(lambda: sys.stderr.write(f'collections: {len(runs)}\\n')); "
+             "from playful.cli.checking import console; sys.argv[0] = 'playc'; console()")
+    for _ in range(2):  # cold, then kept
+        done = subprocess.run([sys.executable, "-c", probe, "check", "many.play"], capture_output=True,
+                              text=True, env=env_for(scripts), cwd=scripts, timeout=60)
+        assert done.stdout.endswith("in 1 file\n") and done.stderr == "collections: 0\n"
+
+
 def test_an_edit_anywhere_is_checked_afresh(scripts):
     assert fast(["check", "main.play"], scripts).stdout == "no problems in 1 file\n"
     (scripts / "nodes.py").write_text("from playful import Leaf\n\nclass Other(Leaf):\n    pass\n")
