@@ -64,9 +64,12 @@ class Activation:
         if self.skip:
             self.skip -= 1
         elif replay is not None and replay[0] is root:
-            if self.unchanged(replay[1]):
+            order = self.replayed(replay[1], replay[2])
+            if order is not None:
                 self.misses = 0
-                return replay[2]
+                if order is not replay[2]:
+                    self.replay = (root, replay[1], order)
+                return order
             # a tree whose values keep changing: the next try 2, 4, 8 ... 64 ticks later
             self.misses = min(self.misses + 1, MAX_MISSES)
             self.skip = (1 << self.misses) - 1
@@ -80,29 +83,47 @@ class Activation:
         self.replay = (root, schedule, order) if valid else None
         return order
 
-    def unchanged(self, schedule: list) -> bool:
-        """Evaluate the last walk's schedule in its order: True when every machine stays in
-        its state and every priority is the one found then; False at the first difference
-        (what raised is a fault already)."""
+    def replayed(self, schedule: list, order: list[LeafInstance]) -> list[LeafInstance] | None:
+        """Evaluate the last walk's schedule in its order. Every machine stays in its state
+        and every instance stays active or inactive: the last walk's leaves (``order``), with
+        the children of a composite that has only leaves ranked again where their priorities
+        changed. Else (a switch, an (in)activation, another priority above a composite, a
+        fault): None, at the first difference."""
+        dirty = None
         for entry in schedule:
             if type(entry) is tuple:
-                inst, last = entry
+                inst, last, group, position = entry
                 try:
-                    if priority_of(inst) != last:
-                        return False
+                    priority = priority_of(inst)
                 except BaseException as exc:  # an evaluation raised anything, or returned the wrong type
                     self.fault(inst, exc)
-                    return False
+                    return None
+                if group is None or priority is None or last is None:
+                    if priority != last:
+                        return None
+                    continue
+                rank = -priority
+                ranks = group[2]
+                if rank != ranks[position]:
+                    ranks[position] = rank
+                    if dirty is None:
+                        dirty = {}
+                    dirty[id(group)] = group
             else:  # a machine: its current state's transitions, none taken
                 inst = entry.slots[entry.current].instances[0]
                 try:
                     for _, condition in inst.statement.transitions:
                         if condition(inst):
-                            return False
+                            return None
                 except BaseException as exc:  # user code: anything it raises is a fault
                     self.fault(inst, exc)
-                    return False
-        return True
+                    return None
+        if dirty is None:
+            return order
+        order = order[:]
+        for start, nodes, ranks in dirty.values():  # as the walk ranks them
+            order[start:start + len(nodes)] = [nodes[n] for n in sorted(range(len(ranks)), key=ranks.__getitem__)]
+        return order
 
     def walk(self, root: Composite, now: float, schedule: list | None) -> list[LeafInstance]:
         """The active leaves, walking the tree; what it evaluates goes to ``schedule`` (if any).
@@ -133,6 +154,7 @@ class Activation:
                 plan = comp.plan = _plan(comp)
             nodes: list = []
             ranks: list = []  # -priority of each node: the sort key, as it always was
+            evaluated = [] if record is not None else None  # (instance, priority, its place in nodes)
             composites = False
             unsorted = False
             last = -math.inf
@@ -152,8 +174,8 @@ class Activation:
                                 priority = priority_of(inst)
                             except BaseException as exc:  # an evaluation raised anything, or returned the wrong type
                                 self.fault(inst, exc)
-                            if record is not None:
-                                record((inst, priority))
+                            if evaluated is not None:
+                                evaluated.append((inst, priority, len(nodes)))
                         if priority is None:
                             if inst.active is not False:
                                 set_active(inst, False)
@@ -170,6 +192,10 @@ class Activation:
                     if rank < last:  # exactly when the stable sort below would move something
                         unsorted = True
                     last = rank
+            if evaluated:  # a composite of leaves only can be ranked again without a walk
+                group = None if composites else (len(order), nodes, ranks)
+                for inst, priority, position in evaluated:
+                    record((inst, priority, group, position))
             if unsorted:  # stable: the same order as sorting (rank, declaration order) pairs
                 nodes = [nodes[n] for n in sorted(range(len(ranks)), key=ranks.__getitem__)]
             if not composites:
