@@ -195,7 +195,8 @@ def _apollo_row(mode: str, results: list[dict], duration: float, spread: bool = 
         return text + (f" ({min(values):{fmt}}-{max(values):{fmt}})" if spread else "")
 
     events = "; ".join(f"{r['grasped'] or '-'}, {r['released'] or '-'}" for r in results[:3])
-    return [mode, cell([duration / r["run"] for r in results], ".1f", "x"), cell([r["physics"] for r in results], ".2f"),
+    return [mode, cell([duration / r["run"] for r in results], ".1f", "x"),
+            cell([r["physics"] for r in results], ".2f"),
             cell([r["raw"] for r in results], ".2f"), cell([duration / r["raw"] for r in results], ".1f", "x"),
             cell([(r["run"] - r["physics"]) / r["physics"] for r in results], ".2f", "x"),
             cell([None if r.get("mirror") is None else 100 * r["mirror"] for r in results], ".2f"),
@@ -722,7 +723,8 @@ def _import_from(checkout: Path) -> None:
     import importlib.util
     from importlib.machinery import PathFinder
 
-    parts = {f"playful.{name}": checkout / name for name in ("stdlib", "cli") if (checkout / name / "__init__.py").exists()}
+    parts = {f"playful.{name}": checkout / name for name in ("stdlib", "cli")
+             if (checkout / name / "__init__.py").exists()}
 
     class Finder:
         @staticmethod

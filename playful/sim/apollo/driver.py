@@ -131,7 +131,8 @@ class ApolloDriver:
         self.mocap = {(n, part): m.body_mocapid[m.body(f"{n}_{part}").id] for n in people
                       for part in scene.PERSON_PARTS}
         #: Per person and arm: the mocap rows of (upper arm, forearm) and of the hand.
-        self._arm_rows = {(n, side): (_span([self.mocap[(n, part)] for part in parts[:2]]), int(self.mocap[(n, parts[2])]))
+        self._arm_rows = {(n, side): (_span([self.mocap[(n, part)] for part in parts[:2]]),
+                                      int(self.mocap[(n, parts[2])]))
                           for n in people for side, (parts, _) in self._ARM_PARTS.items()}
         self._segment_pos = np.zeros((2, 3))
         self.person_body = {m.body(f"{n}_{part}").id: n for n in people for part in scene.PERSON_PARTS}
