@@ -156,6 +156,7 @@ class NaoDriver:
         d.qpos[self.q_motors] = self.command
         d.ctrl[self.act_motors] = self.command
         d.ctrl[self.act_z] = self.torso_height_offset(self.command)
+        self._torso_z = min(0.03, max(-0.12, float(d.ctrl[self.act_z])))  # base_z's target while the legs rest
         mujoco.mj_forward(m, d)
 
     def _views(self, m: mujoco.MjModel, d: mujoco.MjData) -> None:
@@ -176,6 +177,10 @@ class NaoDriver:
                                                                         "ShoulderPitch")) for side in ("L", "R"))
         self._height_joints = tuple((self.index[side + "HipPitch"], self.index[side + "KneePitch"])
                                     for side in ("L", "R"))
+        self._i_x, self._i_y = int(self.q_x), int(self.q_y)
+        self._clearance = Clearance.of(self, m)
+        self._clear = (0.0, 0.0, -1.0)  # (x, y, free radius squared) of the base: none yet
+        self._rescan = 0  # the tick from which the clearance is measured again
 
     def _under(self, body: int, root: int) -> bool:
         while body > 0:
@@ -205,8 +210,8 @@ class NaoDriver:
         revision, pose = self._pose
         if revision != self.revision:
             q = self._qpos
-            yaw = float(q[self.q_yaw])
-            pose = float(q[self.q_x]), float(q[self.q_y]), math.atan2(math.sin(yaw), math.cos(yaw))
+            yaw = float(q[self._i_yaw])
+            pose = float(q[self._i_x]), float(q[self._i_y]), math.atan2(math.sin(yaw), math.cos(yaw))
             self._pose = (self.revision, pose)
         return pose
 
@@ -323,18 +328,19 @@ class NaoDriver:
         # Posture transitions and the kick.
         if self.kick_state is not None:
             self._kick_update(period)
-        self._rate_limit(period)
+        body_moved = self._rate_limit(period)
         if not self.posture_settled and np.all(np.abs(self.target[self._legs] - self.command[self._legs]) < 1e-9):
             q = d.qpos[self.q_motors[self._legs]]
             if np.all(np.abs(q - self.command[self._legs]) < 0.08):
                 self.posture_settled = True
                 self._emit("posture", posture=self.posture)
         vx, vy, wz = self._walk_base(period)
-        command = self.command.tolist()
         self._ctrl_motors[:] = self.command
-        self._gait(period, vx, vy, wz, command)
-        ctrl = self._ctrl
-        ctrl[self._i_z] = min(0.03, max(-0.12, self.torso_height_offset(command)))
+        if vx or vy or wz or self.gait_amp:  # else the gait rests (its amplitude is 0 and stays 0)
+            self._gait(period, vx, vy, wz, self.command.tolist())
+        if body_moved:  # the legs' commands, hence the torso's height, change only then
+            self._torso_z = min(0.03, max(-0.12, self.torso_height_offset(self.command.tolist())))
+        self._ctrl[self._i_z] = self._torso_z
         mujoco.mj_step(m, d, steps)
         # Positions of the new state for cameras, rays and renderers.
         mujoco.mj_kinematics(m, d)
@@ -343,10 +349,11 @@ class NaoDriver:
         self.revision += 1
         self._contacts()
 
-    def _rate_limit(self, period: float) -> None:
+    def _rate_limit(self, period: float) -> bool:
         """Move each motor's command toward its target by at most ``vmax * fraction * period``.
         The body's motors rest at their targets most of the time: then only the head's two
-        are moved, as plain floats (the same arithmetic as the vectorised update)."""
+        are moved, as plain floats (the same arithmetic as the vectorised update). True when
+        the body's commands were updated too."""
         if self._body_moving:
             command = self.command
             delta = self.target - command
@@ -354,12 +361,13 @@ class NaoDriver:
             command += np.minimum(np.maximum(delta, -limit), limit)  # np.clip, without its overhead
             body = self._body
             self._body_moving = bool((command[body] != self.target[body]).any())
-            return
+            return True
         command, target, fraction = self.command, self.target, self.fraction
         for i in (0, 1):
             c = float(command[i])
             limit = self._vmax_head[i] * float(fraction[i]) * period
             command[i] = c + min(max(float(target[i]) - c, -limit), limit)
+        return False
 
     def _walk_base(self, period: float) -> tuple[float, float, float]:
         """The walking base: acceleration limits toward the (clipped) command, body -> world into
@@ -401,7 +409,25 @@ class NaoDriver:
             ctrl[shoulder] = command[shoulder] + 2.0 * sw
 
     def _contacts(self) -> None:
-        """``bump`` events when the robot starts touching an obstacle (the base pushes, it cannot fall)."""
+        """``bump`` events when the robot starts touching an obstacle (the base pushes, it cannot fall).
+        While the base stays within the free radius of where the obstacles were last measured from,
+        no robot geom can reach one: the contact list is not read."""
+        q = self._qpos
+        x, y = float(q[self._i_x]), float(q[self._i_y])
+        ax, ay, free2 = self._clear
+        dx, dy = x - ax, y - ay
+        if dx * dx + dy * dy < free2:
+            if self.contacts_with:
+                self.contacts_with = set()
+            return
+        if self._clearance is not None and self.ticks >= self._rescan:
+            free = self._clearance.free(x, y)
+            if free > 0.0:
+                self._clear = (x, y, free * free)
+                if self.contacts_with:
+                    self.contacts_with = set()
+                return
+            self._rescan = self.ticks + 10  # near an obstacle: read the contacts, measure again later
         d = self.data
         touching = set()
         if d.ncon:
@@ -419,6 +445,95 @@ class NaoDriver:
     def _emit(self, ev: str, **fields) -> None:
         if self.events is not None:
             self.events(ev, **fields)
+
+
+class Clearance:
+    """How far the robot's base can move before any robot geom could touch an obstacle: the
+    obstacles' footprints in the plane (boxes turned about z, upright cylinders) and a bound on
+    the robot's reach from its base's (x, y) whatever its joints' angles."""
+
+    MARGIN = 0.01  # m kept beyond the bound
+
+    def __init__(self, reach: float, boxes: tuple, circles: tuple) -> None:
+        self.reach = reach
+        self.boxes = boxes      # (x, y, cos yaw, sin yaw, half x, half y)
+        self.circles = circles  # (x, y, radius)
+
+    @classmethod
+    def of(cls, driver: NaoDriver, m: mujoco.MjModel) -> Clearance | None:
+        """The clearance of the driver's scene, or None when the model is not of the shape the
+        bound covers (then the contacts are read every period)."""
+        reach = _robot_reach(m, driver.torso_body)
+        if reach is None or np.any(m.geom_margin > 0) or np.any(m.geom_gap > 0):
+            return None
+        boxes, circles = [], []
+        for g in np.flatnonzero(driver.obstacle_geom).tolist():
+            w, x, y, z = m.geom_quat[g].tolist()
+            if x or y:
+                return None  # tilted: not a footprint in the plane
+            gx, gy = m.geom_pos[g, :2].tolist()
+            size = m.geom_size[g].tolist()
+            if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX:
+                yaw = 2 * math.atan2(z, w)
+                boxes.append((gx, gy, math.cos(yaw), math.sin(yaw), size[0], size[1]))
+            elif m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CYLINDER:
+                circles.append((gx, gy, size[0]))
+            else:
+                return None
+        return cls(reach, tuple(boxes), tuple(circles))
+
+    def free(self, x: float, y: float) -> float:
+        """How far (m) the base at (x, y) can move with no robot geom reaching an obstacle
+        (<= 0: it may touch one now)."""
+        nearest = math.inf
+        for ox, oy, c, s, hx, hy in self.boxes:
+            dx, dy = x - ox, y - oy
+            lx, ly = abs(c * dx + s * dy) - hx, abs(-s * dx + c * dy) - hy
+            nearest = min(nearest, math.hypot(max(lx, 0.0), max(ly, 0.0)) if lx > 0.0 or ly > 0.0 else 0.0)
+        for ox, oy, r in self.circles:
+            nearest = min(nearest, math.hypot(x - ox, y - oy) - r)
+        return nearest - self.reach - self.MARGIN
+
+
+_HINGE, _BALL = int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_BALL)
+
+
+def _robot_reach(m: mujoco.MjModel, torso: int) -> float | None:
+    """A bound (m) on the distance in the plane from the base's (x, y) to any point of any robot
+    geom, at any joint angles: along each body's chain, its offset from its parent, twice each
+    hinge's anchor offset, and the geom's offset and bounding radius. None when the tree has
+    joints the bound does not cover (below the torso only hinges and balls; the torso on world
+    slides along x and y, then a hinge)."""
+    if m.body_parentid[torso] != 0 or m.body_quat[torso].tolist() != [1.0, 0.0, 0.0, 0.0]:
+        return None
+    base = [j for j in range(m.njnt) if m.jnt_bodyid[j] == torso]
+    slides = [j for j in base if int(m.jnt_type[j]) == int(mujoco.mjtJoint.mjJNT_SLIDE)]
+    hinges = [j for j in base if int(m.jnt_type[j]) == _HINGE]
+    if base != slides + hinges or [m.jnt_axis[j].tolist() for j in slides][:2] != [[1, 0, 0], [0, 1, 0]]:
+        return None
+    if m.qpos0[m.jnt_qposadr[slides[:2]]].any():
+        return None  # the base's (x, y) would not be qpos's
+    if any(m.jnt_axis[j].tolist() not in ([0, 0, 1], [1, 0, 0], [0, 1, 0]) for j in slides):
+        return None
+    chain = {torso: float(np.linalg.norm(m.body_pos[torso, :2]))  # the base's (x, y) is qpos's plus this
+             + 2 * sum(float(np.linalg.norm(m.jnt_pos[j])) for j in hinges)}
+    for b in range(torso + 1, m.nbody):  # parents come before their children
+        parent = int(m.body_parentid[b])
+        if parent not in chain:
+            continue
+        joints = [j for j in range(m.njnt) if m.jnt_bodyid[j] == b]
+        if any(int(m.jnt_type[j]) not in (_HINGE, _BALL) for j in joints):
+            return None
+        chain[b] = (chain[parent] + float(np.linalg.norm(m.body_pos[b]))
+                    + 2 * sum(float(np.linalg.norm(m.jnt_pos[j])) for j in joints))
+    reach = 0.0
+    for g in range(m.ngeom):
+        b = int(m.geom_bodyid[g])
+        if b in chain:
+            if int(m.geom_type[g]) == int(mujoco.mjtGeom.mjGEOM_PLANE):
+                return None
+            reach = max(reach, chain[b] + float(np.linalg.norm(m.geom_pos[g])) + float(m.geom_rbound[g]))
+    return reach
 
 
 _PITCH_YAWS = tuple(_PITCH_TABLE[:, 0].tolist())
