@@ -30,6 +30,13 @@ VY_MAX = 0.07
 WZ_MAX = 0.5
 ACCEL = 0.3        # m/s^2
 ACCEL_YAW = 1.5    # rad/s^2
+_GAIT_RATE = 2 * math.pi * 1.8  # rad/s of the gait's phase (1.8 Hz)
+_TAU = 2 * math.pi
+
+def _limited(change: float, limit: float) -> float:
+    """``min(max(change, -limit), limit)`` (``change`` is not NaN)."""
+    return limit if change > limit else -limit if change < -limit else change
+
 
 def clamp(value: float, low: float, high: float, fallback: float) -> float:
     """``value`` clipped to [low, high]; ``fallback`` when it is NaN (nothing reaches MuJoCo as NaN)."""
@@ -362,23 +369,24 @@ class NaoDriver:
             body = self._body
             self._body_moving = bool((command[body] != self.target[body]).any())
             return True
-        command, target, fraction = self.command, self.target, self.fraction
-        for i in (0, 1):
-            c = float(command[i])
-            limit = self._vmax_head[i] * float(fraction[i]) * period
-            command[i] = c + min(max(float(target[i]) - c, -limit), limit)
+        (c0, c1), (t0, t1), (f0, f1) = self.command[:2].tolist(), self.target[:2].tolist(), self.fraction[:2].tolist()
+        v0, v1 = self._vmax_head
+        self.command[:2] = (c0 + _limited(t0 - c0, v0 * f0 * period), c1 + _limited(t1 - c1, v1 * f1 * period))
         return False
 
     def _walk_base(self, period: float) -> tuple[float, float, float]:
         """The walking base: acceleration limits toward the (clipped) command, body -> world into
         the ``walk_*`` actuators; the body-frame velocity now."""
         walk = self.walk
-        wanted = walk.command if self.can_walk else (0.0, 0.0, 0.0)
+        if self.posture == "stand" and self.posture_settled and self.kick_state is None:  # can_walk
+            wx, wy, wz_ = walk.command
+        else:
+            wx = wy = wz_ = 0.0
         lim, lim_yaw = ACCEL * period, ACCEL_YAW * period
         vx, vy, wz = walk.velocity
-        vx += min(max(wanted[0] - vx, -lim), lim)
-        vy += min(max(wanted[1] - vy, -lim), lim)
-        wz += min(max(wanted[2] - wz, -lim_yaw), lim_yaw)
+        vx += _limited(wx - vx, lim)
+        vy += _limited(wy - vy, lim)
+        wz += _limited(wz_ - wz, lim_yaw)
         walk.velocity = (vx, vy, wz)
         yaw = float(self._qpos[self._i_yaw])
         c, s = math.cos(yaw), math.sin(yaw)
@@ -390,23 +398,39 @@ class NaoDriver:
 
     def _gait(self, period: float, vx: float, vy: float, wz: float, command: list[float]) -> None:
         """Cosmetic gait: leg swing in phase with the walk speed (the base carries the robot),
-        added to the legs' and shoulders' actuators (``command``: the motors' commands)."""
-        amp_goal = min(1.0, max(abs(vx) / 0.1, abs(vy) / VY_MAX, abs(wz) / WZ_MAX))
-        self.gait_amp += max(-4 * period, min(4 * period, amp_goal - self.gait_amp))
-        if self.gait_amp <= 1e-3:
+        added to the legs' and shoulders' actuators (``command``: the motors' commands).
+        Plain comparisons in place of ``min``/``max``: the same values (nothing here is NaN)."""
+        amp_goal = abs(vx) / 0.1
+        other = abs(vy) / VY_MAX
+        if other > amp_goal:
+            amp_goal = other
+        other = abs(wz) / WZ_MAX
+        if other > amp_goal:
+            amp_goal = other
+        if amp_goal > 1.0:
+            amp_goal = 1.0
+        step, amp = 4 * period, self.gait_amp
+        change = amp_goal - amp
+        amp += step if change > step else -step if change < -step else change
+        self.gait_amp = amp
+        if amp <= 1e-3:
             return
-        self.gait_phase = (self.gait_phase + 2 * math.pi * 1.8 * period) % (2 * math.pi)
-        phase, amp = self.gait_phase, self.gait_amp
+        self.gait_phase = phase = (self.gait_phase + _GAIT_RATE * period) % _TAU
         swing = 0.10 * amp * math.cos(phase) * (1.0 if vx >= -1e-3 else -1.0)
         ctrl = self._ctrl_motors
         sin = math.sin(phase)
-        lifts = (max(0.0, sin), max(0.0, -sin))
-        for (ih, ik, ia, shoulder), lift, sw in zip(self._gait_joints, lifts, (swing, -swing)):
-            lift *= amp
-            ctrl[ih] = command[ih] + (-0.25 * lift - sw)
-            ctrl[ik] = command[ik] + 0.50 * lift
-            ctrl[ia] = command[ia] + (-0.25 * lift + sw)
-            ctrl[shoulder] = command[shoulder] + 2.0 * sw
+        (lh, lk, la, ls), (rh, rk, ra, rs) = self._gait_joints
+        lift = (sin if sin > 0.0 else 0.0) * amp
+        ctrl[lh] = command[lh] + (-0.25 * lift - swing)
+        ctrl[lk] = command[lk] + 0.50 * lift
+        ctrl[la] = command[la] + (-0.25 * lift + swing)
+        ctrl[ls] = command[ls] + 2.0 * swing
+        lift = (-sin if sin < 0.0 else 0.0) * amp
+        swing = -swing
+        ctrl[rh] = command[rh] + (-0.25 * lift - swing)
+        ctrl[rk] = command[rk] + 0.50 * lift
+        ctrl[ra] = command[ra] + (-0.25 * lift + swing)
+        ctrl[rs] = command[rs] + 2.0 * swing
 
     def _contacts(self) -> None:
         """``bump`` events when the robot starts touching an obstacle (the base pushes, it cannot fall).

@@ -43,6 +43,16 @@ class Sighting:
     ang_y: float                          # rad, + = up
     distance: float                       # m from the camera along the ray
 
+    @classmethod
+    def _of(cls, color: str, position: tuple[float, float, float], camera: str, u: float, v: float,
+            ang_x: float, ang_y: float, distance: float) -> Sighting:
+        """The same sighting as ``Sighting(...)`` gives, made without the frozen ``__init__``'s
+        eight ``object.__setattr__`` calls (perception makes one per ball seen)."""
+        sighting = object.__new__(cls)
+        sighting.__dict__.update(color=color, position=position, camera=camera, u=u, v=v, ang_x=ang_x,
+                                 ang_y=ang_y, distance=distance)
+        return sighting
+
 
 class CameraModel:
     """Pinhole model of one head camera at the current state of MjData."""
@@ -56,6 +66,8 @@ class CameraModel:
         self.tan_x = (width / 2) / self.f
         self.tan_y = (height / 2) / self.f
         self._pose: tuple | None = None  # (driver revision, position, rotation), read once per state
+        data = driver.data
+        self._xpos, self._xmat = data.cam_xpos[cam_id], data.cam_xmat[cam_id]  # views, fixed for MjData's life
 
     def pose(self) -> tuple[tuple[float, float, float], tuple[float, ...]]:
         """(position, camera-to-world rotation, row-major) now as plain floats, read from MjData
@@ -63,9 +75,7 @@ class CameraModel:
         revision = self.driver.revision
         cached = self._pose
         if cached is None or cached[0] != revision:
-            d = self.driver.data
-            cached = self._pose = (revision, tuple(d.cam_xpos[self.cam].tolist()),
-                                   tuple(d.cam_xmat[self.cam].tolist()))
+            cached = self._pose = (revision, tuple(self._xpos.tolist()), tuple(self._xmat.tolist()))
         return cached[1], cached[2]
 
     def frame(self) -> tuple[np.ndarray, np.ndarray]:
@@ -98,8 +108,8 @@ class CameraModel:
 
     def sighting(self, color: str, u: float, v: float) -> Sighting | None:
         """Back-project pixel (u, v) onto the ball plane."""
-        c, r = self.pose()
-        return back_project(c, r, self.width, self.height, self.name, color, u, v)
+        (cx, cy, cz), r = self.pose()
+        return _ground_sighting(cx, cy, cz, r, self.f, self.width, self.height, self.name, color, u, v)
 
 
 def _to_camera(r, dx: float, dy: float, dz: float) -> tuple[float, float, float]:
@@ -117,15 +127,21 @@ def back_project(position, rotation, width: int, height: int, camera: str, color
     horizon)."""
     cx, cy, cz = (float(value) for value in position)
     r = rotation if len(rotation) == 9 else np.asarray(rotation, dtype=float).reshape(9).tolist()
-    f = (height / 2) / math.tan(FOVY / 2)
+    return _ground_sighting(cx, cy, cz, r, (height / 2) / math.tan(FOVY / 2), width, height, camera, color, u, v)
+
+
+def _ground_sighting(cx: float, cy: float, cz: float, r, f: float, width: int, height: int, camera: str,
+                     color: str, u: float, v: float) -> Sighting | None:
+    """:func:`back_project` of a camera at (cx, cy, cz) with rotation ``r`` (9 floats, row-major)
+    and focal length ``f`` (pixels)."""
     x, y = (u - width / 2) / f, -(v - height / 2) / f
     # direction = R (x, y, -1)
     dx, dy, dz = r[0] * x + r[1] * y - r[2], r[3] * x + r[4] * y - r[5], r[6] * x + r[7] * y - r[8]
     if dz > -1e-6:
         return None  # at or above the horizon: no ground intersection
     t = (scene.BALL_RADIUS - cz) / dz
-    return Sighting(color, (cx + t * dx, cy + t * dy, scene.BALL_RADIUS), camera, float(u), float(v),
-                    math.atan(x), math.atan(y), t * math.sqrt(dx * dx + dy * dy + dz * dz))
+    return Sighting._of(color, (cx + t * dx, cy + t * dy, scene.BALL_RADIUS), camera, float(u), float(v),
+                        math.atan(x), math.atan(y), t * math.sqrt(dx * dx + dy * dy + dz * dz))
 
 
 class Perception:
@@ -193,6 +209,7 @@ class GeometricPerception(Perception):
         self.dropout = dropout
         self._geomid = np.zeros(1, dtype=np.int32)
         self._ray = (np.zeros(3), np.zeros(3))  # mj_ray's start and direction
+        self._ball_xpos = {c: driver.data.xpos[b] for c, b in driver.ball_bodies.items()}  # views
 
     def detection_probability(self, distance: float) -> float:
         near = 1.0 - self.dropout
@@ -207,10 +224,10 @@ class GeometricPerception(Perception):
         (cx, cy, cz), r = camera.pose()
         start, direction = self._ray
         start[:] = cx, cy, cz
-        xpos = d.xpos
+        ball_xpos = self._ball_xpos
         out = []
         for color in colors:
-            px, py, pz = xpos[driver.ball_bodies[color]].tolist()
+            px, py, pz = ball_xpos[color].tolist()
             rx, ry, rz = px - cx, py - cy, pz - cz
             dist = math.sqrt(rx * rx + ry * ry + rz * rz)
             lx, ly, lz = _to_camera(r, rx, ry, rz)
