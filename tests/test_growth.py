@@ -16,7 +16,7 @@ import pytest
 
 from playful.check import check_file
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("timing")]  # one after another, on one worker
 LIMIT = 2.5
 
 

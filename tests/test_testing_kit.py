@@ -47,6 +47,7 @@ def test_path_patterns(pattern, path, matches):
 
 # -- the fake robot ------------------------------------------------------------------------------
 
+@pytest.mark.xdist_group("timing")  # a wall-clock bound: not beside another timing test
 def test_algorithm2_reaches_the_ball_on_the_fake_nao_for_every_seed():
     for seed in range(6):
         run = chase(seed, duration=30)

@@ -141,6 +141,7 @@ def test_request_stop_ends_a_lock_step_run_after_the_current_tick():
     assert events[-1]["ev"] == "stop" and events[-1]["t"] == 2.0
 
 
+@pytest.mark.xdist_group("timing")  # a wall-clock bound: not beside another timing test
 def test_request_stop_while_waiting_for_the_wall_clock_is_prompt():
     engine = hello_engine(frequency=0.5, duration=30.0)  # 2 s between ticks
     timer = threading.Timer(0.3, engine.request_stop, args=("interrupt",))
