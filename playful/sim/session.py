@@ -15,6 +15,7 @@ at the engine time of the tick in which they happen.
 
 from __future__ import annotations
 
+import gc
 import math
 import sys
 import time
@@ -44,6 +45,9 @@ class SimSession:
         backend.set_event_sink(engine.trace.event)
         backend.attach(engine)
         engine.after_tick.append(self.after_tick)
+        # What the program, the model and the engine made is here to stay: out of the cyclic
+        # collector's way until the run ends (a full pass over it would cost a few ticks' physics).
+        gc.freeze()
 
     def after_tick(self, engine) -> None:
         t = engine.clock.now
@@ -89,6 +93,7 @@ class SimSession:
             if self.viewer is not None:
                 self.viewer.close()
             self.backend.close()
+            gc.unfreeze()
 
     @property
     def wall_seconds(self) -> float:

@@ -166,12 +166,13 @@ class ApolloBackend(Backend):
         import mujoco
 
         from ..recording import add_marks
+        from ..rendering import picture_renderer
 
         d = self.driver
         if self._frame is None or self._frame[0].width != width or self._frame[0].height != height:
             self._close_frame()
-            renderer = self._renderer(height, width)
-            renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = int(self.settings.get("record_shadows", True))
+            renderer = picture_renderer(self.driver.model, width, height,
+                                        shadows=self.settings.get("record_shadows", True))
             camera = mujoco.MjvCamera()
             camera.type = mujoco.mjtCamera.mjCAMERA_FREE
             camera.azimuth, camera.elevation, camera.distance = 245.0, -18.0, 2.6
@@ -193,23 +194,18 @@ class ApolloBackend(Backend):
         return 0.5 * centre + 0.5 * np.array((0.5, -0.05, 1.15))
 
     def head_camera(self, width: int, height: int):
-        """The head camera's RGB image now (the video's inset, the web view's picture)."""
+        """The head camera's RGB image now (the video's inset, the web view's picture): a picture to
+        look at, without shadows (a robot's camera image)."""
+        from ..rendering import picture_renderer
+
         renderer = getattr(self, "_head", None)
         if renderer is None or renderer.width != width or renderer.height != height:
             if renderer is not None:
                 renderer.close()
-            renderer = self._head = self._renderer(height, width)
+            renderer = self._head = picture_renderer(self.driver.model, width, height,
+                                                     what="the head camera's picture")
         renderer.update_scene(self.driver.data, camera=self.driver.camera)
         return renderer.render()
-
-    def _renderer(self, height: int, width: int):
-        import mujoco
-
-        self.driver.model.vis.quality.offsamples = 0  # MSAA doubles the cost of a frame in software GL
-        try:
-            return mujoco.Renderer(self.driver.model, height, width)
-        except Exception as exc:
-            raise SimError(f"--record needs headless OpenGL (MUJOCO_GL=egl or osmesa): {exc}") from None
 
     def viewer_target(self):
         return self.driver.model, self.driver.data
