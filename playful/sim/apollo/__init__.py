@@ -67,6 +67,9 @@ def _point(p) -> list[float]:
     return [round(x, 4), round(y, 4), round(z, 4)]
 
 
+_RIGHT_SHOULDER = _point(scene.SHOULDER["right"])  # fixed on the torso
+
+
 class ApolloBackend(Backend):
     """The MuJoCo Apollo: ``robot`` for the leaves, lock-step ``step``, ground-truth ``sample``."""
 
@@ -91,6 +94,7 @@ class ApolloBackend(Backend):
         self._k = 0
         self._frequency: float | None = None
         self._frame = None
+        self._rounded: dict[str, dict[str, tuple]] = {}  # per person and point: (triple, rounded)
 
     # ------------------------------------------------------------------ lock-step
 
@@ -123,11 +127,10 @@ class ApolloBackend(Backend):
         shoulder = scene.SHOULDER["right"]
         robot = {"head_pan": round(pan, 4), "head_tilt": round(tilt, 4), "camera": _point(camera),
                  "gaze": _point(gaze), "right_hand": _point(data.site_xpos[d.arms["right"]["site"]]),
-                 "right_shoulder": _point(shoulder), "left_hand": _point(data.site_xpos[d.arms["left"]["site"]]),
+                 "right_shoulder": list(_RIGHT_SHOULDER),
+                 "left_hand": _point(data.site_xpos[d.arms["left"]["site"]]),
                  "hand_closed": d.hand_closed("right"), "holding": d.holding}
-        people = [{"name": p.name, **{k: _point(p.points[k]) for k in ("head", "shoulder", "elbow", "hand",
-                                                                           "right_hand")}}
-                  for p in d.timeline.people]
+        people = [self._person_sample(p) for p in d.timeline.people]
         cups = []
         for c in d.cups:
             x, y, z = d.cup_position(c).tolist()
@@ -137,6 +140,21 @@ class ApolloBackend(Backend):
                          "upright": d.cup_upright(c), "held": held, "presented": presented})
         spot = d.timeline.spot
         return {"robot": robot, "people": people, "cups": cups, "place": None if spot is None else _point(spot)}
+
+    PERSON_POINTS = ("head", "shoulder", "elbow", "hand", "right_hand")
+
+    def _person_sample(self, person) -> dict[str, Any]:
+        """A person's part of a sample: their points rounded, each rounded again only when it moved
+        (``Person.points`` keeps the triple of a point that did not)."""
+        kept = self._rounded.setdefault(person.name, {})
+        out: dict[str, Any] = {"name": person.name}
+        for k in self.PERSON_POINTS:
+            point = person.points[k]
+            hit = kept.get(k)
+            if hit is None or hit[0] is not point:
+                hit = kept[k] = (point, _point(point))
+            out[k] = list(hit[1])
+        return out
 
     def safe_posture(self, max_seconds: float = 2.0, on_step=None) -> None:
         """Both arms home (a held cup stays held), the head forward."""

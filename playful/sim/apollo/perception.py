@@ -174,10 +174,13 @@ class Perception:
         for person in self.driver.timeline.people:
             pts = person.points
             geoms = self.person_geoms[person.name]
-            draws = self.noise * self.rng.normal(0.0, 1.0, (5, 3))  # whether seen or not: runs stay comparable
+            draws = self.rng.normal(0.0, 1.0, (5, 3))  # whether seen or not: runs stay comparable
             if not any(self.visible(pts[k], geoms) for k in ("head", "hand", "right_hand", "shoulder")):
                 continue
-            noisy = (np.array([pts[k] for k in self.SKELETON]) + draws).tolist()
+            noise = self.noise
+            # point + noise * draw, in floats (the same IEEE operations numpy would do elementwise)
+            noisy = [(x + noise * a, y + noise * b, z + noise * c)
+                     for (x, y, z), (a, b, c) in zip([pts[k] for k in self.SKELETON], draws.tolist())]
             rounded = [(round(x, 5), round(y, 5), round(z, 5)) for x, y, z in noisy]
             out.append(PersonSighting(person.name, *rounded, distance=round(math.hypot(noisy[0][0], noisy[0][1]), 5)))
         return out
