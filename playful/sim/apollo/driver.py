@@ -164,6 +164,7 @@ class ApolloDriver:
             inertia = full[arm["dadr"], arm["dadr"]]
             kp, kd = OMEGA ** 2 * inertia, 2 * ZETA * OMEGA * inertia
             arm["kd"] = kd
+            arm["kd_floats"] = kd.tolist()
             for i, act in enumerate(arm["act"]):
                 m.actuator_gainprm[act, 0] = kp[i]
                 m.actuator_biasprm[act, 1] = -kp[i]
@@ -370,26 +371,30 @@ class ApolloDriver:
         self._contacts()
 
     def _arm_commands(self, period: float) -> None:
+        """Each moving arm's desired state a step towards its target, and its feed-forward. In
+        plain floats: the same IEEE operations numpy would do elementwise, without its per-call cost
+        on seven joints."""
         d = self.data
         if self._vmax_period[0] != period:
-            self._vmax_period = (period, self.vmax * period)
+            self._vmax_period = (period, (self.vmax * period).tolist())
         lim = self._vmax_period[1]
         for side, arm in self.arms.items():
-            old = self.desired[side]
             if self._settled.get(side, 0) > 0:  # holding still: bias and command as they were
                 self._settled[side] -= 1
                 continue
-            delta = self.target[side] - old
+            old = self.desired[side].tolist()
+            delta = [t - o for t, o in zip(self.target[side].tolist(), old)]
             # One factor for all joints: the desired state moves straight towards the target.
-            over = max(map(abs, (delta / lim).tolist()))
+            over = max([abs(x / v) for x, v in zip(delta, lim)])
             still = over == 0.0
-            new = old + (delta / over if over > 1.0 else delta)
-            self.desired[side] = new
+            new = [o + x / over for o, x in zip(old, delta)] if over > 1.0 else [o + x for o, x in zip(old, delta)]
+            self.desired[side] = np.array(new)
             ds = arm["ds"]
             d.ctrl[arm["as"]] = new
             # Inverse-dynamics feed-forward: gravity and Coriolis now, and the damping term's
             # desired velocity (the actuator's bias only sees -Kd qd).
-            d.qfrc_applied[ds] = d.qfrc_bias[ds] + arm["kd"] * ((new - old) / period)
+            d.qfrc_applied[ds] = [b + k * ((n - o) / period)
+                                  for b, k, n, o in zip(d.qfrc_bias[ds].tolist(), arm["kd_floats"], new, old)]
             if still and max(map(abs, d.qvel[ds].tolist())) < 1e-3:
                 self._settled[side] = SETTLED_TICKS
 

@@ -188,6 +188,7 @@ class Timeline:
         self.wobble = rng.uniform(0, 2 * math.pi, 3)
         self.spot_draws = rng.uniform(0, 1, (64, 2))
         self.wave_phase = rng.uniform(0, 2 * math.pi, 2)
+        self._wave_phase = tuple(self.wave_phase.tolist())
         # State.
         self.part = {"full": "mirror", "mirror": "mirror", "handover": "handover",
                      "two_cups": "handover"}[scenario]
@@ -210,16 +211,18 @@ class Timeline:
 
     # ------------------------------------------------------------------ helpers
 
-    def _wave(self, p: Person, t: float) -> np.ndarray:
+    def _wave(self, p: Person, t: float) -> tuple[float, float, float]:
         """The left hand waving slowly between shoulder and head height (hand <= 0.3 m/s): on a
         sphere of 0.5 m around the shoulder, swinging between out to the side and forward."""
-        a, b = self.wave_phase.tolist()
+        a, b = self._wave_phase
         azimuth = 0.6 + 0.35 * math.sin(2 * math.pi / 5.0 * t + a)
         elevation = 0.22 + 0.12 * math.sin(2 * math.pi / 3.7 * t + b)
         ca, sa, ce, se = math.cos(azimuth), math.sin(azimuth), math.cos(elevation), math.sin(elevation)
-        horizontal = [ca * lv + sa * fv for lv, fv in zip(p.left.tolist(), p.forward.tolist())]
-        return np.array([s + WAVE_RADIUS * (ce * h + se * u)
-                         for s, h, u in zip(p.shoulder("left").tolist(), horizontal, (0.0, 0.0, 1.0))])
+        forward, left, shoulders, _, _ = p._axes()
+        horizontal = [ca * lv + sa * fv for lv, fv in zip(left.tolist(), forward.tolist())]
+        x, y, z = [s + WAVE_RADIUS * (ce * h + se * u)
+                   for s, h, u in zip(shoulders["left"].tolist(), horizontal, (0.0, 0.0, 1.0))]
+        return (x, y, z)
 
     def _presentation(self, t: float) -> np.ndarray:
         w = self.wobble

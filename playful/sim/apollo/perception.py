@@ -104,7 +104,10 @@ class Camera:
     def local(self, point) -> tuple[float, float, float]:
         """A world point in the camera frame (x right, y up, z backwards). Plain floats: this runs
         for every gaze evaluation, where numpy's per-call cost would dominate."""
-        _, (cx, cy, cz), r = self._now()
+        frame = self._frame
+        if frame is None or frame[0] != self.driver.ticks:
+            frame = self._now()
+        _, (cx, cy, cz), r = frame
         dx, dy, dz = float(point[0]) - cx, float(point[1]) - cy, float(point[2]) - cz
         return (r[0] * dx + r[1] * dy + r[2] * dz, r[3] * dx + r[4] * dy + r[5] * dz,
                 r[6] * dx + r[7] * dy + r[8] * dz)
