@@ -185,6 +185,8 @@ class NaoDriver:
         self._height_joints = tuple((self.index[side + "HipPitch"], self.index[side + "KneePitch"])
                                     for side in ("L", "R"))
         self._i_x, self._i_y = int(self.q_x), int(self.q_y)
+        self._i_head = tuple(int(i) for i in self.q_head)
+        self._ball_adr = tuple((c, int(self.ball_qpos[c])) for c in self.balls)  # (colour, qpos address)
         self._clearance = Clearance.of(self, m)
         self._clear = (0.0, 0.0, -1.0)  # (x, y, free radius squared) of the base: none yet
         self._rescan = 0  # the tick from which the clearance is measured again
@@ -224,7 +226,7 @@ class NaoDriver:
 
     def head(self) -> tuple[float, float]:
         q = self._qpos
-        return float(q[self.q_head[0]]), float(q[self.q_head[1]])
+        return float(q[self._i_head[0]]), float(q[self._i_head[1]])
 
     def ball_position(self, color: str) -> tuple[float, float, float]:
         adr = self.ball_qpos[color]
@@ -252,8 +254,9 @@ class NaoDriver:
         yaw = clamp(yaw, self._lower[0], self._upper[0], target[0])
         lo, hi = pitch_limits(yaw)
         target[0], target[1] = yaw, clamp(pitch, lo, hi, target[1])
-        fractions[0] = clamp(fraction, 0.01, 1.0, fractions[0])
-        fractions[1] = clamp(fraction, 0.01, 1.0, fractions[1])
+        fraction = float(fraction)
+        if fraction == fraction:  # NaN: both keep theirs (clamp's fallback)
+            fractions[0] = fractions[1] = min(max(fraction, 0.01), 1.0)
 
     def set_walk(self, vx: float, vy: float, wz: float) -> None:
         self.walk.command = (clamp(vx, *VX_RANGE, 0.0), clamp(vy, -VY_MAX, VY_MAX, 0.0),

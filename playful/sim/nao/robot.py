@@ -12,6 +12,7 @@ from .perception import Perception
 
 
 _VX_MAX = drv.VX_RANGE[1]
+_VY_MAX, _WZ_MAX = drv.VY_MAX, drv.WZ_MAX
 
 
 class Battery:
@@ -27,12 +28,12 @@ class Battery:
 
     def update(self, driver: drv.NaoDriver, seconds: float) -> bool:
         """Advance; True when the battery just became empty."""
-        if driver.sitting:
+        if driver.posture_settled and driver.posture == "sit":  # driver.sitting
             self.level = min(1.0, self.level + self.charge * seconds)
         else:
             vx, vy, wz = driver.walk.velocity
-            activity = abs(vx) / _VX_MAX + 0.5 * abs(vy) / drv.VY_MAX + 0.5 * abs(wz) / drv.WZ_MAX
-            activity += 1.0 if driver.kicking else 0.0
+            activity = abs(vx) / _VX_MAX + 0.5 * abs(vy) / _VY_MAX + 0.5 * abs(wz) / _WZ_MAX
+            activity += 1.0 if driver.kick_state is not None else 0.0  # driver.kicking
             self.level = max(0.0, self.level - self.drain * (1.0 + min(activity, 2.0)) * seconds)
         was_empty, self.empty = self.empty, self.level <= 0.0
         return self.empty and not was_empty
