@@ -19,7 +19,7 @@ EXAMPLES = Path(__file__).parent.parent / "examples" / "apollo"
 SEEDS = (0, 1)
 TABLE_TOP = 0.95  # m, SPEC §11's table (the scene's)
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("apollo_behaviors")]  # one worker: each kept run made once
 
 
 @lru_cache(maxsize=None)

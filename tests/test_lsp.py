@@ -22,7 +22,8 @@ from pygls.protocol import default_converter
 
 from playful.diagnostics.codes import REGISTRY
 
-pytestmark = pytest.mark.asyncio(loop_scope="module")
+pytestmark = [pytest.mark.asyncio(loop_scope="module"),
+              pytest.mark.xdist_group("lsp")]  # one worker: the module's server started once
 
 REPO = Path(__file__).parent.parent
 SERVER = [sys.executable, "-m", "playful.cli.playc", "lsp"]

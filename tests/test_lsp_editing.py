@@ -14,7 +14,8 @@ from pygls.exceptions import JsonRpcException
 from playful.lsp.tokens import TYPES
 from test_lsp import change_doc, client, ident, open_doc, pos, published  # noqa: F401 - the fixture
 
-pytestmark = pytest.mark.asyncio(loop_scope="module")
+pytestmark = [pytest.mark.asyncio(loop_scope="module"),
+              pytest.mark.xdist_group("lsp_editing")]  # one worker: the module's server started once
 
 LIB = textwrap.dedent("""\
     import nao

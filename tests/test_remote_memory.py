@@ -261,7 +261,10 @@ def test_the_project_table_sets_the_memory_of_a_run(tmp_path):
     here = free_endpoint()
     vocab = DATA / "vocab" / "remote_probe.py"
     (tmp_path / "greet.play").write_text(f'import "{vocab}"\n\ntargeting person: greet\n')
-    (tmp_path / "zenoh.json5").write_text(f'{{ listen: {{ endpoints: ["{here}"] }} }}\n')
+    # multicast scouting off: no other zenoh process on the machine (a test running beside this
+    # one, in this suite or another) joins the run's memory
+    (tmp_path / "zenoh.json5").write_text(f'{{ listen: {{ endpoints: ["{here}"] }},'
+                                          ' scouting: { multicast: { enabled: false } } }\n')
     (tmp_path / "pyproject.toml").write_text('[tool.playful]\nmemory = "zenoh"\nsystem = "lab"\n'
                                              'zenoh-config = "zenoh.json5"\n')
     runs = []

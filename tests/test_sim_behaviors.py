@@ -14,7 +14,8 @@ import pytest
 
 from playful.sim.scenario import run_sim
 
-pytestmark = pytest.mark.slow  # seconds of runs: in the whole suite, not in the quick loop
+pytestmark = [pytest.mark.slow,  # seconds of runs: in the whole suite, not in the quick loop
+              pytest.mark.xdist_group("sim_behaviors")]  # one worker: each kept run made once
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
 ALG2 = EXAMPLES / "algorithm2.play"

@@ -16,6 +16,7 @@ REPO = Path(__file__).parent.parent
 ALGORITHM2 = REPO / "examples" / "algorithm2.play"
 SPEC = SweepSpec(str(ALGORITHM2), imports=("nao",), sim="nao", duration=12.0, sim_options={"balls": "2"})
 SEEDS = list(range(1, 9))
+pytestmark = pytest.mark.xdist_group("sweep")  # one worker: the rows run alone made once
 
 
 def test_seeds_parse():
