@@ -46,7 +46,7 @@ OPTIONS = (
            "a whole multiple)", "float"),
     Option("record_size", parse_size, (640, 480), "--record video size WIDTHxHEIGHT", "WxH"),
     Option("record_fps", bounded(float, 1.0, 60.0), 25.0, "--record frames per second of engine time", "float"),
-    Option("record_shadows", parse_bool, True, "--record with shadows (false: cheaper frames)", "true|false"),
+    Option("record_shadows", parse_bool, False, "--record with shadows (about 3x dearer frames)", "true|false"),
 )
 
 
@@ -190,7 +190,7 @@ class ApolloBackend(Backend):
         if self._frame is None or self._frame[0].width != width or self._frame[0].height != height:
             self._close_frame()
             renderer = picture_renderer(self.driver.model, width, height,
-                                        shadows=self.settings.get("record_shadows", True))
+                                        shadows=self.settings.get("record_shadows", False))
             camera = mujoco.MjvCamera()
             camera.type = mujoco.mjtCamera.mjCAMERA_FREE
             camera.azimuth, camera.elevation, camera.distance = 245.0, -18.0, 2.6

@@ -61,7 +61,7 @@ OPTIONS = (
            "true|false"),
     Option("record_size", parse_size, (640, 480), "--record video size WIDTHxHEIGHT", "WxH"),
     Option("record_fps", bounded(float, 1.0, 60.0), 25.0, "--record frames per second of engine time", "float"),
-    Option("record_shadows", parse_bool, True, "--record with shadows (false: about 3x cheaper frames)",
+    Option("record_shadows", parse_bool, False, "--record with shadows (about 3x dearer frames)",
            "true|false"),
 )
 
@@ -279,7 +279,7 @@ class NaoBackend(Backend):
         if self._frame is None or self._frame[0].width != width or self._frame[0].height != height:
             if self._frame is not None:
                 self._frame[0].close()
-            renderer = picture_renderer(m, width, height, shadows=self.settings.get("record_shadows", True))
+            renderer = picture_renderer(m, width, height, shadows=self.settings.get("record_shadows", False))
             camera = mujoco.MjvCamera()
             camera.type = mujoco.mjtCamera.mjCAMERA_FREE
             camera.azimuth, camera.elevation = 215.0, -32.0
