@@ -39,7 +39,9 @@ same process, as many calls of as many steps from the same start, twice: with th
 controls held (the robot stands still), and with the run's own controls replayed (the same
 trajectory, bit for bit: the physics the run did, contacts and all — a walking robot costs
 ``mj_step`` about 15% more than a standing one). The overhead is (run - raw) / raw, the
-target <= 0.3x of the replayed physics; set-up is building the model, compiling the script
+target <= 0.3x of the replayed physics. Beside it, the overhead against ``mj_step`` timed inside the
+run, in the same interval (a load swing between the run and the replay moves the replayed ratio,
+not this one; the timing costs the run ~0.2 us a tick); set-up is building the model, compiling the script
 (cached) and the engine (target <= 0.3 s); also a whole cold ``playful run --sim nao --fast``
 process of one tick.
 
@@ -74,6 +76,7 @@ import math
 import statistics
 import sys
 import time
+import types
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
@@ -270,7 +273,23 @@ def nao_overhead_run(seed: int, duration: float) -> dict:
     import mujoco
     import numpy as np
 
-    backend, engine, session, setup, run = _nao_run(seed, duration)
+    from playful.sim.nao import driver as nao_driver
+
+    in_run = [0.0]  # seconds inside mj_step during the run: the physics timed in the same interval
+    real_step, clock = mujoco.mj_step, time.perf_counter
+
+    def timed_step(m, d, nstep=1) -> None:
+        t = clock()
+        real_step(m, d, nstep)
+        in_run[0] += clock() - t
+
+    timed = types.ModuleType("mujoco")  # the driver's mujoco with mj_step timed (other names as fast)
+    timed.__dict__.update(mujoco.__dict__, mj_step=timed_step)
+    nao_driver.mujoco = timed
+    try:
+        backend, engine, session, setup, run = _nao_run(seed, duration)
+    finally:
+        nao_driver.mujoco = mujoco
     driver = backend.driver
     calls, steps = driver.ticks, backend.check_period(engine.frequency)
     end = driver.data.qpos.copy()
@@ -311,7 +330,7 @@ def nao_overhead_run(seed: int, duration: float) -> dict:
     held = raw(False)
     replayed = raw(True)
     same = bool(np.array_equal(d.qpos, end))  # the replay retraced the run exactly
-    return {"setup": setup, "run": run, "raw": held, "replayed": replayed, "same": same}
+    return {"setup": setup, "run": run, "raw": held, "replayed": replayed, "in_run": in_run[0], "same": same}
 
 
 def cold_first_tick(repeats: int = 3) -> float:
@@ -338,6 +357,7 @@ def overhead_summary(results: list[dict]) -> dict:
     return {"run": med(lambda r: r["run"]), "raw": med(lambda r: r["raw"]), "replayed": med(lambda r: r["replayed"]),
             "overhead": med(lambda r: (r["run"] - r["replayed"]) / r["replayed"]),
             "overhead_held": med(lambda r: (r["run"] - r["raw"]) / r["raw"]),
+            "overhead_in_run": med(lambda r: (r["run"] - r["in_run"]) / r["in_run"]),
             "setup": med(lambda r: r["setup"]), "same": all(r["same"] for r in results)}
 
 
@@ -352,12 +372,14 @@ def nao_overhead(duration: float, seeds: list[int]) -> int:
           "50 Hz engine, 2 ms physics; raw mj_step: the same model, as many steps, same process, with the run's "
           "controls replayed (and held at the start's)\n")
     header = ("run (s)", "raw mj_step, replayed (s)", "overhead / raw mj_step", "RTF", "raw mj_step RTF",
-              "raw mj_step, held (s)", "overhead / held", "set-up in process (s)", "cold process, one tick (s)",
+              "raw mj_step, held (s)", "overhead / held", "overhead / mj_step in the run", "set-up in process (s)",
+              "cold process, one tick (s)",
               "target", "verdict")
     _table_head(header)
     verdict = "ok" if o["overhead"] <= 0.3 and o["setup"] <= 0.3 else "MISSED"
     print(f"| {o['run']:.2f} | {o['replayed']:.2f} | {o['overhead']:.2f}x | {duration / o['run']:.1f}x | "
-          f"{duration / o['replayed']:.1f}x | {o['raw']:.2f} | {o['overhead_held']:.2f}x | {o['setup']:.2f} | "
+          f"{duration / o['replayed']:.1f}x | {o['raw']:.2f} | {o['overhead_held']:.2f}x | "
+          f"{o['overhead_in_run']:.2f}x | {o['setup']:.2f} | "
           f"{cold:.2f} | {OVERHEAD_TARGET} | {verdict} |")
     if not o["same"]:
         print("\nwarning: the replayed controls did not retrace the run (not deterministic?)")
@@ -497,11 +519,11 @@ def compare(baseline: Path, kind: str, duration: float, seeds: list[int], rounds
         print(f"Algorithm 2 on the MuJoCo Nao (geometric), {duration:g} s, seeds {seeds}, {rounds} rounds alternated; "
               "median over rounds (min-max); overhead against raw mj_step with the run's controls replayed\n")
         _table_head(("checkout", "run (s)", "raw mj_step, replayed (s)", "overhead / raw mj_step", "overhead / held",
-                     "RTF", "set-up (s)"))
+                     "overhead / mj_step in the run", "RTF", "set-up (s)"))
         for name in ("baseline", "this"):
             rs = results[name]
             print(f"| {name} ({sides[name]}) | {spread(rs, 'run')} | {spread(rs, 'replayed')} | "
-                  f"{spread(rs, 'overhead')}x | {spread(rs, 'overhead_held')}x | "
+                  f"{spread(rs, 'overhead')}x | {spread(rs, 'overhead_held')}x | {spread(rs, 'overhead_in_run')}x | "
                   f"{duration / statistics.median(r['run'] for r in rs):.1f}x | {spread(rs, 'setup')} |")
         key = "overhead"
     else:
