@@ -3,8 +3,10 @@ and the memory options of ``playful run``."""
 
 from __future__ import annotations
 
+import faulthandler
 import functools
 import json
+import os
 import sys
 import threading
 import time
@@ -60,9 +62,32 @@ def _connection(fn):
         try:
             return fn(memory, *args, **kwargs)
         finally:
-            memory.close()
+            close_within(memory, CLOSE_SECONDS)
 
     return wrapper
+
+
+#: How long leaving the shared memory may take before the process ends without it.
+CLOSE_SECONDS = 5.0
+
+
+def close_within(memory, seconds: float) -> None:
+    """Leave the shared memory, or end the process (exit 1) if zenoh has not let go after
+    ``seconds``: a Ctrl-C must end ``playful memory watch`` even when a session's close hangs
+    (one racing a callback has been seen to). What was printed is flushed first; the watchdog
+    is faulthandler's, a thread that needs no interpreter lock, so a close holding it cannot
+    stop it."""
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a reader gone, a closed stream: nothing more to keep
+            pass
+    with open(os.devnull, "w") as sink:
+        faulthandler.dump_traceback_later(seconds, exit=True, file=sink)
+        try:
+            memory.close()
+        finally:
+            faulthandler.cancel_dump_traceback_later()
 
 
 MEMORY_HELP = """Inspect and change a memory shared over zenoh by `playful run --memory zenoh`

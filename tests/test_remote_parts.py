@@ -141,6 +141,36 @@ def test_an_unreachable_endpoint_is_a_clear_error(tmp_path):
     assert result.returncode == 1 and "cannot reach tcp/127.0.0.1:" in result.stderr, result.stderr
 
 
+HANGING_CLOSE = """
+import runpy, sys, time
+import playful.remote as remote
+import playful.cli.memory as memory_cli
+
+real_connect = remote.connect
+
+def connect(*args, **kwargs):
+    memory = real_connect(*args, **kwargs)
+    memory.close = lambda: time.sleep(120)  # a session whose close never lets go
+    return memory
+
+remote.connect = connect
+memory_cli.CLOSE_SECONDS = 0.5
+sys.argv = ["playful", *sys.argv[1:]]
+runpy.run_module("playful.cli.playful", run_name="__main__")
+"""
+
+
+def test_a_memory_command_ends_when_leaving_the_memory_hangs(tmp_path):
+    started = time.monotonic()
+    result = subprocess.run([sys.executable, "-c", HANGING_CLOSE, "memory", "push", "person", "bo",
+                             '{"name": "Bo"}', "--listen", free_endpoint()],
+                            capture_output=True, text=True, timeout=100, cwd=tmp_path)
+    assert time.monotonic() - started < 60  # not the close's 120 s
+    assert result.returncode == 1, result.stderr
+    assert "pushed person:bo" in result.stderr  # what was printed before the close is kept
+    assert "Traceback" not in result.stderr and "Timeout" not in result.stderr
+
+
 def test_memory_push_refuses_what_is_not_a_scheme(tmp_path):
     here = free_endpoint()
     for args, message in ((["ball", "x", "[1]"], "must be an object"), (["ball", "x", "{"], "is not JSON"),
