@@ -187,7 +187,9 @@ def main(argv=None) -> int:
                 client.stop.set()
                 client.thread.join(5)
             server.stop()
-    instances = sum(1 for _ in _instances(plain.root))
+    from playful.engine.instances import walk_instances
+
+    instances = sum(1 for _ in walk_instances(plain.root))
     mean = {k: statistics.fmean(v) * 1e6 for k, v in samples.items()}
     median = {k: statistics.median(v) * 1e6 for k, v in samples.items()}
     ratio = statistics.median(ratios)
@@ -251,15 +253,6 @@ def big_trace(branches: int, megabytes: float) -> None:
               f"time: {seek_ms:.1f} ms; the whole run's timeline: {timeline_ms:.0f} ms")
 
 
-def _instances(root):
-    stack = [root]
-    while stack:
-        comp = stack.pop()
-        for slot in comp.slots:
-            for inst in slot.instances:
-                yield inst
-                if inst.child is not None:
-                    stack.append(inst.child)
 
 
 if __name__ == "__main__":

@@ -149,6 +149,18 @@ class Composite:
         self.plan: list | None = None  # what activation reads of the slots (activation.py)
 
 
+def walk_instances(root: Composite):
+    """Every statement instance under ``root`` (at any depth), with the composite it is in."""
+    stack = [root]
+    while stack:
+        comp = stack.pop()
+        for slot in comp.slots:
+            for inst in slot.instances:
+                yield comp, inst
+                if inst.child is not None:
+                    stack.append(inst.child)
+
+
 class TreeBuilder:
     """Creates and removes instances; keeps the index of targeting slots by scheme type.
 

@@ -24,7 +24,7 @@ from .bind import Bindings, bind, error_text
 from .compile import compile_program
 from .diagnose import Diagnose, Report
 from .health import Health
-from .instances import LeafInstance, StatementInstance, TreeBuilder, Watch
+from .instances import LeafInstance, StatementInstance, TreeBuilder, Watch, walk_instances
 from .memory import CREATED, Memory
 from .scheduler import Lifecycle
 from .trace import Trace
@@ -313,8 +313,9 @@ class Engine:
                 self.lifecycle.stop(leaf)
             for leaf in list(self.running):
                 self.lifecycle.stop(leaf)
-            for inst in _all_leaves(self.root):
-                self.lifecycle.close(inst)
+            for _, inst in walk_instances(self.root):
+                if inst.leaf is not None:
+                    self.lifecycle.close(inst.leaf)
         finally:
             self.trace.stop_autoflush()
             self.trace.flush()
@@ -337,13 +338,3 @@ def _user_traceback(exc: BaseException) -> str | None:
     return "".join(traceback.format_list(frames)).rstrip() if frames else None
 
 
-def _all_leaves(root):
-    stack = [root]
-    while stack:
-        comp = stack.pop()
-        for slot in comp.slots:
-            for inst in slot.instances:
-                if inst.leaf is not None:
-                    yield inst.leaf
-                elif inst.child is not None:
-                    stack.append(inst.child)

@@ -26,7 +26,7 @@ from typing import Any, Iterator
 
 from ..ir.identity import ir_sha256
 from .compile import compile_program
-from .instances import Composite, LeafInstance, StatementInstance, TreeBuilder
+from .instances import Composite, LeafInstance, StatementInstance, TreeBuilder, walk_instances
 
 
 @dataclass
@@ -49,20 +49,9 @@ class _Quiet:
         pass
 
 
-def _instances(root: Composite) -> Iterator[tuple[Composite, StatementInstance]]:
-    stack = [root]
-    while stack:
-        comp = stack.pop()
-        for slot in comp.slots:
-            for inst in slot.instances:
-                yield comp, inst
-                if inst.child is not None:
-                    stack.append(inst.child)
-
-
 def _composites(root: Composite) -> Iterator[Composite]:
     yield root
-    for _, inst in _instances(root):
+    for _, inst in walk_instances(root):
         if inst.child is not None:
             yield inst.child
 
@@ -83,9 +72,9 @@ def replace_program(engine, program, bindings, files: list[str] | tuple[str, ...
 
         wrap_clauses(engine.values, new_root)
     old_root = engine.root
-    old = {inst.path: inst for _, inst in _instances(old_root)}
+    old = {inst.path: inst for _, inst in walk_instances(old_root)}
     kept: set[LeafInstance] = set()
-    for _, inst in _instances(new_root):
+    for _, inst in walk_instances(new_root):
         before = old.get(inst.path)
         if before is None:
             continue
@@ -104,7 +93,7 @@ def replace_program(engine, program, bindings, files: list[str] | tuple[str, ...
     for leaf in [leaf for leaf in list(lifecycle.running) if leaf not in kept]:  # started, not yet ordered
         report.stopped.append(leaf.path)
         lifecycle.stop(leaf)
-    for _, inst in _instances(old_root):
+    for _, inst in walk_instances(old_root):
         if inst.leaf is not None and inst.leaf not in kept:
             lifecycle.close(inst.leaf)
     for leaf in [leaf for leaf in engine.blocked if leaf not in kept]:
@@ -134,7 +123,7 @@ def _keep_states(old_root: Composite, new_root: Composite) -> None:
 
 def _trace_instances(trace, old: dict[str, StatementInstance], new_root: Composite) -> None:
     """``despawn``/``spawn`` for the targeted instances that went or came with the change."""
-    new = {inst.path: inst for _, inst in _instances(new_root)}
+    new = {inst.path: inst for _, inst in walk_instances(new_root)}
     from .instances import key_text
 
     for path, inst in old.items():
