@@ -10,6 +10,7 @@ import os
 import sys
 import threading
 import time
+from typing import Callable
 
 import click
 
@@ -62,7 +63,7 @@ def _connection(fn):
         try:
             return fn(memory, *args, **kwargs)
         finally:
-            close_within(memory, CLOSE_SECONDS)
+            close_within(memory.close, CLOSE_SECONDS)
 
     return wrapper
 
@@ -71,10 +72,10 @@ def _connection(fn):
 CLOSE_SECONDS = 5.0
 
 
-def close_within(memory, seconds: float) -> None:
-    """Leave the shared memory, or end the process (exit 1) if zenoh has not let go after
-    ``seconds``: a Ctrl-C must end ``playful memory watch`` even when a session's close hangs
-    (one racing a callback has been seen to). What was printed is flushed first; the watchdog
+def close_within(close: Callable[[], None], seconds: float) -> None:
+    """Leave the shared memory (``close()``), or end the process (exit 1) if zenoh has not let
+    go after ``seconds``: a Ctrl-C must end ``playful memory watch`` or ``playful run --memory
+    zenoh`` even when a session's close hangs (one racing a callback has been seen to). What was printed is flushed first; the watchdog
     is faulthandler's, a thread that needs no interpreter lock, so a close holding it cannot
     stop it."""
     for stream in (sys.stdout, sys.stderr):
@@ -85,7 +86,7 @@ def close_within(memory, seconds: float) -> None:
     with open(os.devnull, "w") as sink:
         faulthandler.dump_traceback_later(seconds, exit=True, file=sink)
         try:
-            memory.close()
+            close()
         finally:
             faulthandler.cancel_dump_traceback_later()
 

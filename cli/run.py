@@ -219,7 +219,9 @@ def _run(request: RunRequest, loaded, bindings, diagnostics, signals: StopOnSign
         if trace_file is not None:
             trace_file.close()
         if zenoh_session is not None:
-            _close_memory(zenoh_session, shared)
+            from .memory import CLOSE_SECONDS, close_within
+
+            close_within(lambda: _close_memory(zenoh_session, shared), CLOSE_SECONDS)
     if shared:
         print(f"playful: {shared[0].replica.stats.text(memory.system)}", file=sys.stderr)
     code = _outcome(request, engine, reason, session, summary, coverage)

@@ -179,3 +179,34 @@ def test_the_engine_ticks_as_the_reference_does(program, crossing):
     engine_run = run(script, events, None)
     assert engine_run == run(script, events, reference_step)
     assert any(e["ev"] == "start" for e in engine_run[0])
+
+
+def replays(body: str) -> dict[str, int]:
+    """How 1 s of ``x`` (``body`` its statements) came by its ticks' active leaves: the kept
+    schedule's very list again (``same``), that list ranked again (``ranked``), or a walk."""
+    script = FOLDER / "replay.play"
+    script.write_text(f'import "{PROBE}"\nx:\n{body}x\n')
+    engine = Engine(load(script).ir, RunOptions(frequency=50.0, duration=1.0, fast=True, watchdog=0,
+                                                 stderr=io.StringIO()), robot=Log())
+    counts = {"same": 0, "ranked": 0, "walked": 0}
+    replayed = engine.activation.replayed
+
+    def counted(schedule, order):
+        found = replayed(schedule, order)
+        counts["walked" if found is None else "same" if found is order else "ranked"] += 1
+        return found
+
+    engine.activation.replayed = counted
+    engine.run()
+    return counts
+
+
+def test_a_tree_whose_values_stay_the_same_is_not_walked_again():
+    counts = replays("  head, priority of 1\n  legs, priority of 2\n")
+    assert counts["same"] >= 45 and counts["ranked"] == 0 and counts["walked"] == 0, counts
+
+
+def test_leaves_whose_priorities_cross_are_ranked_again_without_a_walk():
+    # head's priority ramps from 0 past legs' 1 at 0.5 s: the same leaves, ranked anew each tick
+    counts = replays("  head, priority of ramp | rate=2\n  legs, priority of 1\n")
+    assert counts["ranked"] >= 40 and counts["walked"] == 0, counts

@@ -171,6 +171,31 @@ def test_a_memory_command_ends_when_leaving_the_memory_hangs(tmp_path):
     assert "Traceback" not in result.stderr and "Timeout" not in result.stderr
 
 
+HANGING_RUN_CLOSE = """
+import runpy, sys, time
+import playful.cli.memory as memory_cli
+import playful.cli.run as run_cli
+
+run_cli._close_memory = lambda *args: time.sleep(120)  # leaving the memory never ends
+memory_cli.CLOSE_SECONDS = 0.5
+sys.argv = ["playful", *sys.argv[1:]]
+runpy.run_module("playful.cli.playful", run_name="__main__")
+"""
+
+
+def test_a_run_ends_when_leaving_its_shared_memory_hangs(tmp_path):
+    trace = tmp_path / "run.jsonl"
+    started = time.monotonic()
+    result = subprocess.run([sys.executable, "-c", HANGING_RUN_CLOSE, "run", str(DATA / "remote" / "greet.play"),
+                             "--fast", "--duration", "0.2", "--memory", "zenoh", "--zenoh-listen", free_endpoint(),
+                             "--trace", str(trace)], capture_output=True, text=True, timeout=100, cwd=tmp_path)
+    assert time.monotonic() - started < 60  # not the close's 120 s
+    assert result.returncode == 1, result.stderr
+    written = trace.read_text()  # closed before the memory is left: whole lines, the run's header first
+    assert written.endswith("\n") and json.loads(written.splitlines()[0])["ev"] == "run"
+    assert "Traceback" not in result.stderr and "Timeout" not in result.stderr
+
+
 def test_memory_push_refuses_what_is_not_a_scheme(tmp_path):
     here = free_endpoint()
     for args, message in ((["ball", "x", "[1]"], "must be an object"), (["ball", "x", "{"], "is not JSON"),

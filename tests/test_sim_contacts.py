@@ -66,12 +66,24 @@ def test_walking_into_a_crate_bumps_and_the_skipped_ticks_touch_nothing():
     driver.place_robot(1.6, 1.35, 0.0)  # facing crate_a, 0.69 m from its face
     bumps = []
     driver.events = lambda ev, **fields: bumps.append((driver.ticks, fields["obstacle"]))
+    # the feet touch the floor, so a tick that reads the contact list asks this set
+    driver._robot_geoms = looked_up = CountingSet(driver._robot_geoms)
     skipped = 0
     for _ in range(500):
         driver.set_walk(0.1, 0.0, 0.0)
+        asked = looked_up.asked
         driver.step(0.02, 10)
+        skipped += looked_up.asked == asked
         assert driver.contacts_with == _scanned(driver), driver.ticks
-        x, y, _ = driver.pose()
-        skipped += driver._clearance.free(x, y) > 0
     assert bumps and bumps[0][1] == "crate_a"
-    assert skipped > 50  # the walk up to the crate skipped the list
+    assert 50 < skipped < 500  # the walk up to the crate did not read the list; at the crate it did
+
+
+class CountingSet(set):
+    """A set that counts the membership questions put to it."""
+
+    asked = 0
+
+    def __contains__(self, item) -> bool:
+        self.asked += 1
+        return super().__contains__(item)

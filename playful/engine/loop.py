@@ -190,7 +190,7 @@ class Engine:
         The same active leaves in the same order as last tick give the same answer: the last
         one (the very same list), and no new blocking."""
         last = self._arbitrated
-        if last is not None and last[0] is self.root and last[1] == order:
+        if last is not None and last[0] is self.root and (last[1] is order or last[1] == order):
             blocked = last[3]
             if blocked and self._starvation_note is not None:
                 self.note_blocked(blocked)

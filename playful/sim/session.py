@@ -48,6 +48,7 @@ class SimSession:
         # What the program, the model and the engine made is here to stay: out of the cyclic
         # collector's way until the run ends (a full pass over it would cost a few ticks' physics).
         gc.freeze()
+        self._frozen = True
 
     def after_tick(self, engine) -> None:
         t = engine.clock.now
@@ -88,12 +89,16 @@ class SimSession:
         except KeyboardInterrupt:
             pass
         finally:
-            if self.recorder is not None:
-                self.recorder.close()
-            if self.viewer is not None:
-                self.viewer.close()
-            self.backend.close()
-            gc.unfreeze()
+            try:
+                if self.recorder is not None:
+                    self.recorder.close()
+                if self.viewer is not None:
+                    self.viewer.close()
+                self.backend.close()
+            finally:  # whatever a close raised: the collector sees this run's objects again
+                if self._frozen:
+                    self._frozen = False
+                    gc.unfreeze()
 
     @property
     def wall_seconds(self) -> float:
