@@ -75,9 +75,9 @@ CLOSE_SECONDS = 5.0
 def close_within(close: Callable[[], None], seconds: float) -> None:
     """Leave the shared memory (``close()``), or end the process (exit 1) if zenoh has not let
     go after ``seconds``: a Ctrl-C must end ``playful memory watch`` or ``playful run --memory
-    zenoh`` even when a session's close hangs (one racing a callback has been seen to). What was printed is flushed first; the watchdog
-    is faulthandler's, a thread that needs no interpreter lock, so a close holding it cannot
-    stop it."""
+    zenoh`` even when a session's close hangs (one racing a callback has been seen to). What
+    was printed is flushed first; the watchdog is faulthandler's, a thread that needs no
+    interpreter lock, so a close holding it cannot stop it."""
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()
