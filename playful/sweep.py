@@ -78,10 +78,10 @@ def parse_seeds(text: str) -> list[int]:
     return list(dict.fromkeys(seeds))
 
 
-def check(spec: SweepSpec):
-    """Compile and bind once before any run, and check that the robot can sweep (one is made and
-    closed): the program's diagnostics (``loaded``), or a :class:`SweepError`. A realtime robot is
-    a SweepError with ``usage``."""
+def check(spec: SweepSpec, seed: int = 0):
+    """Compile and bind once before any run, and check that the robot can sweep (one is made
+    with ``seed``, the sweep's first, and closed): the program's diagnostics (``loaded``), or a
+    :class:`SweepError`. A realtime robot is a SweepError with ``usage``."""
     from .assembly import PrepareError, needs_robot, prepare
     from .robots import RobotError, make, resolve
 
@@ -99,7 +99,7 @@ def check(spec: SweepSpec):
     if not prepared.ok:
         return prepared.loaded
     try:  # one robot made and closed: a missing extra or a bad option fails once, before any seed
-        probe = make(factory, seed=0, options=dict(spec.robot_options), spec=spec.robot)
+        probe = make(factory, seed=seed, options=dict(spec.robot_options), spec=spec.robot)
     except RobotError as exc:
         raise SweepError(str(exc), usage=exc.usage) from None
     probe.close()

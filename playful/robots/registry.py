@@ -18,6 +18,8 @@ attribute that is missing, a factory that raises or returns something else — i
 from __future__ import annotations
 
 import importlib
+import importlib.util
+import sys
 from dataclasses import dataclass
 from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
@@ -76,8 +78,9 @@ def is_path_spec(spec: str) -> bool:
 
 def resolve(spec: str, base: Path | None = None, *, fresh: bool = False) -> Factory:
     """The factory ``spec`` names: a registered name, ``MODULE:ATTR`` or ``FILE.py:ATTR``
-    (a relative FILE from ``base``, default the current directory). ``fresh``: a FILE is
-    imported afresh (what a previous import left in its module is gone)."""
+    (a relative FILE from ``base``, default the current directory; a MODULE from ``sys.path``,
+    else from ``base``). ``fresh``: a FILE is imported afresh (what a previous import left in
+    its module is gone)."""
     spec = spec.strip()
     if not spec:
         raise RobotError("no robot named (--robot NAME, MODULE:ATTR or FILE.py:ATTR)")
@@ -89,7 +92,7 @@ def resolve(spec: str, base: Path | None = None, *, fresh: bool = False) -> Fact
     if where.endswith(".py"):
         module = _import_file(Path(where) if base is None else base / where, spec, fresh)
     else:
-        module = _import_module(where, spec)
+        module = _import_module(where, spec, Path.cwd() if base is None else base)
     return _attribute(module, attr, spec)
 
 
@@ -151,7 +154,8 @@ def _load_entry(name: str, entry: EntryPoint) -> Factory:
     return factory
 
 
-def _import_module(name: str, spec: str):
+def _import_module(name: str, spec: str, folder: Path):
+    _find_in_folder(name.partition(".")[0], folder)
     try:
         return importlib.import_module(name)
     except ModuleNotFoundError as exc:
@@ -160,6 +164,21 @@ def _import_module(name: str, spec: str):
         raise RobotError(f"robot {spec!r}: importing {name} failed: {error_text(exc)}") from exc
     except BaseException as exc:
         raise RobotError(f"robot {spec!r}: importing {name} failed: {error_text(exc)}") from exc
+
+
+def _find_in_folder(top: str, folder: Path) -> None:
+    """Let a module (or package) ``top`` of ``folder`` be imported when ``sys.path`` has none of
+    that name, as ``python -m`` finds one in the current directory: the folder joins
+    ``sys.path``, as a FILE.py robot's folder does."""
+    try:
+        if importlib.util.find_spec(top) is not None:
+            return
+    except (ImportError, ValueError):  # not a module name: the import says so
+        return
+    if (folder / f"{top}.py").is_file() or (folder / top / "__init__.py").is_file():
+        where = str(folder.resolve())
+        if where not in sys.path:
+            sys.path.append(where)
 
 
 def _import_file(path: Path, spec: str, fresh: bool = False):
