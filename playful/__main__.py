@@ -2,4 +2,5 @@
 
 from playful.cli.playful import console
 
-console()
+if __name__ == "__main__":  # importing the module (a walk of the package) runs nothing
+    console()
