@@ -89,6 +89,22 @@ def test_custom_msg_and_srv_folders(tmp_path):
         types.check("my_robot/msg/Other")
 
 
+def test_missing_fields_take_the_defaults_the_msg_writes(tmp_path, types):
+    pose = TYPES.deserialize_cdr(types.encode({"position": {"x": 2.0}}, "geometry_msgs/msg/Pose"), "geometry_msgs/msg/Pose")
+    assert (pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w) == (0.0, 0.0, 0.0, 1.0)
+    assert types.default("sensor_msgs/msg/NavSatStatus").status == -2   # STATUS_UNKNOWN since Jazzy
+    assert Types("humble").default("sensor_msgs/msg/NavSatStatus").status == 0
+    (tmp_path / "my_robot" / "msg").mkdir(parents=True)
+    (tmp_path / "my_robot" / "msg" / "Limits.msg").write_text(
+        "int32 MAX=9  # a constant, not a field\nfloat64 speed 0.5\nbool on true\nstring label \"a # b\"  # doc\n"
+        "int32[] ids [1, 2]\nuint8 plain\n")
+    (tmp_path / "my_robot" / "srv").mkdir(parents=True)
+    (tmp_path / "my_robot" / "srv" / "Go.srv").write_text("float64 speed 1.5\n---\nbool ok\n")
+    custom = Types("jazzy", [tmp_path])
+    assert custom.default("my_robot/msg/Limits") == {"speed": 0.5, "on": True, "label": "a # b", "ids": [1, 2], "plain": 0}
+    assert custom.default("my_robot/srv/Go_Request") == {"speed": 1.5}
+
+
 def test_the_distribution_is_chosen():
     assert Types("humble").distro == "humble"
     with pytest.raises(MessageError, match="unknown ROS 2 distribution 'noetic'"):

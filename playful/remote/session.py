@@ -41,7 +41,9 @@ def make_config(listen=(), connect=(), config_file: str | Path | None = None):
     file names a mode), so everything reaches everyone through the listeners from the first
     message on (peers would each need a direct link to every other first). Connecting must
     succeed within :data:`CONNECT_TIMEOUT_MS` (a ``connect`` endpoint nobody listens on is an
-    error, not a silent wait)."""
+    error, not a silent wait). Samples are timestamped unless the file says otherwise, whatever
+    the mode, as rmw_zenoh's sessions are: a ROS 2 TRANSIENT_LOCAL publisher (zenoh's advanced
+    publisher with a cache) cannot be declared without it."""
     import zenoh
 
     for e in listen:
@@ -64,6 +66,8 @@ def make_config(listen=(), connect=(), config_file: str | Path | None = None):
     else:
         config = zenoh.Config()
     try:
+        if config.get_json("timestamping/enabled") in (None, "null"):
+            config.insert_json5("timestamping/enabled", "true")
         if listen or connect:
             config.insert_json5("scouting/multicast/enabled", "false")
             if config.get_json("mode") in (None, "null"):

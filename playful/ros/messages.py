@@ -3,13 +3,16 @@ and ``.srv`` folders, CDR both ways, RIHS01 type hashes, and messages as schemes
 
 A received message is a :class:`~playful.api.Scheme` of its ``.msg`` fields (nested messages as
 Schemes, a ``uint8``/``byte``/``char`` array as ``bytes``, other arrays as lists); a scheme is
-published from its fields, missing fields taking the type's defaults (zeros, empty strings,
+published from its fields, missing fields taking the type's defaults (a default the ``.msg``
+writes, as ``float64 w 1`` of ``geometry_msgs/msg/Quaternion``; else zeros, empty strings,
 empty sequences). Message types and CDR come from ``rosbags``.
 """
 
 from __future__ import annotations
 
+import ast
 import math
+import re
 import threading
 from importlib import resources
 from pathlib import Path
@@ -28,6 +31,12 @@ _FLOATS = ("float32", "float64")
 _DTYPES = {"bool": "bool", "int8": "int8", "uint8": "uint8", "byte": "uint8", "char": "uint8", "octet": "uint8",
            "int16": "int16", "uint16": "uint16", "int32": "int32", "uint32": "uint32", "int64": "int64",
            "uint64": "uint64", "float32": "float32", "float64": "float64"}
+# The field defaults other than zero that the distributions' .msg files write (rosbags' definitions
+# do not keep defaults): rcl_interfaces and common_interfaces, as of Jazzy.
+_WRITTEN_DEFAULTS = {"geometry_msgs/msg/Quaternion": {"w": 1.0}}
+_WRITTEN_DEFAULTS_SINCE_JAZZY = {"sensor_msgs/msg/NavSatStatus": {"status": -2}}  # STATUS_UNKNOWN
+_FIELD_LINE = re.compile(r"\s*(\S+)\s+([A-Za-z][A-Za-z0-9_]*)\s+(\S.*?)\s*\Z")
+_BOOL_WORD = re.compile(r"\b(true|false)\b", re.IGNORECASE)
 
 
 class MessageError(ValueError):
@@ -58,6 +67,9 @@ class Types:
         self.store = get_typestore(getattr(Stores, f"ROS2_{distro.upper()}"))
         self._hashes: dict[str, str] = {}
         self._lock = threading.Lock()
+        self.defaults: dict[str, dict[str, Any]] = {name: dict(values) for name, values in _WRITTEN_DEFAULTS.items()}
+        if distro not in ("humble", "iron"):
+            self.defaults.update(_WRITTEN_DEFAULTS_SINCE_JAZZY)
         self.services: dict[str, ServiceType] = {}
         folders = [Path(str(resources.files("playful.ros") / "interfaces"))]
         folders += [Path(p) for p in msg_paths]
@@ -76,10 +88,12 @@ class Types:
             name = _type_of(path, "msg")
             if name is None or name in self.store.fielddefs:
                 continue
+            text = path.read_text(encoding="utf-8")
             try:
-                found.update(get_types_from_msg(path.read_text(encoding="utf-8"), name))
+                found.update(get_types_from_msg(text, name))
             except Exception as exc:  # noqa: BLE001 - rosbags' parse errors have no common base
                 raise MessageError(f"{path}: {exc}") from None
+            self.defaults[name] = _written_defaults(text)
         for path in sorted(folder.rglob("*.srv")):
             name = _type_of(path, "srv")
             if name is None or name in self.services:
@@ -109,6 +123,7 @@ class Types:
                 parsed[f"{name}_{part}"] = get_types_from_msg(body, placeholder)[placeholder]
             except Exception as exc:  # noqa: BLE001
                 raise MessageError(f"{path}: {exc}") from None
+            self.defaults[f"{name}_{part}"] = _written_defaults(body)
         parsed[f"{name}_Event"] = ([], [
             ("info", (Nodetype.NAME, "service_msgs/msg/ServiceEventInfo")),
             ("request", (Nodetype.SEQUENCE, ((Nodetype.NAME, f"{name}_Request"), 1))),
@@ -215,7 +230,12 @@ class Types:
         values = {}
         for name, desc in defs:
             path = f"{where}.{name}" if where else name
-            values[name] = self._field(fields[name], desc, path) if name in fields else self._default(desc)
+            if name in fields:
+                values[name] = self._field(fields[name], desc, path)
+            elif name in self.defaults.get(ros_type, {}):
+                values[name] = self._field(self.defaults[ros_type][name], desc, path)
+            else:
+                values[name] = self._default(desc)
         return self.store.types[ros_type](**values)
 
     def _field(self, value: Any, desc, path: str) -> Any:
@@ -259,6 +279,41 @@ class Types:
 
             return numpy.zeros(count if kind == Nodetype.ARRAY else 0, dtype=_DTYPES[inner[0]])
         return [self._default((inner_kind, inner)) for _ in range(count if kind == Nodetype.ARRAY else 0)]
+
+
+def _written_defaults(text: str) -> dict[str, Any]:
+    """The field defaults a ``.msg`` definition writes (``float64 w 1``, ``string name "x"``,
+    ``int32[] ids [1, 2]``); constants (``NAME=value``) are not fields."""
+    defaults = {}
+    for line in text.splitlines():
+        match = _FIELD_LINE.match(_without_comment(line))
+        if match is None or match.group(3).startswith("="):
+            continue
+        kind, name, written = match.groups()
+        if kind.split("<=")[0] in ("string", "wstring"):
+            defaults[name] = written[1:-1] if len(written) > 1 and written[0] in "'\"" and written[-1] == written[0] else written
+            continue
+        try:
+            value = ast.literal_eval(_BOOL_WORD.sub(lambda m: m.group(0).capitalize(), written))
+        except (ValueError, SyntaxError):
+            continue  # rosbags has read the definition; a default it accepts and we cannot read stays zero
+        if kind == "bool" and value in (0, 1):
+            value = bool(value)
+        defaults[name] = list(value) if isinstance(value, (tuple, list)) else value
+    return defaults
+
+
+def _without_comment(line: str) -> str:
+    """A ``.msg`` line without its comment (a ``#`` inside a quoted default stays)."""
+    quote = None
+    for i, char in enumerate(line):
+        if quote is not None:
+            quote = None if char == quote else quote
+        elif char in "'\"":
+            quote = char
+        elif char == "#":
+            return line[:i]
+    return line
 
 
 def _type_of(path: Path, kind: str) -> str | None:
