@@ -48,6 +48,12 @@ COLORS = ("red", "green", "blue", "yellow")
 POSTURES = {"stand": "StandInit", "sit": "Sit"}
 
 
+def refused(answer: Any) -> bool:
+    """Whether goToPosture's answer says the posture was not reached: NAOqi's ``False`` only (a
+    robot that answers nothing, ``None``, is taken at its word that it went there)."""
+    return answer is False
+
+
 def _url(text: str) -> str:
     text = text.strip()
     scheme, sep, rest = text.partition("://")
@@ -160,6 +166,7 @@ class NaoqiBackend(Backend):
         self._watchdog_stops = 0
         self._awake = False
         self._ended = False
+        self._unsafe_at_end = False  # the robot could not be told to sit: close() asks it nothing more
         self._noted: set[str] = set()
 
     # ------------------------------------------------------------------ the start
@@ -181,8 +188,8 @@ class NaoqiBackend(Backend):
         link.connect()
         link.call("ALMotion", "wakeUp", timeout=POSTURE_SECONDS)
         self._awake = True
-        if not link.call("ALRobotPosture", "goToPosture", "StandInit", float(self.settings["posture_speed"]),
-                         timeout=POSTURE_SECONDS):
+        if refused(link.call("ALRobotPosture", "goToPosture", "StandInit", float(self.settings["posture_speed"]),
+                             timeout=POSTURE_SECONDS)):
             raise NaoqiError("ALRobotPosture.goToPosture('StandInit') answered False: the robot cannot stand up "
                              "here (is it lying down, or held?)")
         self._origin = tuple(float(v) for v in link.call("ALMotion", "getRobotPosition", True))
@@ -281,7 +288,7 @@ class NaoqiBackend(Backend):
             if not call.done:
                 return
             self._posture_call = None
-            if call.value(0.0):
+            if not refused(call.value(0.0)):
                 robot.state = (pose, head, target)
                 self.emit("posture", posture=target)
                 return
@@ -410,14 +417,15 @@ class NaoqiBackend(Backend):
         link = self.link
         link.call("ALMotion", "stopMove")
         self._sent_walk = (0.0, 0.0, 0.0)
-        if not link.call("ALRobotPosture", "goToPosture", "Sit", float(self.settings["posture_speed"]),
-                         timeout=END_SECONDS):
+        if refused(link.call("ALRobotPosture", "goToPosture", "Sit", float(self.settings["posture_speed"]),
+                             timeout=END_SECONDS)):
             self._note("ALRobotPosture.goToPosture('Sit') answered False at the end: the robot did not sit")
         link.call("ALMotion", "rest", timeout=END_SECONDS)
         self._awake = False
 
     def _unsafe(self, message: str) -> None:
         """The robot could not be told to stop, sit and rest: that loses it (exit 1), at least."""
+        self._unsafe_at_end = True
         if self.lost is None:
             self.lost = message
         else:
@@ -447,13 +455,13 @@ class NaoqiBackend(Backend):
 
     def close(self) -> None:
         """Unsubscribe the cameras, rest a robot left awake (a run that could not start), close
-        the session."""
+        the session; a robot that did not answer at the end is asked nothing more."""
         self._stop_threads()
         link = self.link
         if link is None:
             return
         self.link = None
-        if not link.dropped.is_set():
+        if not link.dropped.is_set() and not self._unsafe_at_end:
             for handle in self.handles.values():
                 try:
                     link.call("ALVideoDevice", "unsubscribe", handle)

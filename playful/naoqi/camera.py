@@ -116,6 +116,8 @@ class CameraReader:
         found: dict[str, BallSighting] = {}
         new = False
         for camera, handle in self.handles.items():
+            if self._stop.is_set():
+                break  # stopping: a robot that does not answer must not be asked again
             state = self.state()
             try:
                 image = decode(self.link.call("ALVideoDevice", "getImageRemote", handle))
