@@ -215,8 +215,10 @@ def test_malformed_input_is_dropped_with_one_warning_per_writer(tmp_path, runs):
             (prefix + "9lives/x", value({"a": 1}, writer="w2"), None),      # type not a name
             ("playful/default/memorial/person/x", value({"a": 1}, writer="w3"), None),  # not ours:
         ]
-        for expr, payload, attachment in bad:
-            session.put(expr, payload, attachment=attachment)
+        import zenoh
+
+        for expr, payload, attachment in bad:  # blocking: a busy link must not drop the 2 MiB one
+            session.put(expr, payload, attachment=attachment, congestion_control=zenoh.CongestionControl.BLOCK)
         session.put(prefix + "person/ok", value({"name": "Ok"}, writer="w4"))
         engine.wait(has("start", path="greet[person:ok]"), "greet of ok")  # after the bad ones
     finally:
