@@ -118,7 +118,7 @@ def sweep(file, robot, seeds, duration, workers, dask_address, out, traces, impo
                      robot=spec_name, duration=duration, frequency=frequency, robot_options=choice.options,
                      on_fault=on_fault, traces=str(Path(traces).resolve()) if traces else None)
     try:
-        loaded = check(spec, seeds[0])
+        loaded = check(spec)
     except SweepError as exc:
         return _fail(str(exc), EXIT_USAGE if exc.usage else EXIT_FAILED)
     if loaded.ir is None:

@@ -78,56 +78,60 @@ def parse_seeds(text: str) -> list[int]:
     return list(dict.fromkeys(seeds))
 
 
-def check(spec: SweepSpec, seed: int = 0):
-    """Compile and bind once before any run, and check that the robot can sweep (one is made
-    with ``seed``, the sweep's first, and closed): the program's diagnostics (``loaded``), or a
-    :class:`SweepError`. A realtime robot is a SweepError with ``usage``."""
-    from .assembly import PrepareError, needs_robot, prepare
-    from .robots import RobotError, make, resolve
+def check(spec: SweepSpec):
+    """Compile and bind once before any run: the program's diagnostics (``loaded``), or a
+    :class:`SweepError` (a robot that cannot be named; a robot class that says it is realtime:
+    ``usage``). No robot is made here: each seed's run makes its own, and a robot refused there
+    ends the sweep (:func:`run_all`)."""
+    from .assembly import PrepareError, factory_says, needs_robot, prepare
+    from .robots import RobotError, resolve
 
     try:
         factory = resolve(spec.robot)
     except RobotError as exc:
         raise SweepError(str(exc)) from None
     if getattr(factory, "realtime", False) is True:
-        raise SweepError(f"the robot {spec.robot!r} follows the wall clock (realtime): a sweep runs lock-step",
-                         usage=True)
+        raise SweepError(_realtime(spec), usage=True)
     try:
         prepared = prepare(Path(spec.file), spec.display or spec.file, spec.imports)
     except PrepareError as exc:
         raise SweepError(str(exc)) from None
-    if not prepared.ok:
-        return prepared.loaded
-    try:  # one robot made and closed: a missing extra or a bad option fails once, before any seed
-        probe = make(factory, seed=seed, options=dict(spec.robot_options), spec=spec.robot)
-    except RobotError as exc:
-        raise SweepError(str(exc), usage=exc.usage) from None
-    probe.close()
-    if probe.realtime:
-        raise SweepError(f"the robot {spec.robot!r} follows the wall clock (realtime): a sweep runs lock-step",
-                         usage=True)
-    problem = needs_robot(prepared.bindings, probe, spec.display or spec.file)
+    says = factory_says(factory)  # what a robot class says of itself, without making one
+    problem = needs_robot(prepared.bindings, says, spec.display or spec.file) if prepared.ok and says else None
     if problem is not None:
         raise SweepError(problem)
     return prepared.loaded
 
 
+def _realtime(spec: SweepSpec) -> str:
+    return f"the robot {spec.robot!r} follows the wall clock (realtime): a sweep runs lock-step"
+
+
 def run_seed(spec: SweepSpec, seed: int) -> dict[str, Any]:
     """One lock-step run with a robot made for this seed: its row. Never raises for the run's
-    own trouble (it is in the row). The robot is new, and its file and the file vocabularies are
+    own trouble (it is in the row; a robot that cannot be made or cannot sweep is a row marked
+    ``refused``, which :func:`run_all` turns into the sweep's end). The robot is new, and its file and the file vocabularies are
     imported afresh, so nothing of theirs is left over from a seed run before in the same process
     (a robot or vocabulary from an installed module is imported once per process: then the
     worker pools give each seed a process of its own, :func:`needs_own_processes`)."""
-    from .assembly import PrepareError, Run, prepare
+    from .assembly import PrepareError, Run, needs_robot, prepare
     from .engine import RunOptions
     from .robots import RobotError, load
     from .sim.summary import RunSummary
 
     try:
         prepared = prepare(Path(spec.file), spec.display or spec.file, spec.imports, fresh=True)
+    except PrepareError as exc:
+        return _failed_row(seed, str(exc), 1)
+    try:
         backend = load(spec.robot, seed=seed, options=dict(spec.robot_options), fresh=True)
-    except (PrepareError, RobotError) as exc:
-        return _failed_row(seed, str(exc), 2 if getattr(exc, "usage", False) else 1)
+    except RobotError as exc:
+        return _refused_row(seed, str(exc), usage=exc.usage)
+    refusal = _realtime(spec) if backend.realtime else needs_robot(prepared.bindings, backend,
+                                                                    spec.display or spec.file)
+    if refusal is not None:
+        backend.close()
+        return _refused_row(seed, refusal, usage=backend.realtime)
     trace_file = None
     try:
         backend.check_period(spec.frequency)
@@ -173,6 +177,22 @@ def _failed_row(seed: int, message: str, exit_code: int) -> dict[str, Any]:
     return {"seed": seed, "summary": {"exit": exit_code, "error": message}, "rtf": 0.0, "wall_s": 0.0}
 
 
+def _refused_row(seed: int, message: str, usage: bool) -> dict[str, Any]:
+    """The row of a seed whose robot could not be made or cannot sweep: it ends the sweep."""
+    row = _failed_row(seed, message, 2 if usage else 1)
+    row["refused"] = True
+    return row
+
+
+def _refusal(row: dict[str, Any]) -> SweepError | None:
+    """The sweep's end when ``row`` is a robot refused (the same for every seed, as a rule: a
+    factory that raises, a bad option, a missing extra, a realtime robot): said once, not in
+    every row."""
+    if not row.get("refused"):
+        return None
+    return SweepError(row["summary"]["error"], usage=row["summary"]["exit"] == 2)
+
+
 # ------------------------------------------------------------------ running many
 
 def run_all(spec: SweepSpec, seeds: Iterable[int], *, workers: int = 0, dask: str | None = None,
@@ -181,8 +201,9 @@ def run_all(spec: SweepSpec, seeds: Iterable[int], *, workers: int = 0, dask: st
     """Every seed's row, in seed order: in this process (``workers=0``), in ``workers`` local
     processes, or on the Dask scheduler at ``dask``. ``on_row`` hears of each row as it comes,
     ``on_note`` of a sweep that waits (a Dask cluster with no worker left). Raises
-    :class:`SweepError` when the cluster cannot be used (a bad address, a scheduler that cannot
-    be reached or is lost), the rows done until then having been given to ``on_row``."""
+    :class:`SweepError` when a seed's robot is refused (the seeds not started are not run) or the
+    cluster cannot be used (a bad address, a scheduler that cannot be reached or is lost), the
+    rows done until then having been given to ``on_row``."""
     seeds = list(seeds)
     if dask:
         rows = _on_dask(spec, seeds, dask, on_row, on_note)
@@ -191,10 +212,18 @@ def run_all(spec: SweepSpec, seeds: Iterable[int], *, workers: int = 0, dask: st
     else:
         rows = []
         for seed in seeds:
-            rows.append(run_seed(spec, seed))
-            if on_row is not None:
-                on_row(rows[-1])
+            rows.append(_taken(run_seed(spec, seed), on_row))
     return sorted(rows, key=lambda row: seeds.index(row["seed"]))
+
+
+def _taken(row: dict[str, Any], on_row) -> dict[str, Any]:
+    """``row``, given to ``on_row``; a robot refused raises its :class:`SweepError` instead."""
+    refusal = _refusal(row)
+    if refusal is not None:
+        raise refusal
+    if on_row is not None:
+        on_row(row)
+    return row
 
 
 def needs_own_processes(spec: SweepSpec) -> bool:
@@ -259,12 +288,15 @@ def _pool_pass(spec, seeds, workers, own, on_row) -> tuple[list[dict[str, Any]],
         futures = {pool.submit(run_seed, spec, seed): seed for seed in seeds}
         for future in as_completed(futures):
             try:
-                rows.append(future.result())
+                row = future.result()
             except BrokenProcessPool:
                 broken.append(futures[future])
                 continue
-            if on_row is not None:
-                on_row(rows[-1])
+            try:
+                rows.append(_taken(row, on_row))
+            except SweepError:
+                pool.shutdown(cancel_futures=True)  # the seeds not started are not run
+                raise
     return rows, sorted(broken)
 
 
@@ -310,9 +342,11 @@ def _on_dask(spec, seeds, address, on_row, on_note):
                 continue
             waiting_said = False
             for future in done:
-                rows.append(future.result())
-                if on_row is not None:
-                    on_row(rows[-1])
+                try:
+                    rows.append(_taken(future.result(), on_row))
+                except SweepError:
+                    client.cancel(list(pending))
+                    raise
     except (CancelledError, OSError) as exc:  # OSError: distributed's CommClosedError among them
         raise SweepError(f"lost the Dask scheduler at {address} after {len(rows)} of {len(seeds)} seeds "
                          f"({_first_line(exc)})") from None

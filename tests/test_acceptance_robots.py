@@ -314,10 +314,13 @@ def test_a_bad_robot_is_exit_1_with_a_clear_message_and_no_traceback(project, sp
         assert word in done.stderr, (word, done.stderr)
 
 
-def test_a_bad_robot_in_a_sweep_is_exit_1_and_in_a_scenario_an_exception(project):
-    done = playful("sweep", "drive.play", "--robot", "toy.py:raises", "--seeds", "1-2", "--duration", "0.1",
-                   "--workers", "0", cwd=project)
-    assert done.returncode == 1 and "the robot's port is busy" in done.stderr, done.stderr
+@pytest.mark.parametrize("workers", ["0", "2"])
+def test_a_bad_robot_in_a_sweep_is_exit_1_said_once_and_in_a_scenario_an_exception(project, workers):
+    out = project / "rows.jsonl"
+    done = playful("sweep", "drive.play", "--robot", "toy.py:raises", "--seeds", "1-6", "--duration", "0.1",
+                   "--workers", workers, "--out", out, cwd=project)
+    assert done.returncode == 1 and done.stderr.count("the robot's port is busy") == 1, done.stderr
+    assert out.read_text() == ""  # no row: the sweep ended at the first seed that met the robot
     no_traceback(done)
     with pytest.raises(Exception, match="port is busy"):
         Scenario(project / "drive.play", robot=f"{project / 'toy.py'}:raises").run(0.1)
@@ -379,10 +382,9 @@ def test_a_sweep_makes_a_fresh_robot_per_seed_even_in_one_reused_worker(project)
             got = samples(project / f"traces{workers}" / f"seed_{seed}.jsonl")
             assert {s["toy"]["seed"] for s in got} == {seed} and {s["toy"]["in_process"] for s in got} == {1}
     made = [entry for entry in logged(log) if "made" in entry]
-    # per sweep: one robot per seed, and the one made with the first seed to check it before any
-    assert sorted(entry["made"] for entry in made) == [1, 1, 1, 1, 2, 2, 3, 3]
+    assert sorted(entry["made"] for entry in made) == [1, 1, 2, 2, 3, 3]  # per sweep: one robot per seed
     assert all(len(entry["in_process"]) == 1 for entry in made)  # nothing left from the seed before
-    assert sum(entry == {"ended": "close"} for entry in logged(log)) == 8
+    assert sum(entry == {"ended": "close"} for entry in logged(log)) == 6
     assert rows["0"] == rows["1"]
     for seed, summary in rows["0"].items():  # each seed faulted once: its file vocabulary was fresh
         assert [fault[1] for fault in summary["faults"]] == ["remember"], (seed, summary)
