@@ -1,16 +1,20 @@
 """The optional parts of Playful and the extra that installs each.
 
-A plain ``pip install playful-toolchain`` brings what ``playc`` needs, a run without a robot,
-``playful graph``, the web view and memory over zenoh. The rest comes with an extra:
+A plain ``pip install playful-toolchain`` brings what ``playc`` needs, a run without a robot
+and ``playful graph``. The rest comes with an extra:
 
-- ``sim``: the MuJoCo simulations (``--sim nao``, ``--sim apollo``, ``--record``, ``--viewer``):
+- ``sim``: the MuJoCo simulations (``--robot nao``, ``--robot apollo``, ``--record``, ``--viewer``):
   mujoco, numpy, imageio-ffmpeg, pillow;
+- ``web``: the web view (``playful run --web``, ``playful view``): aiohttp;
+- ``zenoh``: memory shared over Zenoh (``--memory zenoh``, ``playful memory``,
+  :mod:`playful.remote`): eclipse-zenoh;
 - ``lsp``: ``playc lsp``, the language server: pygls, lsprotocol;
 - ``dask``: ``playful sweep --dask ADDRESS``: dask.distributed;
 - ``plot``: ``playful trace timeline``: matplotlib;
 - ``verify``: ``playc verify``: the SAT solver, python-sat;
 - ``naoqi``: ``--robot naoqi`` and ``playful sim naoqi``: libqi's binding, qi (Python 3.11 only);
-- ``ros``: ``playful run --ros`` and ``playful ros``: rosbags (message types, CDR), xxhash;
+- ``ros``: ``playful run --ros`` and ``playful ros``: rosbags (message types, CDR), xxhash,
+  eclipse-zenoh (the transport);
 - ``all``: all of them.
 
 Where such a part starts, :func:`require` checks that its extra is installed, so a missing one
@@ -27,18 +31,21 @@ DISTRIBUTION = "playful-toolchain"
 #: extra -> the modules that must be importable for its parts to work (checked by :func:`require`)
 EXTRAS: dict[str, tuple[str, ...]] = {
     "sim": ("mujoco", "numpy"),
+    "web": ("aiohttp",),
+    "zenoh": ("zenoh",),
     "lsp": ("pygls", "lsprotocol"),
     "dask": ("dask", "distributed"),
     "plot": ("matplotlib",),
     "verify": ("pysat",),
     "naoqi": ("qi",),
-    "ros": ("rosbags", "xxhash"),
+    "ros": ("rosbags", "xxhash", "zenoh"),
 }
 
 #: top-level module -> the extra that installs it (also the modules that only make a part better:
 #: without imageio-ffmpeg ``--record`` writes a GIF; without pillow it has no caption)
+#: (a module two extras bring, zenoh, names the first of them)
 MODULE_EXTRAS: dict[str, str] = {
-    **{module: extra for extra, modules in EXTRAS.items() for module in modules},
+    **{module: extra for extra, modules in reversed(EXTRAS.items()) for module in modules},
     "imageio_ffmpeg": "sim",
     "PIL": "sim",
 }

@@ -72,14 +72,14 @@ def needs_extra(program: str, what: str, extra: str) -> str:
 def test_the_blocked_modules_are_the_optional_libraries():
     """The child processes below lack every optional library, and only those."""
     for module in ("mujoco", "numpy", "pygls", "lsprotocol", "matplotlib", "imageio_ffmpeg", "PIL",
-                   "dask", "distributed", "selenium", "jsonschema", "pytest", "hypothesis"):
+                   "dask", "distributed", "aiohttp", "zenoh", "selenium", "jsonschema", "pytest", "hypothesis"):
         assert module in NOT_INSTALLED, module
-    for module in ("lark", "click", "rich", "networkx", "graphviz", "aiohttp", "zenoh"):
+    for module in ("lark", "click", "rich", "networkx", "graphviz"):
         assert module not in NOT_INSTALLED, module
 
 
 def test_the_base_is_what_playc_and_a_robotless_run_need():
-    assert BASE == {"lark", "click", "rich", "networkx", "graphviz", "aiohttp", "eclipse-zenoh"}
+    assert BASE == {"lark", "click", "rich", "networkx", "graphviz"}
 
 
 def applies(requirement: str) -> bool:
@@ -208,6 +208,22 @@ def test_a_dask_sweep_without_the_dask_extra_says_which_to_install(tmp_path):
 def test_the_language_server_without_its_extra_says_which_to_install(tmp_path):
     done = without_extras("playc", "lsp", cwd=tmp_path)
     assert (done.returncode, done.stderr) == (1, needs_extra("playc", "the language server", "lsp"))
+
+
+def test_the_web_view_without_the_web_extra_says_which_to_install(tmp_path):
+    shutil.copy(EXAMPLES / "hello.play", tmp_path)
+    done = without_extras("playful", "run", "hello.play", "--fast", "--duration", "1", "--web", "0",
+                          cwd=tmp_path)
+    assert (done.returncode, done.stderr) == (1, needs_extra("playful", "the web view", "web"))
+
+
+def test_memory_over_zenoh_without_the_zenoh_extra_says_which_to_install(tmp_path):
+    shutil.copy(EXAMPLES / "hello.play", tmp_path)
+    done = without_extras("playful", "run", "hello.play", "--fast", "--duration", "1", "--memory", "zenoh",
+                          cwd=tmp_path)
+    assert (done.returncode, done.stderr) == (1, needs_extra("playful", "memory over zenoh", "zenoh"))
+    listed = without_extras("playful", "memory", "list", cwd=tmp_path)
+    assert (listed.returncode, listed.stderr) == (1, needs_extra("playful", "memory over zenoh", "zenoh"))
 
 
 def test_a_timeline_without_the_plot_extra_says_which_to_install(tmp_path):

@@ -6,6 +6,8 @@ import json
 import re
 from pathlib import Path
 
+from ..extras import require
+
 #: How long connecting to a ``connect`` endpoint may take before it is unreachable.
 CONNECT_TIMEOUT_MS = 5000
 
@@ -42,6 +44,7 @@ def make_config(listen=(), connect=(), config_file: str | Path | None = None):
     message on (peers would each need a direct link to every other first). Connecting must
     succeed within :data:`CONNECT_TIMEOUT_MS` (a ``connect`` endpoint nobody listens on is an
     error, not a silent wait)."""
+    require("zenoh", "memory over zenoh")
     import zenoh
 
     for e in listen:
@@ -82,6 +85,7 @@ def make_config(listen=(), connect=(), config_file: str | Path | None = None):
 def open_session(listen=(), connect=(), config_file: str | Path | None = None):
     """An open zenoh session (:class:`RemoteError` when it cannot be: an address that cannot be
     listened on, an endpoint that cannot be reached, a bad configuration)."""
+    require("zenoh", "memory over zenoh")
     import zenoh
 
     config = make_config(listen, connect, config_file)

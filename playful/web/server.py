@@ -22,6 +22,7 @@ from importlib import resources
 from typing import Any, Callable
 
 from ..engine.trace import _finite
+from ..extras import require
 from ..untrusted import MAX_MESSAGE_BYTES, InputError, loads, number
 from .history import MAX_LANES, History
 from .tree import DRAWN_AT_ONCE, PALETTE, TreeDrawer
@@ -132,6 +133,7 @@ class WebServer:
     # -- lifetime
     def start(self, host: str = "127.0.0.1", port: int = 0) -> str:
         """Serve in a daemon thread; returns the URL (with the token) once bound."""
+        require("web", "the web view")
         self._thread = threading.Thread(target=self._serve, args=(host, port), daemon=True,
                                         name="playful-web")
         self._thread.start()
