@@ -8,6 +8,7 @@ import gc
 import os
 import sys
 import traceback
+from typing import NoReturn
 
 import click
 
@@ -23,7 +24,7 @@ EXIT_FAULT_STOP = 3
 
 
 
-def fail_internal(exc: BaseException) -> "NoReturn":  # noqa: F821 - typing only
+def fail_internal(exc: BaseException) -> NoReturn:
     """Report a bug of the toolchain itself (exit 2); the traceback only with PLAYFUL_DEBUG=1."""
     click.echo(f"internal error: {type(exc).__name__}: {exc}", err=True)
     if os.environ.get("PLAYFUL_DEBUG"):
@@ -34,7 +35,7 @@ def fail_internal(exc: BaseException) -> "NoReturn":  # noqa: F821 - typing only
     sys.exit(EXIT_USAGE)
 
 
-def _reader_went_away() -> "NoReturn":  # noqa: F821 - typing only
+def _reader_went_away() -> NoReturn:
     """stdout's reader closed it (``playc check … | head``): stop quietly, as Unix tools do.
     Python would report the broken pipe again when it flushes stdout at exit, so stdout is
     pointed at /dev/null first."""
@@ -71,7 +72,7 @@ def guarded(fn):
     return wrapper
 
 
-def _needs_extra(missing: MissingExtra) -> "NoReturn":  # noqa: F821 - typing only
+def _needs_extra(missing: MissingExtra) -> NoReturn:
     """A part of Playful whose extra is not installed: say which to install (exit 1)."""
     context = click.get_current_context(silent=True)
     program = context.find_root().info_name if context is not None else "playful"

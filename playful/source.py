@@ -9,7 +9,6 @@ displayed or serialised.
 from __future__ import annotations
 
 import bisect
-import functools
 from pathlib import Path
 from typing import NamedTuple
 
@@ -19,7 +18,6 @@ from . import fs
 SCRIPT_SUFFIX = ".play"
 
 
-@functools.lru_cache(maxsize=1024)  # asked once per diagnostic shown, of a few paths
 def is_script_name(path: str | Path) -> bool:
     """Whether ``path`` names a Playful script (``.play``, docs/trust.md): the only files
     ``include`` reads and the only files whose lines diagnostics show."""

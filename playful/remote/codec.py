@@ -11,7 +11,6 @@ likewise), as a local push of a ``dict`` is.
 from __future__ import annotations
 
 import json
-import math
 import time
 from typing import Any, NamedTuple
 

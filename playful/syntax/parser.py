@@ -330,22 +330,18 @@ class Parser:
     def tokens(self, text: str) -> list[Token]:
         """Every token of a file, comments and bad characters included, with line numbers."""
         out: list[Token] = []
-        append = out.append
-        ignored = self._ignored
-        keywords = KEYWORDS
-        count = text.count
         line, last = 1, 0
         for match in self._scanner.finditer(text):
             kind = match.lastgroup
-            if kind in ignored:
+            if kind in self._ignored:
                 continue
             start = match.start()
-            line += count("\n", last, start)
+            line += text.count("\n", last, start)
             last = start
             value = match.group()
             if kind == "NAME":
-                kind = keywords.get(value, "NAME")
-            append(Token(kind, value, start, match.end(), line))
+                kind = KEYWORDS.get(value, "NAME")
+            out.append(Token(kind, value, start, match.end(), line))
         return out
 
     def parse_line(self, tokens: list[Token]):

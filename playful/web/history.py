@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import bisect
 import itertools
-import json
 import os
 import threading
 from collections import deque
@@ -218,10 +217,9 @@ class History:
         if not queue:
             return
         with self.lock:
-            add = self.source.add
             while queue:
                 event = queue.popleft()
-                self._apply(event, add(event))
+                self._apply(event, self.source.add(event))
                 self._version += 1
 
     def _apply(self, event: dict[str, Any], position: int) -> None:
