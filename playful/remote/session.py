@@ -6,6 +6,8 @@ import json
 import re
 from pathlib import Path
 
+from ..extras import require
+
 #: How long connecting to a ``connect`` endpoint may take before it is unreachable.
 CONNECT_TIMEOUT_MS = 5000
 
@@ -44,6 +46,7 @@ def make_config(listen=(), connect=(), config_file: str | Path | None = None):
     error, not a silent wait). Samples are timestamped unless the file says otherwise, whatever
     the mode, as rmw_zenoh's sessions are: a ROS 2 TRANSIENT_LOCAL publisher (zenoh's advanced
     publisher with a cache) cannot be declared without it."""
+    require("zenoh", "memory over zenoh")
     import zenoh
 
     for e in listen:
@@ -86,6 +89,7 @@ def make_config(listen=(), connect=(), config_file: str | Path | None = None):
 def open_session(listen=(), connect=(), config_file: str | Path | None = None):
     """An open zenoh session (:class:`RemoteError` when it cannot be: an address that cannot be
     listened on, an endpoint that cannot be reached, a bad configuration)."""
+    require("zenoh", "memory over zenoh")
     import zenoh
 
     config = make_config(listen, connect, config_file)
