@@ -67,10 +67,12 @@ liveliness tokens: topics as `ros2 topic list -t` prints them (NAME [TYPE]).
 
 
 @ros_group.command("list", help=LIST_HELP)
-@click.option("--connect", multiple=True, metavar="ENDPOINT",
+@click.option("--connect", "--zenoh-connect", "connect", multiple=True, metavar="ENDPOINT",
               help="A zenoh router or peer to connect to (repeatable) [default: tcp/localhost:7447].")
-@click.option("--listen", multiple=True, metavar="ENDPOINT", help="Listen for peers (repeatable).")
-@click.option("--domain", metavar="N", default=None, help="The ROS domain [default: ROS_DOMAIN_ID, else 0].")
+@click.option("--listen", "--zenoh-listen", "listen", multiple=True, metavar="ENDPOINT",
+              help="Listen for peers (repeatable).")
+@click.option("--domain", "--ros-domain", "domain", metavar="N", default=None,
+              help="The ROS domain [default: ROS_DOMAIN_ID, else 0].")
 @click.option("--zenoh-config", "config", type=click.Path(dir_okay=False), default=None, metavar="FILE.json5",
               help="A zenoh configuration file.")
 @click.option("--json", "as_json", is_flag=True, help="One JSON document: nodes, topics, services.")
@@ -82,14 +84,14 @@ def list_command(connect, listen, domain, config, as_json, wait) -> None:
     from playful.remote.session import RemoteError, open_session
     from playful.ros import missing_dependency
     from playful.ros.graph import graph_of
-    from playful.ros.settings import DEFAULT_CONNECT, RosSettingsError, _domain
+    from playful.ros.settings import DEFAULT_CONNECT, RosSettingsError, domain_of
 
     problem = missing_dependency("playful ros")
     if problem is not None:
         click.echo(f"playful ros: {problem}", err=True)
         sys.exit(EXIT_FAILED)
     try:
-        number = _domain(domain, None, "")
+        number = domain_of(domain)
     except RosSettingsError as exc:
         click.echo(f"playful ros: {exc}", err=True)
         sys.exit(EXIT_USAGE)

@@ -464,8 +464,9 @@ def test_ros_list_from_a_plain_peer_reads_nodes_topics_and_services_of_one_domai
         "nodes:", "/peer", "/team/a/lister",
         "topics:", "/cmd_vel [geometry_msgs/msg/Twist]", "/pose [geometry_msgs/msg/PoseStamped]",
         "services:", "/add_two_ints [example_interfaces/srv/AddTwoInts]"]
-    as_json = subprocess.run([sys.executable, "-m", "playful.cli.playful", "ros", "list", "--connect", other.endpoint,
-                              "--domain", "4", "--json"], capture_output=True, text=True, timeout=60)
+    # the names playful run takes for the same settings work too
+    as_json = subprocess.run([sys.executable, "-m", "playful.cli.playful", "ros", "list", "--zenoh-connect",
+                              other.endpoint, "--ros-domain", "4", "--json"], capture_output=True, text=True, timeout=60)
     assert as_json.returncode == 0, as_json.stderr
     assert json.loads(as_json.stdout) == {"nodes": ["/peer"], "topics": [{"name": "/elsewhere",
                                                                           "types": ["std_msgs/msg/String"]}],

@@ -148,7 +148,7 @@ def resolve(script_dir: Path, options: dict[str, Any], zenoh_connect: tuple[str,
         namespace = normalize_namespace(namespace)
     except WireError as exc:
         raise RosSettingsError(str(exc), usage=options.get("node") is not None or options.get("namespace") is not None) from None
-    domain = _domain(options.get("domain"), table.get("domain"), where)
+    domain = domain_of(options.get("domain"), table.get("domain"), where)
     connect = tuple(zenoh_connect) or _endpoints(table.get("zenoh-connect"), where) or \
         _endpoints(playful_table.get("zenoh-connect") if playful_table else None, f"{pyproject}: [tool.playful]") or \
         DEFAULT_CONNECT
@@ -168,7 +168,10 @@ def resolve(script_dir: Path, options: dict[str, Any], zenoh_connect: tuple[str,
                        msg_paths=tuple(base / p for p in paths) + given_paths, subscribe=tuple(subscribe), publish=tuple(publish))
 
 
-def _domain(option: Any, table_value: Any, where: str) -> int:
+def domain_of(option: Any, table_value: Any = None, where: str = "") -> int:
+    """The ROS domain: ``option`` (``--ros-domain``), else ``ROS_DOMAIN_ID``, else the
+    ``[tool.playful.ros]`` table's ``domain`` (``where`` names it), else 0; a
+    :class:`RosSettingsError` for a value that is not 0 to 232."""
     if option is not None:
         return _domain_number(option, "--ros-domain", usage=True)
     env = os.environ.get("ROS_DOMAIN_ID", "").strip()
