@@ -150,11 +150,15 @@ class Scenario:
 
     def _backend(self):
         """The robot backend of the next run: a named robot made afresh, a Backend as given."""
-        from ..robots import Backend, RobotError, load
+        from ..robots import Backend, RobotError, make, resolve
 
         if isinstance(self.robot, str):
             try:
-                self.backend = load(self.robot, seed=self.seed, options=self.robot_options)
+                factory = resolve(self.robot)
+                if getattr(factory, "realtime", False) is True:  # refused before it is made (connected)
+                    raise RobotError(f"the robot {self.robot!r} follows the wall clock (realtime): "
+                                     "a scenario runs lock-step")
+                self.backend = make(factory, seed=self.seed, options=self.robot_options, spec=self.robot)
             except RobotError as exc:
                 raise ScenarioError(str(exc)) from None
         elif isinstance(self.robot, Backend):
