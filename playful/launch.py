@@ -220,25 +220,25 @@ class _Plan:
         if backend is None:
             return None, None
         if request.record:
-            from .robots import RobotError
-            from .sim.recording import Recorder
+            from .robots.pictures import PictureError
+            from .sim.recording import Recorder, first_frame
 
             settings = backend.settings
-            try:
-                Path(request.record).parent.mkdir(parents=True, exist_ok=True)
-                recorder = Recorder(request.record, settings.get("record_size", (640, 480)),
-                                    settings.get("record_fps", 25.0))
-            except OSError as exc:
-                raise LaunchError(f"cannot write {request.record}: {exc.strerror or exc}", EXIT_USAGE) from None
-            self.opened.append(recorder.close)
-            try:
-                drawn = backend.frame(recorder.width, recorder.height)
-            except RobotError as exc:  # no OpenGL, a picture larger than the scene renders
-                raise LaunchError(str(exc)) from None
+            size = settings.get("record_size", (640, 480))
+            try:  # before the file is made: a robot that draws nothing, or wrongly, leaves none
+                drawn = first_frame(backend, size)
+            except PictureError as exc:  # no OpenGL, a picture larger than the scene renders, a robot's bug
+                raise LaunchError(f"--record {request.record}: {exc}") from None
             if drawn is None:
-                self.say(f"the robot {backend.name!r} draws no pictures; nothing recorded")
-                recorder.close()
-                recorder = None
+                self.say(f"--record {request.record}: the robot {request.robot or backend.name!r} "
+                         "draws no pictures (its frame() gives none); nothing recorded")
+            else:
+                try:
+                    Path(request.record).parent.mkdir(parents=True, exist_ok=True)
+                    recorder = Recorder(request.record, size, settings.get("record_fps", 25.0))
+                except OSError as exc:
+                    raise LaunchError(f"cannot write {request.record}: {exc.strerror or exc}", EXIT_USAGE) from None
+                self.opened.append(recorder.close)
         if request.viewer:
             target = backend.viewer_target()
             if target is not None:
@@ -467,7 +467,7 @@ class Launched:
             outputs = []
             if request.trace_path and trace_error is None:
                 outputs.append(request.trace_path)
-            if self.recorder is not None and not self.recorder.failed:
+            if self.recorder is not None and not self.recorder.failed and self.recorder.frames:
                 outputs.append(f"{self.recorder.path} ({self.recorder.seconds:.1f} s of video)")
             text = self.summary.text(robot=f"{request.robot_flag} {self.robot_name or '?'}", seed=request.seed,
                                      engine_seconds=engine.clock.now, wall_seconds=self.run.wall_seconds,

@@ -22,6 +22,8 @@ require("sim", "--record")
 
 import numpy as np  # noqa: E402
 
+from ..robots.pictures import PictureError, robot_picture  # noqa: E402
+
 SUFFIXES = (".mp4", ".gif")  # what --record writes: MP4 (H.264), or a GIF
 #: A mark is a ring around the target, facing the camera: it never covers the target, which keeps
 #: its own colours (a translucent sphere around a red ball tinted it: inside the cyan and orange
@@ -178,16 +180,43 @@ def _refuse_blocking(path: Path) -> None:
         raise OSError(problem)
 
 
+def video_size(size: tuple[int, int]) -> tuple[int, int]:
+    """The (width, height) of a video asked as ``size``: whole macroblocks of 16 pixels."""
+    return (size[0] // 16) * 16 or 16, (size[1] // 16) * 16 or 16
+
+
+def first_frame(backend, size: tuple[int, int]) -> Any:
+    """The robot's picture of the video's first frame, or None when it draws none; a
+    :class:`~playful.robots.pictures.PictureError` says what was wrong with it."""
+    width, height = video_size(size)
+    return _checked_frame(backend, width, height, ())
+
+
+def _checked_frame(backend, width: int, height: int, marks) -> Any:
+    frame = robot_picture(backend.frame, "frame()", width, height, marks=marks)
+    if frame is not None and frame.shape[:2] != (height, width):
+        raise PictureError(f"the robot's frame() gave a {frame.shape[1]} x {frame.shape[0]} picture, "
+                           f"not the {width} x {height} asked for")
+    return frame
+
+
 class Recorder:
+    """Frames of the robot (:meth:`add`) encoded into ``path``; :meth:`close` finishes the file.
+
+    A robot whose ``frame()`` or ``head_camera()`` raises or gives something that is not a
+    picture of the size asked for stops the video there (one line on ``stderr``; the frames
+    before it are kept); an encoder that dies fails it. Neither stops the run."""
+
     def __init__(self, path: str | Path, size: tuple[int, int] = (640, 480), fps: float = 25.0,
                  stderr=None, caption: bool = True) -> None:
         self.requested = Path(path)
-        self.width, self.height = (size[0] // 16) * 16 or 16, (size[1] // 16) * 16 or 16
+        self.width, self.height = video_size(size)
         self.fps = float(fps)
         self.caption = caption
         self.stderr = stderr or sys.stderr
         self.frames = 0
         self.failed = False  # writing failed: no more frames (the run goes on)
+        self.stopped = False  # the robot's picture was wrong: no more frames, those written kept
         self._writer = None
         self._gif: list[Any] = []
         self._font = None
@@ -218,13 +247,18 @@ class Recorder:
             self.gif_every = max(1, round(self.fps / 10))  # GIFs at about 10 frames per second
 
     def add(self, backend, engine, t: float, final: bool = False) -> None:
-        if self.failed:
+        if self.failed or self.stopped:
             return
-        frame = backend.frame(self.width, self.height, marks=() if final else targets(engine))
-        if frame is None:
+        try:
+            frame = _checked_frame(backend, self.width, self.height, () if final else targets(engine))
+            if frame is None:
+                return
+            if final or self._inset is None or self.frames % self.inset_every == 0:
+                self._inset = robot_picture(backend.head_camera, "head_camera()", self.width // 4, self.height // 4)
+        except PictureError as exc:
+            self.stopped = True
+            print(f"playful: recording to {self.path} stopped at t = {t:.2f} s: {exc}", file=self.stderr)
             return
-        if final or self._inset is None or self.frames % self.inset_every == 0:
-            self._inset = backend.head_camera(self.width // 4, self.height // 4)
         if self._inset is not None:
             frame = paste_inset(frame, self._inset)
         if self.caption:

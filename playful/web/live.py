@@ -15,6 +15,7 @@ gate changes nothing, so a ``--fast`` run traces the same bytes with or without 
 from __future__ import annotations
 
 import io
+import sys
 import threading
 import time
 from collections import deque
@@ -24,6 +25,8 @@ from ..api import Key, Scheme
 from ..engine.breaks import DEFAULT_ON, ON_KEY, Breakpoint, BreakError, checked
 from ..engine.forcing import Force, ForceError, checked_force
 from ..engine.instances import key_text
+from ..extras import install_hint
+from ..robots.pictures import PictureError, robot_picture
 from ..untrusted import InputError, check_depth, memory_id
 
 COMMANDS = ("pause", "step", "resume", "push", "delete", "break", "unbreak", "force", "release")
@@ -300,10 +303,14 @@ def replayed(event: dict[str, Any]) -> dict[str, Any]:
 
 
 class Camera:
-    """The head camera's picture (JPEG bytes) at a low rate, from the engine's thread."""
+    """The head camera's picture (JPEG bytes) at a low rate, from the engine's thread.
 
-    def __init__(self, engine, backend) -> None:
+    A robot whose ``head_camera()`` raises or gives something that is not a picture leaves the
+    page without one from then on, said once on ``stderr``; the run goes on."""
+
+    def __init__(self, engine, backend, stderr=None) -> None:
         self.backend = backend
+        self.stderr = stderr or sys.stderr
         self.jpeg: bytes | None = None
         self.name: str | None = None   # the camera the picture is from (a robot with several)
         self.version = 0
@@ -317,19 +324,32 @@ class Camera:
             return
         self._next = now + CAMERA_EVERY
         try:
-            image = self.backend.head_camera(*CAMERA_SIZE)
-            named = getattr(self.backend, "head_camera_name", None)
-            name = named() if named is not None else None
-        except Exception:  # noqa: BLE001 - no GL: the page goes without a picture
+            image = robot_picture(self.backend.head_camera, "head_camera()", *CAMERA_SIZE)
+        except PictureError as exc:
             self.failed = True
+            print(f"playful: the web view shows no head camera: {exc}", file=self.stderr)
             return
         if image is None:
             self.failed = True
             return
-        from PIL import Image
-
+        try:
+            from PIL import Image
+        except ImportError:
+            self.failed = True
+            print(f"playful: the web view shows no head camera: it needs Pillow ({install_hint('sim')})",
+                  file=self.stderr)
+            return
         out = io.BytesIO()
         Image.fromarray(image).save(out, format="JPEG", quality=80)
         self.jpeg = out.getvalue()
-        self.name = name
+        self.name = self._camera_name()
         self.version += 1
+
+    def _camera_name(self) -> str | None:
+        """Which camera the picture is from, as the robot says (its own code: text, or nothing)."""
+        named = getattr(self.backend, "head_camera_name", None)
+        try:
+            name = named() if named is not None else None
+        except BaseException:  # noqa: B036 - the robot is user code; the picture goes unnamed
+            return None
+        return name if isinstance(name, str) else None

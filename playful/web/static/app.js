@@ -245,7 +245,9 @@
     list($("machines"), Object.keys(s.states).sort().map((p) => [p, `${p || "program"}: ${s.states[p]}`]));
     rows($("resources"), Object.keys(s.holders).sort().map((r) => [r, s.holders[r] || "—"]));
     memory(s);
-    if (s.camera !== null && s.camera !== undefined && hello && hello.camera && s.follow) {
+    const pictured = s.camera !== null && s.camera !== undefined && hello && hello.camera;
+    $("camera-box").hidden = !pictured;  // a robot without a head camera: no empty box
+    if (pictured && s.follow) {
       const img = $("camera");
       if (img.dataset.version !== String(s.camera)) {
         img.dataset.version = String(s.camera);

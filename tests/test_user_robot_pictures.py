@@ -1,0 +1,245 @@
+"""A user's robot (``--robot FILE.py:ATTR``, no MuJoCo) in the runs that show its pictures:
+``--record`` encodes its ``frame()`` (and its ``head_camera()`` as the inset), ``--web`` serves its
+``head_camera()``. A robot that draws nothing is said once; one whose picture goes wrong (it raises,
+or gives the wrong shape or type) is refused before the run, or stops the video (or the page's
+camera) with one line saying what was wrong while the run and its trace go on (docs/robots.md)."""
+
+from __future__ import annotations
+
+import io
+import json
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from test_web import PLAYFUL, fetch
+from test_web_browser import end, serve
+
+np = pytest.importorskip("numpy")
+imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg")
+
+TOY = '''
+import numpy as np
+from playful.robots import Backend
+
+
+class Toy(Backend):
+    """A cart on a rail, drawn as a white square that moves with its x."""
+
+    name = "toy"
+    settings = {"record_size": (320, 240), "record_fps": 10}
+
+    def __init__(self, seed=0, options=None):
+        self.x, self.v = 0.0, 0.0
+
+    def drive(self, v):
+        self.v = v
+
+    def step(self, seconds):
+        self.x += self.v * seconds
+
+    def frame(self, width, height, marks=()):
+        image = np.zeros((height, width, 3), np.uint8)
+        left = int(self.x * 100)
+        image[100:140, left:left + 40] = 255
+        return image
+
+    def head_camera(self, width, height):
+        return np.full((height, width, 3), (200, 40, 10), np.uint8)
+
+
+class Plain(Backend):
+    """A robot that draws no pictures: frame() and head_camera() left as they are."""
+
+    def __init__(self, seed=0, options=None):
+        pass
+
+    def drive(self, v):
+        pass
+
+    def step(self, seconds):
+        pass
+
+
+class NoFrame(Toy):
+    def frame(self, width, height, marks=()):
+        return None
+
+
+def later(wrong):
+    """A Toy whose frame() is right until the cart passes x = 0.22 (t = 0.44 s), then ``wrong(width, height)``."""
+    class Later(Toy):
+        def frame(self, width, height, marks=()):
+            return super().frame(width, height, marks) if self.x < 0.22 else wrong(width, height)
+    return Later
+
+
+def lens_cap(width, height):
+    raise ValueError("the lens cap is on")
+
+
+RaisingLater = later(lens_cap)
+FloatsLater = later(lambda width, height: np.zeros((height, width, 3), float))
+Raising = type("Raising", (Toy,), {"frame": lambda self, width, height, marks=(): lens_cap(width, height)})
+Small = type("Small", (Toy,), {"frame": lambda self, width, height, marks=(): np.zeros((10, 10, 3), np.uint8)})
+Floats = type("Floats", (Toy,), {"frame": lambda self, width, height, marks=(): np.zeros((height, width, 3))})
+Grey = type("Grey", (Toy,), {"frame": lambda self, width, height, marks=(): np.zeros((height, width), np.uint8)})
+Words = type("Words", (Toy,), {"frame": lambda self, width, height, marks=(): "a picture"})
+BadCamera = type("BadCamera", (Toy,), {"head_camera": lambda self, width, height: np.zeros((height, width, 3))})
+'''
+
+NODES = '''
+from playful import Leaf
+
+
+class drive(Leaf):
+    """Drive the cart at ``speed``."""
+
+    resources = ("wheels",)
+    speed: float = 0.5
+
+    def tick(self):
+        self.robot.drive(self.speed)
+'''
+
+
+@pytest.fixture
+def folder(tmp_path) -> Path:
+    (tmp_path / "toy.py").write_text(TOY)
+    (tmp_path / "nodes.py").write_text(NODES)
+    (tmp_path / "drive.play").write_text('import "nodes.py"\n\ndrive\n')
+    return tmp_path
+
+
+def record(folder: Path, robot: str, duration: float = 1.0) -> subprocess.CompletedProcess:
+    return subprocess.run(PLAYFUL + ["run", "drive.play", "--robot", f"toy.py:{robot}", "--fast", "--duration",
+                                     str(duration), "--record", "out.mp4", "--trace", "t.jsonl"],
+                          cwd=folder, capture_output=True, text=True, timeout=60)
+
+
+def video(path: Path) -> tuple[dict, list]:
+    """The video's metadata and its frames (H x W x 3 uint8), read back with the encoder's reader."""
+    reader = imageio_ffmpeg.read_frames(str(path))
+    meta = next(reader)
+    width, height = meta["size"]
+    return meta, [np.frombuffer(data, np.uint8).reshape(height, width, 3) for data in reader]
+
+
+def square_left(frame) -> int:
+    """The left edge of the white square on the row through its middle."""
+    return int(np.nonzero(frame[120, :, 0] > 128)[0][0])
+
+
+def trace_end(folder: Path) -> dict:
+    return json.loads((folder / "t.jsonl").read_text().splitlines()[-1])
+
+
+def test_the_video_is_the_robots_frames_at_its_rate_with_its_head_camera_inset(folder):
+    done = record(folder, "Toy", duration=2)
+    assert done.returncode == 0, done.stderr
+    assert "out.mp4 (2.0 s of video)" in done.stderr
+    meta, frames = video(folder / "out.mp4")
+    assert meta["fps"] == 10 and meta["size"] == (320, 240)
+    assert abs(len(frames) - 2 * 10) <= 1  # duration x the robot's record_fps
+    lefts = [square_left(frame) for frame in frames]
+    assert lefts[0] == 0 and lefts == sorted(lefts) and lefts[-1] >= 90  # 0.5 m/s for 2 s, 100 px a metre
+    assert not np.array_equal(frames[0], frames[-1])
+    inset = frames[0][240 - 8 - 30:240 - 8, 320 - 8 - 40:320 - 8]  # bottom right, a quarter of the size
+    assert np.abs(inset.reshape(-1, 3).mean(axis=0) - (200, 40, 10)).max() < 12
+
+
+@pytest.mark.parametrize("robot", ["Plain", "NoFrame"])
+def test_a_robot_that_draws_nothing_records_nothing_and_says_so(folder, robot):
+    done = record(folder, robot)
+    assert done.returncode == 0, done.stderr
+    said = f"--record out.mp4: the robot 'toy.py:{robot}' draws no pictures (its frame() gives none); nothing recorded"
+    assert said in done.stderr and "Traceback" not in done.stderr
+    assert "out.mp4" not in done.stderr.replace(said, "")  # not listed as written
+    assert not (folder / "out.mp4").exists()
+    assert trace_end(folder) == {"t": 1.0, "ev": "stop", "path": "drive"}
+
+
+@pytest.mark.parametrize("robot, said", [
+    ("Raising", "the robot's frame() raised ValueError: the lens cap is on"),
+    ("Small", "the robot's frame() gave a 10 x 10 picture, not the 320 x 240 asked for"),
+    ("Floats", "the robot's frame() gave a 240 x 320 x 3 float64 array, not H x W x 3 uint8"),
+    ("Grey", "the robot's frame() gave a 240 x 320 uint8 array, not H x W x 3 uint8"),
+    ("Words", "the robot's frame() gave a str, not an H x W x 3 uint8 array"),
+])
+def test_a_first_frame_that_goes_wrong_is_refused_before_the_run(folder, robot, said):
+    done = record(folder, robot)
+    assert done.returncode == 1, done.stderr
+    assert f"playful: --record out.mp4: {said}" in done.stderr
+    assert "Traceback" not in done.stderr and "internal error" not in done.stderr
+    assert not (folder / "out.mp4").exists() and not (folder / "t.jsonl").exists()  # nothing begun
+
+
+@pytest.mark.parametrize("robot, said", [
+    ("RaisingLater", "the robot's frame() raised ValueError: the lens cap is on"),
+    ("FloatsLater", "the robot's frame() gave a 240 x 320 x 3 float64 array, not H x W x 3 uint8"),
+])
+def test_a_frame_that_goes_wrong_during_the_run_stops_the_video_and_not_the_run(folder, robot, said):
+    done = record(folder, robot)
+    assert done.returncode == 0, done.stderr
+    assert f"playful: recording to out.mp4 stopped at t = 0.50 s: {said}" in done.stderr
+    assert "Traceback" not in done.stderr and "internal error" not in done.stderr
+    assert trace_end(folder) == {"t": 1.0, "ev": "stop", "path": "drive"}
+    meta, frames = video(folder / "out.mp4")  # the frames before it, a video that plays
+    assert len(frames) == 5 and "out.mp4 (0.5 s of video)" in done.stderr
+    assert np.allclose([square_left(frame) for frame in frames], [0, 5, 10, 15, 20], atol=1)
+
+
+def served(folder: Path, robot: str):
+    return serve(["run", "drive.play", "--robot", f"toy.py:{robot}", "--fast", "--duration", "1",
+                  "--trace", "t.jsonl", "--web", "0"], folder)
+
+
+def camera_and_state(url: str) -> tuple[tuple[int, bytes], dict]:
+    base, token = url.split("/?token=")
+    return fetch(f"{base}/camera.jpg?token={token}"), json.loads(fetch(f"{base}/state?token={token}")[1])
+
+
+def until_ended(process) -> str:
+    """What the run said on stderr up to the line saying it has ended (its page keeps serving)."""
+    said = []
+    while not said or "the run has ended" not in said[-1]:
+        line = process.stderr.readline()
+        assert line, "".join(said)
+        said.append(line)
+    assert "the run has ended (exit code 0)" in said[-1]
+    return "".join(said)
+
+
+def test_the_page_serves_the_robots_head_camera(folder):
+    from PIL import Image
+
+    process, url = served(folder, "Toy")
+    try:
+        until_ended(process)
+        (status, body), state = camera_and_state(url)
+    finally:
+        assert end(process) == 0
+    assert status == 200 and state["camera"] is not None and state["finished"]
+    picture = np.asarray(Image.open(io.BytesIO(body)).convert("RGB"))
+    assert picture.shape == (240, 320, 3)
+    assert np.abs(picture[120, 160].astype(int) - (200, 40, 10)).max() < 12
+
+
+@pytest.mark.parametrize("robot, said", [
+    ("Plain", ""),
+    ("BadCamera", "playful: the web view shows no head camera: the robot's head_camera() gave a "
+                  "240 x 320 x 3 float64 array, not H x W x 3 uint8"),
+])
+def test_a_robot_without_a_head_camera_leaves_the_page_without_a_picture(folder, robot, said):
+    process, url = served(folder, robot)
+    try:
+        told = until_ended(process)
+        (status, body), state = camera_and_state(url)
+    finally:
+        assert end(process) == 0
+    told += process.stderr.read()
+    assert (status, body) == (404, b"no camera picture\n") and state["camera"] is None
+    assert said in told and told.count("head camera") == (1 if said else 0)  # said once, or not at all
+    assert "Traceback" not in told
+    assert trace_end(folder) == {"t": 1.0, "ev": "stop", "path": "drive"}
