@@ -503,3 +503,16 @@ publish = [{ scheme = "status", topic = "/status", type = "std_msgs/msg/String",
     assert read_attachment(attached)[0] == 1 and read_attachment(attached)[3] == gid_of(status)
     latched.undeclare()
     assert node.stop() == 0
+
+
+def test_transient_local_without_timestamping_is_a_clear_refusal(tmp_path, peers, nodes):
+    peer = peers()
+    (tmp_path / "zenoh.json5").write_text('{ timestamping: { enabled: false } }')
+    node = nodes(tmp_path, peer, "--zenoh-config", str(tmp_path / "zenoh.json5"), pyproject="""
+[tool.playful.ros]
+publish = [{ scheme = "status", topic = "/status", type = "std_msgs/msg/String", durability = "transient_local" }]
+""")
+    assert node.proc.wait(timeout=60) == 1, node.stderr()
+    err = node.stderr()
+    assert "/status: a transient_local topic needs a zenoh session that timestamps its samples" in err, err
+    assert "Traceback" not in err and "internal error" not in err

@@ -41,6 +41,14 @@ class RosLink:
                          domain=settings.domain, stderr=stderr)
         for entry in (*settings.subscribe, *settings.publish):
             self.node._qualified(entry.topic)  # a bad topic name fails here, not in the engine
+        self._publishers: dict[str, list] = {}
+        try:  # declared now, so that a publisher zenoh refuses fails before the run, not in it
+            for entry in settings.publish:
+                self._publishers.setdefault(entry.scheme, []).append(
+                    (entry, self.node.publisher(entry.topic, entry.ros_type, _qos(entry))))
+        except RosError:
+            self.node.close()
+            raise
         self.memory: Memory | None = None
         self._warned: set[tuple[str, Any]] = set()
         self._closed = False
@@ -62,10 +70,7 @@ class RosLink:
         global _current
         self.memory = memory
         node = self.node
-        publishers: dict[str, list] = {}
-        for entry in self.settings.publish:
-            publishers.setdefault(entry.scheme, []).append(
-                (entry, node.publisher(entry.topic, entry.ros_type, _qos(entry))))
+        publishers = self._publishers
         if publishers:
             def published(event: str, key: Key, scheme: Any) -> None:
                 if event == "push":

@@ -54,9 +54,9 @@ class Publisher:
         if qos.durability == TRANSIENT_LOCAL:
             import zenoh.ext
 
-            self._zenoh = zenoh.ext.declare_advanced_publisher(
-                session, self.key, cache=zenoh.ext.CacheConfig(max_samples=qos.depth),
-                publisher_detection=True, **options)
+            self._zenoh = _transient_local(
+                topic, zenoh.ext.declare_advanced_publisher, session, self.key,
+                cache=zenoh.ext.CacheConfig(max_samples=qos.depth), publisher_detection=True, **options)
         else:
             self._zenoh = session.declare_publisher(self.key, **options)
         self._liveliness = session.liveliness().declare_token(self.token.key())
@@ -80,6 +80,19 @@ class Publisher:
             _undeclare(thing)
 
 
+def _transient_local(topic: str, declare: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
+    """``declare(*args, **kwargs)``, zenoh's advanced publisher or subscriber of a
+    TRANSIENT_LOCAL topic; a :class:`RosError` when zenoh refuses it (a session whose
+    ``--zenoh-config`` turns timestamping off)."""
+    import zenoh
+
+    try:
+        return declare(*args, **kwargs)
+    except zenoh.ZError as exc:
+        raise RosError(f"{topic}: a transient_local topic needs a zenoh session that timestamps its "
+                       f"samples (timestamping/enabled in the --zenoh-config file): {exc}") from None
+
+
 class Subscriber:
     """One topic subscription: each valid message is decoded and handed to ``received``."""
 
@@ -92,8 +105,8 @@ class Subscriber:
         if qos.durability == TRANSIENT_LOCAL:
             import zenoh.ext
 
-            self._zenoh = zenoh.ext.declare_advanced_subscriber(
-                session, self.key, self._on_sample,
+            self._zenoh = _transient_local(
+                topic, zenoh.ext.declare_advanced_subscriber, session, self.key, self._on_sample,
                 history=zenoh.ext.HistoryConfig(detect_late_publishers=True, max_samples=qos.depth))
         else:
             self._zenoh = session.declare_subscriber(self.key, self._on_sample)
