@@ -24,7 +24,7 @@ from typing import Any, Callable, Iterable
 
 from .engine import Engine, RunOptions
 from .engine.bind import Bindings
-from .robots import Backend, NullBackend, RobotError  # noqa: F401 - NullBackend: Run's check
+from .robots import Backend, NullBackend, RobotError, realtime_refusal  # noqa: F401 - NullBackend: Run's check
 
 __all__ = ["Prepared", "PrepareError", "Run", "needs_robot", "prepare"]
 
@@ -135,8 +135,8 @@ class Run:
         options = options or RunOptions()
         self.backend: Backend | None = robot if isinstance(robot, Backend) else None
         if self.backend is not None and self.backend.realtime and options.fast:
-            raise RobotError(f"the robot {self.backend.name!r} follows the wall clock (realtime): it cannot "
-                             "run lock-step (--fast, playful sweep, playful.testing.Scenario)", usage=True)
+            raise RobotError(realtime_refusal(self.backend.name, "--fast, playful sweep, playful.testing.Scenario"),
+                             usage=True)
         if self.backend is not None or robot is None:
             problem = needs_robot(prepared.bindings, self.backend, script or "the program")
             if problem is not None:

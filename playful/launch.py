@@ -140,7 +140,7 @@ class _Plan:
 
     def _robot(self):
         """The robot chosen (options over [tool.playful]) and its factory (None: no robot)."""
-        from .robots import RobotError, resolve
+        from .robots import RobotError, realtime_refusal, resolve, says_realtime
         from .robots.settings import choose
 
         request = self.request
@@ -149,9 +149,8 @@ class _Plan:
             factory = resolve(choice.spec, choice.base) if choice.spec is not None else None
         except RobotError as exc:
             raise LaunchError(str(exc), EXIT_USAGE if exc.usage else EXIT_FAILED) from None
-        if factory is not None and request.fast and getattr(factory, "realtime", False) is True:
-            raise LaunchError(f"the robot {choice.spec!r} follows the wall clock (realtime): it cannot run "
-                              "with --fast", EXIT_USAGE)
+        if factory is not None and request.fast and says_realtime(factory):
+            raise LaunchError(realtime_refusal(choice.spec, "--fast"), EXIT_USAGE)
         return choice, factory
 
     def _imports(self, choice, factory) -> tuple[str, ...]:
@@ -165,7 +164,7 @@ class _Plan:
         return imports
 
     def _make_robot(self, choice, factory):
-        from .robots import RobotError, make
+        from .robots import RobotError, make, realtime_refusal
 
         request = self.request
         if getattr(factory, "vocabulary", None) in ("nao", "apollo") or request.viewer:
@@ -178,8 +177,7 @@ class _Plan:
             raise LaunchError(str(exc), EXIT_USAGE if exc.usage else EXIT_FAILED) from None
         self.opened.append(backend.close)
         if backend.realtime and request.fast:
-            raise LaunchError(f"the robot {choice.spec!r} follows the wall clock (realtime): it cannot run "
-                              "with --fast", EXIT_USAGE)
+            raise LaunchError(realtime_refusal(choice.spec, "--fast"), EXIT_USAGE)
         try:
             backend.check_period(request.frequency)
         except RobotError as exc:

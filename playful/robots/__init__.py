@@ -13,7 +13,8 @@ factory it leads to is called as ``factory(seed=SEED, options=OPTIONS)`` and ret
 
 from .backend import Backend, NullBackend
 from .errors import RobotError, SimError
-from .registry import GROUP, Registered, implied_vocabulary, load, make, registered, resolve
+from .registry import (GROUP, Registered, implied_vocabulary, load, make, realtime_refusal, registered, resolve,
+                       says_realtime)
 
 __all__ = ["Backend", "NullBackend", "GROUP", "Registered", "RobotError", "SimError", "implied_vocabulary",
-           "load", "make", "registered", "resolve"]
+           "load", "make", "realtime_refusal", "registered", "resolve", "says_realtime"]

@@ -119,6 +119,18 @@ def load(spec: str, *, seed: int = 0, options: dict[str, str] | None = None,
     return make(resolve(spec, base, fresh=fresh), seed=seed, options=options, spec=spec)
 
 
+def says_realtime(factory: Factory) -> bool:
+    """Whether a factory says, before its robot is made, that the robot is realtime (a Backend
+    class with ``realtime = True``): a lock-step run refuses it without making it (connecting)."""
+    return getattr(factory, "realtime", False) is True
+
+
+def realtime_refusal(robot: str, what_runs: str) -> str:
+    """Why the realtime robot ``robot`` (its name or spec) cannot run lock-step, as
+    ``what_runs`` (``--fast``, ``playful sweep``, ...) would run it."""
+    return f"the robot {robot!r} follows the wall clock (realtime): it cannot run lock-step ({what_runs})"
+
+
 def implied_vocabulary(factory: Factory) -> str | None:
     """The vocabulary a factory says its robot implies, before the robot is made (or None)."""
     vocabulary = getattr(factory, "vocabulary", None)

@@ -150,14 +150,13 @@ class Scenario:
 
     def _backend(self):
         """The robot backend of the next run: a named robot made afresh, a Backend as given."""
-        from ..robots import Backend, RobotError, make, resolve
+        from ..robots import Backend, RobotError, make, realtime_refusal, resolve, says_realtime
 
         if isinstance(self.robot, str):
             try:
                 factory = resolve(self.robot)
-                if getattr(factory, "realtime", False) is True:  # refused before it is made (connected)
-                    raise RobotError(f"the robot {self.robot!r} follows the wall clock (realtime): "
-                                     "a scenario runs lock-step")
+                if says_realtime(factory):  # refused before it is made (connected)
+                    raise RobotError(realtime_refusal(self.robot, "playful.testing.Scenario"))
                 self.backend = make(factory, seed=self.seed, options=self.robot_options, spec=self.robot)
             except RobotError as exc:
                 raise ScenarioError(str(exc)) from None
