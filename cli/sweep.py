@@ -18,8 +18,11 @@ Each seed gets a robot of its own, made with that seed (--robot: any robot
 nothing one seed leaves behind reaches the next: file vocabularies and FILE.py
 robots are imported afresh for each seed, and a run that imports installed
 modules of yours gives each seed a worker process of its own. A realtime robot
-(hardware) cannot be swept (exit 2). Each seed's row — {"seed", "summary", "rtf", "wall_s"} — goes to --out as one
-JSON line; `summary` (what was reached when, the switches, the faults, how the
+(hardware) cannot be swept (exit 2). A robot refused (its factory raises, a bad
+option) by the first seed to end is refused for every seed: the sweep ends
+there, said once (exit 1); refused by a later seed, it is that seed's failed
+row and the sweep goes on. Each seed's row — {"seed", "summary", "rtf",
+"wall_s"} — goes to --out as one JSON line; `summary` (what was reached when, the switches, the faults, how the
 run ended) is the same whether the seed ran alone (--workers 0), in local
 worker processes (the default: one per CPU) or on a Dask cluster (--dask
 ADDRESS, a scheduler such as tcp://host:8786). The aggregates are printed: per
@@ -100,8 +103,9 @@ def sweep(file, robot, seeds, duration, workers, dask_address, out, traces, impo
     if choice.spec is None:
         return _fail("name the robot to sweep with --robot NAME (or [tool.playful] robot)", EXIT_USAGE)
     spec_name = _absolute(choice.spec, choice.base)
+    robot_base = str(choice.base.resolve()) if choice.base is not None else None
     try:
-        implied = implied_vocabulary(resolve(spec_name))
+        implied = implied_vocabulary(resolve(spec_name, choice.base))
     except RobotError as exc:
         return _fail(str(exc), EXIT_FAILED)
     if out:
@@ -115,8 +119,8 @@ def sweep(file, robot, seeds, duration, workers, dask_address, out, traces, impo
             return _fail(f"--traces {traces}: {problem}", EXIT_USAGE)
     spec = SweepSpec(file=str(Path(file).resolve()), display=file,
                      imports=tuple(imports) + ((implied,) if implied and implied not in imports else ()),
-                     robot=spec_name, duration=duration, frequency=frequency, robot_options=choice.options,
-                     on_fault=on_fault, traces=str(Path(traces).resolve()) if traces else None)
+                     robot=spec_name, robot_base=robot_base, duration=duration, frequency=frequency,
+                     robot_options=choice.options, on_fault=on_fault, traces=str(Path(traces).resolve()) if traces else None)
     try:
         loaded = check(spec)
     except SweepError as exc:

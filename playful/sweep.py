@@ -38,12 +38,15 @@ class SweepError(Exception):
 class SweepSpec:
     """Everything one run needs but its seed (picklable: it travels to workers). ``robot`` is
     named as ``--robot`` takes it (a ``FILE.py:ATTR`` with an absolute path, so that a worker
-    anywhere finds it)."""
+    anywhere finds it); ``robot_base`` is the absolute folder a ``MODULE:ATTR`` is found in when
+    no module of that name can be imported (the folder of the pyproject.toml that names the
+    robot; None: the current directory)."""
 
     file: str
     display: str = ""
     imports: tuple[str, ...] = ()
     robot: str = "nao"
+    robot_base: str | None = None
     duration: float = 30.0
     frequency: float = 50.0
     robot_options: dict[str, str] = field(default_factory=dict)
@@ -81,16 +84,16 @@ def parse_seeds(text: str) -> list[int]:
 def check(spec: SweepSpec):
     """Compile and bind once before any run: the program's diagnostics (``loaded``), or a
     :class:`SweepError` (a robot that cannot be named; a robot class that says it is realtime:
-    ``usage``). No robot is made here: each seed's run makes its own, and a robot refused there
-    ends the sweep (:func:`run_all`)."""
+    ``usage``). No robot is made here: each seed's run makes its own, and a robot refused by
+    the first seed to end is refused for every seed (:func:`run_all`)."""
     from .assembly import PrepareError, factory_says, needs_robot, prepare
-    from .robots import RobotError, resolve
+    from .robots import RobotError, resolve, says_realtime
 
     try:
-        factory = resolve(spec.robot)
+        factory = resolve(spec.robot, _base(spec))
     except RobotError as exc:
         raise SweepError(str(exc)) from None
-    if getattr(factory, "realtime", False) is True:
+    if says_realtime(factory):
         raise SweepError(_realtime(spec), usage=True)
     try:
         prepared = prepare(Path(spec.file), spec.display or spec.file, spec.imports)
@@ -104,13 +107,20 @@ def check(spec: SweepSpec):
 
 
 def _realtime(spec: SweepSpec) -> str:
-    return f"the robot {spec.robot!r} follows the wall clock (realtime): a sweep runs lock-step"
+    from .robots import realtime_refusal
+
+    return realtime_refusal(spec.robot, "playful sweep")
+
+
+def _base(spec: SweepSpec) -> Path | None:
+    return Path(spec.robot_base) if spec.robot_base is not None else None
 
 
 def run_seed(spec: SweepSpec, seed: int) -> dict[str, Any]:
     """One lock-step run with a robot made for this seed: its row. Never raises for the run's
     own trouble (it is in the row; a robot that cannot be made or cannot sweep is a row marked
-    ``refused``, which :func:`run_all` turns into the sweep's end). The robot is new, and its file and the file vocabularies are
+    ``refused``, which :func:`run_all` turns into the sweep's end when it is the first row to
+    come). The robot is new, and its file and the file vocabularies are
     imported afresh, so nothing of theirs is left over from a seed run before in the same process
     (a robot or vocabulary from an installed module is imported once per process: then the
     worker pools give each seed a process of its own, :func:`needs_own_processes`)."""
@@ -124,7 +134,7 @@ def run_seed(spec: SweepSpec, seed: int) -> dict[str, Any]:
     except PrepareError as exc:
         return _failed_row(seed, str(exc), 1)
     try:
-        backend = load(spec.robot, seed=seed, options=dict(spec.robot_options), fresh=True)
+        backend = load(spec.robot, seed=seed, options=dict(spec.robot_options), base=_base(spec), fresh=True)
     except RobotError as exc:
         return _refused_row(seed, str(exc), usage=exc.usage)
     refusal = _realtime(spec) if backend.realtime else needs_robot(prepared.bindings, backend,
@@ -178,19 +188,42 @@ def _failed_row(seed: int, message: str, exit_code: int) -> dict[str, Any]:
 
 
 def _refused_row(seed: int, message: str, usage: bool) -> dict[str, Any]:
-    """The row of a seed whose robot could not be made or cannot sweep: it ends the sweep."""
+    """The row of a seed whose robot could not be made or cannot sweep, marked ``refused``
+    (:class:`_Rows` decides whether it ends the sweep)."""
     row = _failed_row(seed, message, 2 if usage else 1)
     row["refused"] = True
     return row
 
 
-def _refusal(row: dict[str, Any]) -> SweepError | None:
-    """The sweep's end when ``row`` is a robot refused (the same for every seed, as a rule: a
-    factory that raises, a bad option, a missing extra, a realtime robot): said once, not in
-    every row."""
-    if not row.get("refused"):
-        return None
-    return SweepError(row["summary"]["error"], usage=row["summary"]["exit"] == 2)
+class _Rows:
+    """The rows as they come, each given to ``on_row``, and what a robot refused means. When
+    the first row to come is a refusal (a factory that raises, a bad option, a missing extra, a
+    realtime robot), the robot is refused for every seed: :meth:`take` raises its
+    :class:`SweepError`, said once rather than in every row, and the seeds not started are not
+    run. Once a row has come, a refusal is one seed's failed row like any other and the sweep
+    goes on."""
+
+    def __init__(self, on_row: Callable[[dict[str, Any]], None] | None) -> None:
+        self.on_row = on_row
+        self.rows: list[dict[str, Any]] = []
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def take(self, row: dict[str, Any]) -> dict[str, Any]:
+        """``row``, kept and given to ``on_row``; the sweep's end when it is the first and a refusal."""
+        if row.pop("refused", False) and not self.rows:
+            raise SweepError(row["summary"]["error"], usage=row["summary"]["exit"] == 2)
+        self.rows.append(row)
+        if self.on_row is not None:
+            self.on_row(row)
+        return row
+
+    def ended_meanwhile(self, row: dict[str, Any]) -> None:
+        """A row that ended while the sweep was ending for a refusal: kept, unless it is that
+        refusal again."""
+        if not row.get("refused"):
+            self.take(row)
 
 
 # ------------------------------------------------------------------ running many
@@ -201,29 +234,21 @@ def run_all(spec: SweepSpec, seeds: Iterable[int], *, workers: int = 0, dask: st
     """Every seed's row, in seed order: in this process (``workers=0``), in ``workers`` local
     processes, or on the Dask scheduler at ``dask``. ``on_row`` hears of each row as it comes,
     ``on_note`` of a sweep that waits (a Dask cluster with no worker left). Raises
-    :class:`SweepError` when a seed's robot is refused (the seeds not started are not run) or the
-    cluster cannot be used (a bad address, a scheduler that cannot be reached or is lost), the
-    rows done until then having been given to ``on_row``."""
+    :class:`SweepError` when the first row to come is a robot refused (then the robot is refused
+    for every seed: the seeds not started are not run; a later refusal is that seed's failed row,
+    see :class:`_Rows`) or the cluster cannot be used (a bad address, a scheduler that cannot be
+    reached or is lost), the rows done until then having been given to ``on_row``."""
     seeds = list(seeds)
+    rows = _Rows(on_row)
     if dask:
-        rows = _on_dask(spec, seeds, dask, on_row, on_note)
+        _on_dask(spec, seeds, dask, rows, on_note)
     elif workers and workers > 0 and len(seeds) > 1:
-        rows = _in_pool(spec, seeds, workers, on_row)
+        _in_pool(spec, seeds, workers, rows)
     else:
-        rows = []
         for seed in seeds:
-            rows.append(_taken(run_seed(spec, seed), on_row))
-    return sorted(rows, key=lambda row: seeds.index(row["seed"]))
-
-
-def _taken(row: dict[str, Any], on_row) -> dict[str, Any]:
-    """``row``, given to ``on_row``; a robot refused raises its :class:`SweepError` instead."""
-    refusal = _refusal(row)
-    if refusal is not None:
-        raise refusal
-    if on_row is not None:
-        on_row(row)
-    return row
+            rows.take(run_seed(spec, seed))
+    order = {seed: n for n, seed in enumerate(seeds)}
+    return sorted(rows.rows, key=lambda row: order[row["seed"]])
 
 
 def needs_own_processes(spec: SweepSpec) -> bool:
@@ -241,7 +266,7 @@ def needs_own_processes(spec: SweepSpec) -> bool:
     if is_path_spec(spec.robot):
         own_robot = where.endswith(".py")
     else:
-        own_robot = getattr(resolve(spec.robot), "__module__", "").startswith("playful.")
+        own_robot = getattr(resolve(spec.robot, _base(spec)), "__module__", "").startswith("playful.")
     program = load(Path(spec.file), spec.display or spec.file, spec.imports).ir
     modules = program is not None and any(v.kind == "module" for v in program.vocabularies)
     return modules or not own_robot
@@ -260,58 +285,53 @@ def _hang_reporter(seed: int):
 CRASHED = "crashed: its worker process died (a segfault, os._exit or os.abort in the run's code)"
 
 
-def _in_pool(spec, seeds, workers, on_row):
-    """The rows of ``seeds`` run in ``workers`` processes. A process that dies (a segfault in a
-    leaf) breaks the whole pool: the seeds it took with it run again, each alone, and the one
-    that dies again is a row saying so; the others stand."""
+def _in_pool(spec, seeds, workers, rows: _Rows) -> None:
+    """The rows of ``seeds`` run in ``workers`` processes, into ``rows``. A process that dies (a
+    segfault in a leaf) breaks the whole pool: the seeds it took with it run again, each alone,
+    and the one that dies again is a row saying so; the others stand."""
     own = {"max_tasks_per_child": 1} if needs_own_processes(spec) else {}
-    rows, broken = _pool_pass(spec, seeds, workers, own, on_row)
+    broken = _pool_pass(spec, seeds, workers, own, rows)
     for seed in broken if len(broken) > 1 else ():
-        alone, died = _pool_pass(spec, [seed], 1, own, on_row)
-        rows += alone
-        if died:
-            rows.append(_crashed_row(seed, on_row))
+        if _pool_pass(spec, [seed], 1, own, rows):
+            rows.take(_failed_row(seed, CRASHED, 1))
     if len(broken) == 1:
-        rows.append(_crashed_row(broken[0], on_row))
-    return rows
+        rows.take(_failed_row(broken[0], CRASHED, 1))
 
 
-def _pool_pass(spec, seeds, workers, own, on_row) -> tuple[list[dict[str, Any]], list[int]]:
-    """(rows of the seeds that ran, the seeds whose pool broke before they ended)."""
+def _pool_pass(spec, seeds, workers, own, rows: _Rows) -> list[int]:
+    """Run ``seeds``, their rows into ``rows``: the seeds whose pool broke before they ended."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
     from concurrent.futures.process import BrokenProcessPool
 
     context = multiprocessing.get_context("spawn")  # no state (threads, GL) inherited by a fork
-    rows, broken = [], []
+    broken = []
     with ProcessPoolExecutor(max_workers=min(workers, len(seeds)), mp_context=context, **own) as pool:
         futures = {pool.submit(run_seed, spec, seed): seed for seed in seeds}
+        left = set(futures)
         for future in as_completed(futures):
+            left.discard(future)
             try:
                 row = future.result()
             except BrokenProcessPool:
                 broken.append(futures[future])
                 continue
             try:
-                rows.append(_taken(row, on_row))
+                rows.take(row)
             except SweepError:
-                pool.shutdown(cancel_futures=True)  # the seeds not started are not run
+                pool.shutdown(cancel_futures=True)  # the seeds not started are not run; those running end
+                for other in left:
+                    if not other.cancelled() and other.exception() is None:
+                        rows.ended_meanwhile(other.result())
                 raise
-    return rows, sorted(broken)
-
-
-def _crashed_row(seed: int, on_row) -> dict[str, Any]:
-    row = _failed_row(seed, CRASHED, 1)
-    if on_row is not None:
-        on_row(row)
-    return row
+    return sorted(broken)
 
 
 #: Seconds between looks at a Dask cluster's workers while no row comes.
 DASK_LOOK_EVERY = 2.0
 
 
-def _on_dask(spec, seeds, address, on_row, on_note):
+def _on_dask(spec, seeds, address, rows: _Rows, on_note) -> None:
     from concurrent.futures import CancelledError
 
     try:
@@ -326,7 +346,6 @@ def _on_dask(spec, seeds, address, on_row, on_note):
                          "tcp://HOST:PORT", usage=True) from None
     except (OSError, TimeoutError) as exc:
         raise SweepError(f"cannot reach the Dask scheduler at {address}: {exc}") from None
-    rows: list[dict[str, Any]] = []
     try:
         pending = client.map(run_seed, [spec] * len(seeds), seeds, pure=False)
         waiting_said = False
@@ -341,11 +360,15 @@ def _on_dask(spec, seeds, address, on_row, on_note):
                 waiting_said = idle  # said once for each time the cluster is left without workers
                 continue
             waiting_said = False
-            for future in done:
+            done = list(done)
+            for n, future in enumerate(done):
                 try:
-                    rows.append(_taken(future.result(), on_row))
+                    rows.take(future.result())
                 except SweepError:
-                    client.cancel(list(pending))
+                    client.cancel(list(pending))  # the seeds not ended are not run
+                    for other in done[n + 1:]:  # those ended at the same time are kept
+                        if other.status == "finished":
+                            rows.ended_meanwhile(other.result())
                     raise
     except (CancelledError, OSError) as exc:  # OSError: distributed's CommClosedError among them
         raise SweepError(f"lost the Dask scheduler at {address} after {len(rows)} of {len(seeds)} seeds "
@@ -355,7 +378,6 @@ def _on_dask(spec, seeds, address, on_row, on_note):
                          f"{len(rows)} of {len(seeds)} seeds") from None
     finally:
         client.close()
-    return rows
 
 
 def _first_line(exc: BaseException) -> str:

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 import time
@@ -20,7 +21,7 @@ from playful.testing import Scenario
 
 #: A user's robots: every one logs how it was made and ended to the file of option ``log``.
 ROBOT = '''
-import json, os
+import json, os, time
 from playful.robots import Backend
 
 MADE = []  # seeds of the robots made in this process
@@ -94,6 +95,31 @@ def make_hardware(seed, options):
 
 def raises(seed, options):
     raise RuntimeError("the robot's port is busy")
+
+
+def fails_for_seed_3(seed, options):
+    if seed == 3:
+        raise RuntimeError("no robot for seed 3")
+    return Toy(seed=seed, options=options)
+
+
+def refuses_seed_1(seed, options):
+    """Seed 1's robot cannot be made; the others are made once seed 1 has been refused."""
+    marker = options["marker"]
+    if seed == 1:
+        open(marker, "w").close()
+        raise RuntimeError("seed 1 has no robot")
+    for _ in range(6000):  # the wait has to end: at most 60 s
+        if os.path.exists(marker):
+            break
+        time.sleep(0.01)
+    return Toy(seed=seed, options=options)
+
+
+def interrupted(seed, options):
+    """A signal arrives while the robot is being made (a Ctrl-C at start-up)."""
+    os.kill(os.getpid(), int(options["signal"]))
+    time.sleep(60)
 
 
 def not_a_backend(seed, options):
@@ -213,6 +239,17 @@ def test_a_module_robot_of_a_pyproject_is_found_beside_it(project, tmp_path_fact
     assert logged(log)[0]["made"] == 0
 
 
+@pytest.mark.parametrize("workers", ["0", "1"])
+def test_a_module_robot_of_a_pyproject_is_found_beside_it_by_a_sweep(project, tmp_path_factory, workers):
+    log = project / "log.jsonl"
+    (project / "pyproject.toml").write_text(f'[tool.playful]\nrobot = "toy:Toy"\n\n'
+                                            f'[tool.playful.robot-options]\nlog = "{log}"\n')
+    done = playful("sweep", project / "drive.play", "--seeds", "1-2", "--duration", "0.2", "--workers", workers,
+                   cwd=tmp_path_factory.mktemp("elsewhere"))
+    assert done.returncode == 0, done.stderr
+    assert sorted(entry["made"] for entry in logged(log) if "made" in entry) == [1, 2]
+
+
 def test_a_robot_by_entry_point_is_listed_and_runs(project):
     site = install_distribution(project, "toy = toybox:make\nquiet = toybox:Quiet")
     env = {"PYTHONPATH": str(site)}
@@ -264,17 +301,16 @@ def test_sim_and_sim_option_are_the_same_as_robot_and_robot_option(project):
 
 # ---------------------------------------------------------------- what a run does with the backend
 
-def test_leaves_get_the_backends_robot_and_no_samples_when_it_has_none(project):
+def test_leaves_get_the_backends_robot_and_no_samples_when_it_has_none(project, monkeypatch):
     trace = project / "t.jsonl"
     done = playful("run", "drive.play", "--robot", "toy.py:Quiet", "--fast", "--duration", "0.3",
                    "--trace", trace, cwd=project)
     assert done.returncode == 0, done.stderr
     assert not samples(trace) and not [e for e in events(trace) if e["ev"] == "fault"]
-    sys.path.insert(0, str(project))
-    try:
-        from toy import Quiet
-    finally:
-        sys.path.remove(str(project))
+    monkeypatch.syspath_prepend(str(project))
+    monkeypatch.delitem(sys.modules, "toy", raising=False)  # gone again after the test
+    from toy import Quiet
+
     backend = Quiet()
     result = Scenario(project / "drive.play", robot=backend).run(0.3)
     assert not result.faults() and backend.robot.driven == 15 and "driven" not in vars(backend)
@@ -326,6 +362,41 @@ def test_a_bad_robot_in_a_sweep_is_exit_1_said_once_and_in_a_scenario_an_excepti
         Scenario(project / "drive.play", robot=f"{project / 'toy.py'}:raises").run(0.1)
 
 
+def test_a_robot_refused_for_a_later_seed_only_is_that_seeds_row_and_the_sweep_goes_on(project):
+    out = project / "rows.jsonl"
+    done = playful("sweep", "drive.play", "--robot", "toy.py:fails_for_seed_3", "--seeds", "1-4", "--duration",
+                   "0.1", "--workers", "0", "--out", out, cwd=project)
+    assert done.returncode == 1, done.stderr
+    no_traceback(done)
+    rows = {row["seed"]: row["summary"] for row in map(json.loads, out.read_text().splitlines())}
+    assert sorted(rows) == [1, 2, 3, 4]
+    assert rows[3] == {"exit": 1, "error": rows[3]["error"]} and "no robot for seed 3" in rows[3]["error"]
+    assert all(rows[seed]["exit"] == 0 for seed in (1, 2, 4))
+    assert "4 runs, 3 exited 0" in done.stdout
+
+
+@pytest.mark.slow
+def test_a_sweep_ended_by_a_refused_robot_keeps_the_rows_of_the_seeds_running_meanwhile(project):
+    out, marker = project / "rows.jsonl", project / "seed_1_refused"
+    done = playful("sweep", "drive.play", "--robot", "toy.py:refuses_seed_1", "--robot-option", f"marker={marker}",
+                   "--seeds", "1-6", "--duration", "2", "--workers", "2", "--out", out, cwd=project)
+    assert done.returncode == 1 and done.stderr.count("seed 1 has no robot") == 1, done.stderr
+    no_traceback(done)
+    rows = {row["seed"]: row["summary"] for row in map(json.loads, out.read_text().splitlines())}
+    assert 1 not in rows and rows[2]["exit"] == 0  # seed 2 was running when seed 1 ended the sweep
+
+
+@pytest.mark.parametrize("command, signum", [("run", 2), ("run", 15), ("sweep", 2)])  # 2: Ctrl-C; 15: SIGTERM
+def test_a_signal_while_the_robot_is_made_ends_the_command_as_a_signal_does(project, command, signum):
+    args = ["--fast", "--duration", "0.1"] if command == "run" else ["--seeds", "1-2", "--duration", "0.1",
+                                                                      "--workers", "0"]
+    done = playful(command, "drive.play", "--robot", "toy.py:interrupted", "--robot-option", f"signal={signum}",
+                   *args, cwd=project)
+    assert done.returncode == 128 + signum, (done.returncode, done.stderr)
+    assert "could not be made" not in done.stderr
+    no_traceback(done)
+
+
 @pytest.mark.parametrize("spec", ["toy.py:Hardware", "toy.py:make_hardware"])
 def test_a_realtime_robot_is_refused_by_every_lock_step_run(project, spec):
     log = project / "log.jsonl"
@@ -338,11 +409,12 @@ def test_a_realtime_robot_is_refused_by_every_lock_step_run(project, spec):
     with pytest.raises(Exception, match="realtime|wall clock"):
         Scenario(project / "drive.play", robot=f"{project / 'toy.py'}:{spec.split(':')[1]}").run(0.1)
     trace = project / "t.jsonl"
-    started = time.monotonic()
     paced = playful("run", "drive.play", "--robot", spec, "--robot-option", f"log={log}", "--duration", "0.5",
                     "--trace", trace, cwd=project)
     assert paced.returncode == 0, paced.stderr
-    assert time.monotonic() - started >= 0.5  # engine time follows the wall clock
+    found = re.search(r"([0-9.]+) s of engine time in ([0-9.]+) s of wall time", paced.stderr)
+    assert found and float(found[1]) == 0.5, paced.stderr
+    assert float(found[2]) >= 0.45, paced.stderr  # engine time followed the wall clock
     assert samples(trace) and logged(log)[-1] == {"ended": "close"}
 
 
@@ -437,7 +509,7 @@ def test_scenario_uses_a_backend_as_given_and_its_samples(project):
     result = Scenario(project / "drive.play", robot=backend).run(0.5)
     assert backend.steps == 25 and backend.driven == 25
     assert [s["given"]["steps"] for s in result.samples] == [0, 5, 10, 15, 20]
-    assert result.running_at(0.2) == ["drive"] or "drive" in result.running_at(0.2)
+    assert result.running_at(0.2) == {"drive"}
 
 
 # ---------------------------------------------------------------- --watch

@@ -98,7 +98,8 @@ def resolve(spec: str, base: Path | None = None, *, fresh: bool = False) -> Fact
 
 def make(factory: Factory, *, seed: int = 0, options: dict[str, str] | None = None,
          spec: str = "") -> Backend:
-    """``factory(seed=seed, options=options)``, checked to be a :class:`Backend`."""
+    """``factory(seed=seed, options=options)``, checked to be a :class:`Backend`: whatever it
+    raises is a :class:`RobotError`, but a KeyboardInterrupt (Ctrl-C), which goes through."""
     what = f"robot {spec!r}" if spec else "the robot factory"
     try:
         backend = factory(seed=seed, options=dict(options or {}))
@@ -106,7 +107,9 @@ def make(factory: Factory, *, seed: int = 0, options: dict[str, str] | None = No
         raise
     except MissingExtra as exc:  # the robot's part of Playful is not installed: say which extra
         raise RobotError(str(exc)) from None
-    except BaseException as exc:  # user code: whatever it raised is a clear message
+    except KeyboardInterrupt:  # Ctrl-C (or a signal, cli/stopping.py) while it is made: the command ends
+        raise
+    except BaseException as exc:  # user code: whatever else it raised (SystemExit too) is a clear message
         raise RobotError(f"{what} could not be made: {error_text(exc)}") from exc
     if not isinstance(backend, Backend):
         raise RobotError(f"{what} returned {_kind(backend)}, not a playful.robots.Backend")
