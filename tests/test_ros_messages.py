@@ -97,11 +97,17 @@ def test_missing_fields_take_the_defaults_the_msg_writes(tmp_path, types):
     (tmp_path / "my_robot" / "msg").mkdir(parents=True)
     (tmp_path / "my_robot" / "msg" / "Limits.msg").write_text(
         "int32 MAX=9  # a constant, not a field\nfloat64 speed 0.5\nbool on true\nstring label \"a # b\"  # doc\n"
-        "int32[] ids [1, 2]\nuint8 plain\n")
+        "int32[] ids [1, 2]\nuint8 plain\nstring<=5[] names [\"a\", \"b\"]\nstring[2] pair [\"x\", \"y\"]\n"
+        "string<=5[<=3] few [\"p\"]\nbool[] flags [true, false]\nstring<=5 short \"hi\"\n")
     (tmp_path / "my_robot" / "srv").mkdir(parents=True)
     (tmp_path / "my_robot" / "srv" / "Go.srv").write_text("float64 speed 1.5\n---\nbool ok\n")
     custom = Types("jazzy", [tmp_path])
-    assert custom.default("my_robot/msg/Limits") == {"speed": 0.5, "on": True, "label": "a # b", "ids": [1, 2], "plain": 0}
+    limits = custom.default("my_robot/msg/Limits")
+    assert {name: list(value) if hasattr(value, "tolist") else value for name, value in limits.items()} == {
+        "speed": 0.5, "on": True, "label": "a # b", "ids": [1, 2], "plain": 0, "names": ["a", "b"],
+        "pair": ["x", "y"], "few": ["p"], "flags": [True, False], "short": "hi"}
+    encoded = custom.encode({}, "my_robot/msg/Limits")  # a push without the string arrays is a message
+    assert custom.decode(encoded, "my_robot/msg/Limits")["names"] == ["a", "b"]
     assert custom.default("my_robot/srv/Go_Request") == {"speed": 1.5}
 
 

@@ -36,6 +36,7 @@ _DTYPES = {"bool": "bool", "int8": "int8", "uint8": "uint8", "byte": "uint8", "c
 _WRITTEN_DEFAULTS = {"geometry_msgs/msg/Quaternion": {"w": 1.0}}
 _WRITTEN_DEFAULTS_SINCE_JAZZY = {"sensor_msgs/msg/NavSatStatus": {"status": -2}}  # STATUS_UNKNOWN
 _FIELD_LINE = re.compile(r"\s*(\S+)\s+([A-Za-z][A-Za-z0-9_]*)\s+(\S.*?)\s*\Z")
+_STRING_KIND = re.compile(r"w?string(<=\d+)?")
 _BOOL_WORD = re.compile(r"\b(true|false)\b", re.IGNORECASE)
 
 
@@ -290,7 +291,7 @@ def _written_defaults(text: str) -> dict[str, Any]:
         if match is None or match.group(3).startswith("="):
             continue
         kind, name, written = match.groups()
-        if kind.split("<=")[0] in ("string", "wstring"):
+        if _STRING_KIND.fullmatch(kind):  # one string (bounded or not); a string array reads as a list below
             defaults[name] = written[1:-1] if len(written) > 1 and written[0] in "'\"" and written[-1] == written[0] else written
             continue
         try:
