@@ -89,10 +89,9 @@ def make_config(listen=(), connect=(), config_file: str | Path | None = None):
 def open_session(listen=(), connect=(), config_file: str | Path | None = None):
     """An open zenoh session (:class:`RemoteError` when it cannot be: an address that cannot be
     listened on, an endpoint that cannot be reached, a bad configuration)."""
-    require("zenoh", "memory over zenoh")
+    config = make_config(listen, connect, config_file)  # which says so when zenoh is not installed
     import zenoh
 
-    config = make_config(listen, connect, config_file)
     try:
         return zenoh.open(config)
     except Exception as exc:  # noqa: BLE001
