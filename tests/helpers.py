@@ -59,3 +59,32 @@ def script_with_vocab(folder: Path, text: str, vocab: str = "memo.py") -> Path:
     path = folder / "s.play"
     path.write_text(text)
     return path
+
+
+def stop_process(proc, within: float = 30.0) -> int:
+    """Ask ``proc`` (a :class:`subprocess.Popen`) to end with SIGTERM; its exit code. It is
+    killed when it has not ended within ``within`` seconds (or the wait is interrupted)."""
+    if proc.poll() is None:
+        proc.terminate()
+    try:
+        return proc.wait(timeout=within)
+    finally:
+        kill_process(proc)
+
+
+def kill_process(proc) -> None:
+    """Kill ``proc`` if it still runs, and reap it."""
+    if proc.poll() is None:
+        proc.kill()
+        proc.wait()
+
+
+def every_leaf_stopped(events: list[dict]) -> bool:
+    """A trace's ``events`` started leaves and every leaf that started was stopped."""
+    running: set[str] = set()
+    for e in events:
+        if e["ev"] == "start":
+            running.add(e["path"])
+        elif e["ev"] == "stop":
+            running.discard(e["path"])
+    return not running and any(e["ev"] == "start" for e in events)

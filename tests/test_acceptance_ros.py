@@ -23,7 +23,7 @@ import xxhash
 import zenoh
 from rosbags.typesys import Stores, get_typestore
 
-from helpers import free_endpoint
+from helpers import free_endpoint, kill_process, stop_process
 
 pytestmark = pytest.mark.slow
 
@@ -31,7 +31,7 @@ TYPES = get_typestore(Stores.ROS2_JAZZY)
 DEFAULT_QOS = "::,10:,:,:,,"          # reliable, volatile, keep last 10 (rmw_zenoh's compact form)
 TRANSIENT_QOS = ":1:,10:,:,:,,"       # the same, transient local
 ADD_TWO_INTS = "example_interfaces/srv/AddTwoInts"
-ADD_TWO_INTS_HASH = "RIHS01_e118de6bf5eeb66a2491b5bda11202e7b68f198d6f67922cf30364858239c81a"  # design.md
+ADD_TWO_INTS_HASH = "RIHS01_e118de6bf5eeb66a2491b5bda11202e7b68f198d6f67922cf30364858239c81a"  # rmw_zenoh's design document
 
 VOCAB = '''
 from playful import Key, Leaf, ros
@@ -270,17 +270,10 @@ class Node:
         return self.err.read_text("utf-8")
 
     def stop(self) -> int:
-        if self.proc.poll() is None:
-            self.proc.terminate()
-        try:
-            return self.proc.wait(timeout=30)
-        finally:
-            self.kill()
+        return stop_process(self.proc)
 
     def kill(self) -> None:
-        if self.proc.poll() is None:
-            self.proc.kill()
-            self.proc.wait()
+        kill_process(self.proc)
 
 
 @pytest.fixture
@@ -400,7 +393,7 @@ def test_a_leaf_calls_a_service_of_the_peer_and_publishes_its_answer(tmp_path, p
     Publisher(peer, "/question", "std_msgs/msg/Int64").send({"data": 23})
     payload, attached, _ = sums.wait(1)[0]
     assert TYPES.deserialize_cdr(payload, "std_msgs/msg/Int64").data == 123
-    node.wait(lambda: node.started("ask[question:%2Fquestion]"), "the ask of /question")  # no IDFIELD: the topic   # no IDFIELD: the id is the topic's name
+    node.wait(lambda: node.started("ask[question:%2Fquestion]"), "the ask of /question")  # no IDFIELD: the id is the topic's name
     [(header, a, b, request_attachment)] = requests
     assert (header, a, b) == (b"\x00\x01\x00\x00", 23, 100)
     seen = peer.wait_tokens(lambda t: any("/MP/%/%robot1/playful/%robot1%sums/" in x for x in t), "the sums publisher")
@@ -485,6 +478,8 @@ def test_transient_local_serves_a_late_peer_and_reads_a_peer_published_before(tm
         cache=zenoh.ext.CacheConfig(max_samples=10), publisher_detection=True)
     latched.put(cdr("geometry_msgs/msg/PoseStamped", pose("latched", 2.0, 0.0)),
                 attachment=attachment(1, gid_of(latched_token)))
+    # a plain subscriber there from the start sees the status published as the node begins
+    published = Samples(peer.session, data_key(0, "/status", "std_msgs/msg/String"))
     node = nodes(tmp_path, peer, pyproject="""
 [tool.playful.ros]
 subscribe = [{ topic = "/pose", type = "geometry_msgs/msg/PoseStamped", scheme = "pose", id = "header.frame_id", durability = "transient_local" }]
@@ -495,7 +490,8 @@ publish = [{ scheme = "status", topic = "/status", type = "std_msgs/msg/String",
     status = one(node_tokens(seen, "playful"), "MP", "/status")
     assert status.endswith(f"/std_msgs::msg::dds_::String_/{type_hash('std_msgs/msg/String')}/:1:,5:,:,:,,")
     assert one(node_tokens(seen, "playful"), "MS", "/pose").endswith(f"/{TRANSIENT_QOS}")
-    node.wait(lambda: any(e["ev"] == "start" and e.get("path") == "announce" for e in node.events()), "announce")
+    [(payload, _, _)] = published.wait(1)
+    assert TYPES.deserialize_cdr(payload, "std_msgs/msg/String").data == "ready"
     # the status was published before this subscriber existed: the publisher's cache serves it
     late = Samples(peer.session, data_key(0, "/status", "std_msgs/msg/String"), advanced=True)
     payload, attached, _ = late.wait(1)[0]
@@ -516,3 +512,4 @@ publish = [{ scheme = "status", topic = "/status", type = "std_msgs/msg/String",
     err = node.stderr()
     assert "/status: a transient_local topic needs a zenoh session that timestamps its samples" in err, err
     assert "Traceback" not in err and "internal error" not in err
+    assert "/root/.cargo" not in err and ".rs:" not in err, err  # zenoh's build paths are not the user's

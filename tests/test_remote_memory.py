@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from helpers import DATA, free_endpoint
+from helpers import DATA, free_endpoint, kill_process, stop_process
 
 from playful import remote
 from playful.api import Key
@@ -63,17 +63,10 @@ class Run:
         return self.stderr()
 
     def stop(self) -> int:
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGTERM)
-        try:
-            return self.proc.wait(timeout=30)
-        finally:
-            self.kill()
+        return stop_process(self.proc)
 
     def kill(self) -> None:
-        if self.proc.poll() is None:
-            self.proc.kill()
-            self.proc.wait()
+        kill_process(self.proc)
 
 
 def has(ev: str, **fields):

@@ -264,6 +264,59 @@ def test_publish_and_call_from_python_in_any_thread(tmp_path, peer):
         server.undeclare()
 
 
+def test_subscriptions_are_declared_with_the_link_and_what_comes_before_the_memory_waits_for_it(peer):
+    from playful.api import Key
+    from playful.engine.memory import Memory
+    from playful.remote.session import open_session
+    from playful.ros.bridge import RosLink
+    from playful.ros.settings import resolve
+
+    here, session = peer
+    settings = resolve(HERE, {"subscribe": ("/goal:geometry_msgs/msg/PointStamped:goal:header.frame_id",)}, (here,))
+    link = RosLink(settings, open_session(connect=[here]), owns_session=True)
+    try:
+        P.wait_tokens(session, lambda t: any("/MS/%/%/probe/%goal/" in x for x in t), "the goal subscription")
+        goals = Publisher(session, "/goal", "geometry_msgs/msg/PointStamped")
+        for frame, x in (("red", 0.5), ("blue", 1.0), ("red", 0.7)):
+            goals.send(goal(frame, x, 0.0))
+        poll(lambda: link.node.stats.received == 3, "the three goals received")
+        memory = Memory(lambda: 0.0)
+        link.attach(memory)
+        assert memory.keys("goal") == [Key("goal", "red"), Key("goal", "blue")]  # the latest of each key
+        assert memory.pull(Key("goal", "red")).point.x == 0.7
+        goals.send(goal("green", 2.0, 0.0))
+        poll(lambda: len(memory.keys("goal")) == 3, "the goal received once the memory is joined")
+    finally:
+        link.close()
+
+
+def test_a_transient_local_subscription_needs_no_timestamps_its_publication_does(tmp_path, peer):
+    from playful.remote.session import open_session
+    from playful.ros.bridge import RosLink
+    from playful.ros.node import RosError
+    from playful.ros.settings import resolve
+
+    here, _ = peer
+    (tmp_path / "zenoh.json5").write_text("{ timestamping: { enabled: false } }")
+    subscribing, publishing = tmp_path / "subscribing", tmp_path / "publishing"
+    for folder, entry in ((subscribing, 'subscribe = [{ topic = "/pose", type = "geometry_msgs/msg/PoseStamped", '
+                                        'scheme = "pose", durability = "transient_local" }]'),
+                          (publishing, 'publish = [{ scheme = "status", topic = "/status", type = "std_msgs/msg/String", '
+                                       'durability = "transient_local" }]')):
+        folder.mkdir()
+        (folder / "pyproject.toml").write_text(f"[tool.playful.ros]\n{entry}\n")
+    session = open_session(connect=[here], config_file=tmp_path / "zenoh.json5")
+    try:
+        RosLink(resolve(subscribing, {}, (here,)), session, owns_session=False).close()
+        with pytest.raises(RosError) as refused:
+            RosLink(resolve(publishing, {}, (here,)), session, owns_session=False)
+        message = str(refused.value)
+        assert message.startswith("/status: a transient_local topic needs a zenoh session that timestamps"), message
+        assert "/root/.cargo" not in message and ".rs:" not in message, message
+    finally:
+        session.close()
+
+
 def test_bad_ros_options_are_usage_errors(tmp_path):
     from playful.cli.playful import main
 

@@ -1,9 +1,13 @@
 """``playful run --ros``: the run's node, topics into memory and memory onto topics (docs/ros.md).
 
-:class:`RosLink` is made before the engine; its :meth:`memory_factory` wraps the run's memory
-factory, so the subscriptions and publishers are declared when the memory is made, before the
-trace's ``run`` event. A received message is pushed from zenoh's thread, like any push from
-another thread: the engine applies it at the start of its next tick.
+:class:`RosLink` is made before the engine, and declares the publishers and subscriptions
+then, so that one zenoh refuses fails the launch with a clear message; its
+:meth:`memory_factory` wraps the run's memory factory, joining the memory to the node when it
+is made, before the trace's ``run`` event. A received message is pushed from zenoh's thread,
+like any push from another thread: the engine applies it at the start of its next tick. What
+arrives before the memory exists (a transient_local topic's history, sent as soon as the
+subscription is declared) waits, the latest message of each memory key, and is pushed when
+the memory is joined.
 """
 
 from __future__ import annotations
@@ -41,15 +45,19 @@ class RosLink:
                          domain=settings.domain, stderr=stderr)
         for entry in (*settings.subscribe, *settings.publish):
             self.node._qualified(entry.topic)  # a bad topic name fails here, not in the engine
+        self.memory: Memory | None = None
+        self._memory_lock = threading.Lock()
+        self._waiting: dict[tuple[str, str], tuple[str, Any]] = {}  # (scheme, id) -> (topic, message)
         self._publishers: dict[str, list] = {}
-        try:  # declared now, so that a publisher zenoh refuses fails before the run, not in it
+        try:  # declared now, so that one zenoh refuses fails before the run, not in it
             for entry in settings.publish:
                 self._publishers.setdefault(entry.scheme, []).append(
                     (entry, self.node.publisher(entry.topic, entry.ros_type, _qos(entry))))
+            for entry in settings.subscribe:
+                self.node.subscribe(entry.topic, entry.ros_type, self._into_memory(entry), _qos(entry))
         except RosError:
             self.node.close()
             raise
-        self.memory: Memory | None = None
         self._warned: set[tuple[str, Any]] = set()
         self._closed = False
 
@@ -68,8 +76,6 @@ class RosLink:
         """Publish ``memory``'s pushes of the published schemes, push what the subscriptions
         receive, and answer ``playful.ros.publish``/``call`` from here on."""
         global _current
-        self.memory = memory
-        node = self.node
         publishers = self._publishers
         if publishers:
             def published(event: str, key: Key, scheme: Any) -> None:
@@ -78,8 +84,11 @@ class RosLink:
                         self._publish(entry, publisher, key, scheme)
 
             memory.subscribe(published)
-        for entry in self.settings.subscribe:
-            node.subscribe(entry.topic, entry.ros_type, self._into_memory(entry), _qos(entry))
+        with self._memory_lock:  # what arrived before, in order; a later message waits for this
+            for (scheme_name, ident), (topic, message) in self._waiting.items():
+                self._push(memory, topic, scheme_name, message, ident)
+            self._waiting.clear()
+            self.memory = memory
         with _current_lock:
             _current = self
 
@@ -93,14 +102,24 @@ class RosLink:
                               f"{entry.ros_type}: {exc}")
 
     def _into_memory(self, entry: Subscription):
-        memory = self.memory
         topic = self.node._qualified(entry.topic)
 
         def received(scheme, _attachment) -> None:
             ident = topic if entry.id_field is None else str(_field_at(scheme, entry.id_field))
+            with self._memory_lock:
+                memory = self.memory
+                if memory is None:
+                    self._waiting[(entry.scheme, ident)] = (topic, scheme)
+                    return
             memory.push(entry.scheme, scheme, ident)
 
         return received
+
+    def _push(self, memory: Memory, topic: str, scheme_name: str, message: Any, ident: str) -> None:
+        try:
+            memory.push(scheme_name, message, ident)
+        except Exception as exc:  # noqa: BLE001 - as a subscription drops what its callback refuses
+            self.node.drop(topic, f"{type(exc).__name__}: {exc}")
 
     # -- from Python
 

@@ -13,6 +13,7 @@ import threading
 import time
 from typing import IO, Any, Callable
 
+from ..remote.session import zenoh_reason
 from .messages import MAX_MESSAGE_BYTES, MessageError, Types
 from .wire import (CLIENT, PUBLISHER, SUBSCRIPTION, TRANSIENT_LOCAL, VOLATILE, Attachment, QoS, WireError,
                    entity_token, gid, node_token, parse_attachment, qualified_name, topic_key)
@@ -52,11 +53,7 @@ class Publisher:
         session = node.session
         options = dict(congestion_control=zenoh.CongestionControl.DROP, reliability=zenoh.Reliability.RELIABLE)
         if qos.durability == TRANSIENT_LOCAL:
-            import zenoh.ext
-
-            self._zenoh = _transient_local(
-                topic, zenoh.ext.declare_advanced_publisher, session, self.key,
-                cache=zenoh.ext.CacheConfig(max_samples=qos.depth), publisher_detection=True, **options)
+            self._zenoh = _cached_publisher(topic, session, self.key, qos.depth, **options)
         else:
             self._zenoh = session.declare_publisher(self.key, **options)
         self._liveliness = session.liveliness().declare_token(self.token.key())
@@ -80,17 +77,19 @@ class Publisher:
             _undeclare(thing)
 
 
-def _transient_local(topic: str, declare: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
-    """``declare(*args, **kwargs)``, zenoh's advanced publisher or subscriber of a
-    TRANSIENT_LOCAL topic; a :class:`RosError` when zenoh refuses it (a session whose
-    ``--zenoh-config`` turns timestamping off)."""
+def _cached_publisher(topic: str, session, key: str, depth: int, **options: Any) -> Any:
+    """zenoh's advanced publisher of a TRANSIENT_LOCAL topic, caching its last ``depth``
+    samples for late subscribers; a :class:`RosError` when zenoh refuses it (a session whose
+    ``--zenoh-config`` turns timestamping off: an advanced subscriber needs no timestamps)."""
     import zenoh
+    import zenoh.ext
 
     try:
-        return declare(*args, **kwargs)
+        return zenoh.ext.declare_advanced_publisher(
+            session, key, cache=zenoh.ext.CacheConfig(max_samples=depth), publisher_detection=True, **options)
     except zenoh.ZError as exc:
         raise RosError(f"{topic}: a transient_local topic needs a zenoh session that timestamps its "
-                       f"samples (timestamping/enabled in the --zenoh-config file): {exc}") from None
+                       f"samples (timestamping/enabled in the --zenoh-config file): {zenoh_reason(exc)}") from None
 
 
 class Subscriber:
@@ -105,9 +104,8 @@ class Subscriber:
         if qos.durability == TRANSIENT_LOCAL:
             import zenoh.ext
 
-            self._zenoh = _transient_local(
-                topic, zenoh.ext.declare_advanced_subscriber, session, self.key, self._on_sample,
-                history=zenoh.ext.HistoryConfig(detect_late_publishers=True, max_samples=qos.depth))
+            history = zenoh.ext.HistoryConfig(detect_late_publishers=True, max_samples=qos.depth)
+            self._zenoh = zenoh.ext.declare_advanced_subscriber(session, self.key, self._on_sample, history=history)
         else:
             self._zenoh = session.declare_subscriber(self.key, self._on_sample)
         self._liveliness = session.liveliness().declare_token(self.token.key())
