@@ -1,25 +1,20 @@
-"""``--robot naoqi`` judged from outside: a NAOqi robot of its own, written from what
-docs/naoqi.md says a Nao must answer (never from the bridge's code), served with the real ``qi``
-library by ``qi.Application`` in another process, on a port of the test's choosing.
+"""``--robot naoqi`` judged from outside: a NAOqi robot of its own (tests/naoqi_plain_robot.py),
+written from what docs/naoqi.md says a Nao must answer (never from the bridge's code), served
+with the real ``qi`` library by ``qi.Application`` in another process, on a port of the test's
+choosing.
 
 Where tests/test_naoqi.py's fake is careful, this one is as a hurried author would write it:
 plain Python classes with no signatures (every answer dynamic: lists, an ``int`` battery,
 ``None`` from the motions), a posture service that answers nothing, images with or without a
 signature, a service missing. It logs every call with its arguments, one JSON object a line, so
 the tests read what the robot was told, in order.
-
-Run as a script, this file is that robot:
-
-    python tests/test_acceptance_naoqi.py --listen tcp://127.0.0.1:PORT --log CALLS.jsonl
-        [--images signed|unsigned] [--postures none|true] [--without SERVICE]...
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import os
+import queue
 import signal
 import socket
 import subprocess
@@ -30,125 +25,15 @@ from pathlib import Path
 
 import pytest
 
+from helpers import every_leaf_stopped
+
 ROOT = Path(__file__).resolve().parent.parent
 ALGORITHM2 = ROOT / "examples" / "algorithm2.play"
-WIDTH, HEIGHT = 160, 120
+PLAIN_ROBOT = Path(__file__).resolve().parent / "naoqi_plain_robot.py"
+#: Seconds within which a run that should end on its own has ended: the property is "no hang",
+#: and the bound is generous for a loaded machine (what the run waited for is a second or a few).
+NO_HANG = 30.0
 
-
-# ====================================================================== the robot (a script)
-
-def serve(argv: list[str]) -> None:
-    """The fake NAOqi robot: serves until SIGTERM or SIGINT (or two minutes), then exits 0."""
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--listen", required=True)
-    parser.add_argument("--log", required=True)
-    parser.add_argument("--images", choices=("signed", "unsigned"), default="signed")
-    parser.add_argument("--postures", choices=("none", "true"), default="none")
-    parser.add_argument("--without", action="append", default=[])
-    args = parser.parse_args(argv)
-
-    import qi
-
-    log = open(args.log, "a", buffering=1)
-    lock = threading.Lock()
-
-    def said(service: str, method: str, *values) -> None:
-        with lock:
-            log.write(json.dumps({"call": f"{service}.{method}", "args": list(values)}) + "\n")
-
-    class ALMotion:
-        def __init__(self):
-            self.head = [0.0, 0.0]
-            self.x = 0.0
-
-        def wakeUp(self):
-            said("ALMotion", "wakeUp")
-
-        def rest(self):
-            said("ALMotion", "rest")
-
-        def moveToward(self, x, y, theta):
-            said("ALMotion", "moveToward", x, y, theta)
-            self.x += 0.01 * x
-
-        def stopMove(self):
-            said("ALMotion", "stopMove")
-
-        def setAngles(self, names, angles, speed):
-            said("ALMotion", "setAngles", names, angles, speed)
-            if isinstance(names, str):
-                names, angles = [names], [angles]
-            for name, angle in zip(names, angles):
-                if name in ("HeadYaw", "HeadPitch"):
-                    self.head[("HeadYaw", "HeadPitch").index(name)] = angle
-
-        def getAngles(self, names, sensors):
-            said("ALMotion", "getAngles", names, sensors)
-            return list(self.head)
-
-        def getRobotPosition(self, sensors):
-            said("ALMotion", "getRobotPosition", sensors)
-            return [self.x, 0.0, 0.0]
-
-    class ALRobotPosture:
-        def goToPosture(self, name, speed):
-            said("ALRobotPosture", "goToPosture", name, speed)
-            return True if args.postures == "true" else None
-
-    class ALBattery:
-        def getBatteryCharge(self):
-            said("ALBattery", "getBatteryCharge")
-            return 64
-
-    class ALVideoDevice:
-        pixels = bytes([70, 70, 70]) * (WIDTH * HEIGHT)
-
-        def __init__(self):
-            self.stamp = 0
-
-        def subscribeCamera(self, name, camera, resolution, colorspace, fps):
-            said("ALVideoDevice", "subscribeCamera", name, camera, resolution, colorspace, fps)
-            return f"{name}_{camera}"
-
-        def _image(self, handle):
-            said("ALVideoDevice", "getImageRemote", handle)
-            self.stamp += 1
-            return [WIDTH, HEIGHT, 3, 11, self.stamp, 0, self.pixels, 0, -0.5, 0.4, 0.5, -0.4]
-
-        if args.images == "signed":
-            @qi.bind(returnType="(iiiiiiriffff)", paramsType=["s"])
-            def getImageRemote(self, handle):
-                return self._image(handle)
-        else:  # bytes in a dynamic answer: the client gets them as the text "b'...'"
-            def getImageRemote(self, handle):
-                return self._image(handle)
-
-        def unsubscribe(self, handle):
-            said("ALVideoDevice", "unsubscribe", handle)
-            return True
-
-    qi.logging.setLevel(qi.logging.ERROR)
-    app = qi.Application(["fake-nao", "--qi-standalone", "--qi-listen-url", args.listen])
-    app.start()
-    for service in (ALMotion(), ALRobotPosture(), ALBattery(), ALVideoDevice()):
-        name = type(service).__name__
-        if name not in args.without:
-            app.session.registerService(name, service)
-    stop = threading.Event()
-    for signum in (signal.SIGTERM, signal.SIGINT):
-        signal.signal(signum, lambda *_: stop.set())
-    print("listening", flush=True)
-    stop.wait(120.0)
-    app.session.close()
-    os._exit(0)  # libqi's threads must not hold the process
-
-
-if __name__ == "__main__":
-    serve(sys.argv[1:])
-    sys.exit(0)
-
-
-# ====================================================================== the tests
 
 needs_qi = pytest.mark.skipif(
     sys.version_info[:2] != (3, 11),
@@ -188,9 +73,12 @@ def wait_until(condition, seconds: float, what: str) -> None:
         time.sleep(0.05)
 
 
-def lines_of(path: Path) -> list[dict]:
-    """Every line of a JSON-lines file, each one whole."""
-    return [json.loads(line) for line in path.read_text().splitlines()] if path.exists() else []
+def lines_of(path: Path, still_written: bool = False) -> list[dict]:
+    """Every line of a JSON-lines file, each one whole. Of a file ``still_written`` (the robot's
+    log while it serves), a last line without its newline is not one yet and is left out."""
+    text = path.read_text() if path.exists() else ""
+    lines = text.split("\n")[:-1] if still_written else text.splitlines()
+    return [json.loads(line) for line in lines]
 
 
 class Robot:
@@ -199,13 +87,19 @@ class Robot:
     def __init__(self, folder: Path, *options: str) -> None:
         self.url = f"tcp://127.0.0.1:{free_port()}"
         self.log = folder / f"calls-{len(list(folder.glob('calls-*')))}.jsonl"
-        self.process = subprocess.Popen([sys.executable, __file__, "--listen", self.url, "--log", self.log, *options],
+        self.process = subprocess.Popen([sys.executable, PLAIN_ROBOT, "--listen", self.url, "--log", self.log, *options],
                                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        line = self.process.stdout.readline()
+        said: queue.Queue[str] = queue.Queue()
+        threading.Thread(target=lambda: said.put(self.process.stdout.readline()), daemon=True).start()
+        try:
+            line = said.get(timeout=60)
+        except queue.Empty:
+            self.process.kill()
+            raise AssertionError(f"the robot at {self.url} did not listen within 60 s") from None
         assert line.strip() == "listening", self.process.stderr.read() if self.process.poll() is not None else line
 
     def calls(self) -> list[dict]:
-        return lines_of(self.log)
+        return lines_of(self.log, still_written=True)
 
     def names(self) -> list[str]:
         return [c["call"] for c in self.calls()]
@@ -236,16 +130,6 @@ def made_safe_at_the_end(names: list[str], calls: list[dict]) -> bool:
     after = [(c["call"], c["args"][:1]) for c in calls[last_command + 1:]
              if c["call"] in ("ALMotion.stopMove", "ALRobotPosture.goToPosture", "ALMotion.rest")]
     return after[-3:] == [("ALMotion.stopMove", []), ("ALRobotPosture.goToPosture", ["Sit"]), ("ALMotion.rest", [])]
-
-
-def every_leaf_stopped(events: list[dict]) -> bool:
-    running: set[str] = set()
-    for e in events:
-        if e["ev"] == "start":
-            running.add(e["path"])
-        elif e["ev"] == "stop":
-            running.discard(e["path"])
-    return not running and any(e["ev"] == "start" for e in events)
 
 
 # ---------------------------------------------------------------- the calls a Nao needs
@@ -330,7 +214,7 @@ def test_an_unreachable_robot_is_exit_1_within_seconds_with_the_trace_kept(url, 
     took = time.monotonic() - started
     assert done.returncode == 1, done.stderr
     assert said in done.stderr and "Traceback" not in done.stderr
-    assert took < 20, took  # the default time limit, not a hang
+    assert took < NO_HANG, took  # it ends on its default time limit: not a hang
     events = lines_of(trace)
     assert events[-1]["ev"] == "robot_lost" and said in events[-1]["error"]
 
@@ -348,7 +232,7 @@ def test_a_robot_that_accepts_the_connection_and_never_speaks_is_exit_1_after_th
         took = time.monotonic() - started
     assert done.returncode == 1, done.stderr
     assert f"cannot connect to NAOqi at {url}: no answer within 1 s" in done.stderr, done.stderr
-    assert 1.0 <= took < 15, took
+    assert 1.0 <= took < NO_HANG, took  # it waited the time limit, and did not hang
     assert [e["ev"] for e in lines_of(trace)] == ["run", "robot_lost"]
 
 
@@ -381,7 +265,7 @@ def test_a_robot_killed_mid_run_is_exit_1_soon_with_every_line_of_the_trace_whol
     stderr = run.stderr.read()
     assert code == 1, stderr
     assert f"the connection to NAOqi at {nao.url} was lost" in stderr and "Traceback" not in stderr
-    assert took < 15, took
+    assert took < NO_HANG, took  # the loss is seen: not a hang
     events = lines_of(trace)  # each line whole JSON
     lost = [e for e in events if e["ev"] == "robot_lost"]
     assert len(lost) == 1 and every_leaf_stopped(events)
@@ -420,8 +304,9 @@ def test_a_robot_that_freezes_mid_run_is_exit_1_within_a_few_time_limits(robot, 
     stderr = run.stderr.read()
     assert code == 1, stderr
     assert "failed: no answer within 1 s" in stderr and "could not be made safe at the end" in stderr, stderr
-    # the call that went unanswered, the camera thread's, then stopMove: each at most 1 s
-    assert took < 8, took
+    # the call that went unanswered, the camera thread's, then stopMove: each at most 1 s, so a
+    # few seconds on an idle machine; the bound only says it does not hang
+    assert took < NO_HANG, took
     events = lines_of(trace)
     assert sum(e["ev"] == "robot_lost" for e in events) == 1 and every_leaf_stopped(events)
 

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import pytest
 
+from helpers import every_leaf_stopped
+
 HERE = Path(__file__).parent
 ROOT = HERE.parent
 FAKE = HERE / "naoqi_fake.py"
@@ -117,17 +119,6 @@ def ends_safely(calls: list[str]) -> bool:
     return motion[-3:] == END
 
 
-def leaves_stopped(events: list[dict]) -> bool:
-    """Every leaf that started was stopped."""
-    running = set()
-    for e in events:
-        if e["ev"] == "start":
-            running.add(e["path"])
-        elif e["ev"] == "stop":
-            running.discard(e["path"])
-    return not running and any(e["ev"] == "start" for e in events)
-
-
 # ---------------------------------------------------------------- the calls a Nao needs
 
 @needs_qi
@@ -149,7 +140,7 @@ def test_a_run_wakes_stands_walks_moves_the_head_reads_the_cameras_then_stops_si
     assert ends_safely(calls), calls[-8:]
     assert calls.index("ALMotion.rest") > max(i for i, c in enumerate(calls) if c == "ALMotion.moveToward")
     events = trace_of(trace)
-    assert leaves_stopped(events)
+    assert every_leaf_stopped(events)
     samples = [e for e in events if e["ev"] == "sample"]
     # the pose is the odometry since the start: the fake's starts at (10, -4, 1), the run's at 0
     assert samples[0]["robot"]["x"] == pytest.approx(0.0, abs=0.01)
@@ -172,7 +163,7 @@ def test_sigterm_stops_every_leaf_and_the_robot_sits_and_rests(fake, looking, tm
         code = stop(run)
     assert code == 0, run.stderr.read()
     assert ends_safely(robot.calls())
-    assert leaves_stopped(trace_of(trace))
+    assert every_leaf_stopped(trace_of(trace))
 
 
 @needs_qi
@@ -190,7 +181,7 @@ def test_a_fault_with_on_fault_stop_ends_with_the_robot_sitting_and_resting(fake
     assert done.returncode == 3, done.stderr
     assert ends_safely(robot.calls())
     events = trace_of(trace)
-    assert any(e["ev"] == "fault" for e in events) and leaves_stopped(events)
+    assert any(e["ev"] == "fault" for e in events) and every_leaf_stopped(events)
 
 
 # ---------------------------------------------------------------- an unreliable robot
@@ -229,7 +220,7 @@ def test_a_call_that_fails_ends_the_run_exit_1_naming_it_and_the_robot_is_made_s
     events = trace_of(trace)
     lost = [e for e in events if e["ev"] == "robot_lost"]
     assert len(lost) == 1 and "setAngles" in lost[0]["error"] and lost[0]["t"] < 1.0
-    assert leaves_stopped(events)
+    assert every_leaf_stopped(events)
     assert ends_safely(robot.calls())
 
 
@@ -249,7 +240,7 @@ def test_a_connection_that_drops_ends_the_run_exit_1_with_the_trace_complete(fak
     events = trace_of(trace)
     lost = [e for e in events if e["ev"] == "robot_lost"]
     assert len(lost) == 1 and 0.9 < lost[0]["t"] < 5.0
-    assert leaves_stopped(events)
+    assert every_leaf_stopped(events)
     assert events[-1]["t"] == pytest.approx(lost[0]["t"])
 
 
@@ -268,7 +259,7 @@ def test_images_that_stop_coming_are_traced_and_said_and_the_run_goes_on(fake, l
     # The fake's 0.5 s count from its first image, which the bridge asks for while it connects:
     # before engine time 0, by as much as a loaded machine takes to start the engine.
     assert stalled and stalled[0]["state"] == "stalled" and 0.0 < stalled[0]["t"] <= 3.0
-    assert leaves_stopped(events)
+    assert every_leaf_stopped(events)
     assert ends_safely(robot.calls())
 
 
@@ -325,7 +316,7 @@ def test_algorithm2_finds_its_ball_through_playful_sim_naoqi(tmp_path):
         assert code == 0
         events = trace_of(trace)
         assert any(e["ev"] == "spawn" and e["key"] == "ball:red" for e in events)
-        assert leaves_stopped(events)
+        assert every_leaf_stopped(events)
         assert events[-1]["t"] > reached
     finally:
         if run is not None:
