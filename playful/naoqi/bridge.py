@@ -48,7 +48,7 @@ COLORS = ("red", "green", "blue", "yellow")
 POSTURES = {"stand": "StandInit", "sit": "Sit"}
 
 
-def refused(answer: Any) -> bool:
+def posture_refused(answer: Any) -> bool:
     """Whether goToPosture's answer says the posture was not reached: NAOqi's ``False`` only (a
     robot that answers nothing, ``None``, is taken at its word that it went there)."""
     return answer is False
@@ -188,8 +188,8 @@ class NaoqiBackend(Backend):
         link.connect()
         link.call("ALMotion", "wakeUp", timeout=POSTURE_SECONDS)
         self._awake = True
-        if refused(link.call("ALRobotPosture", "goToPosture", "StandInit", float(self.settings["posture_speed"]),
-                             timeout=POSTURE_SECONDS)):
+        speed = float(self.settings["posture_speed"])
+        if posture_refused(link.call("ALRobotPosture", "goToPosture", "StandInit", speed, timeout=POSTURE_SECONDS)):
             raise NaoqiError("ALRobotPosture.goToPosture('StandInit') answered False: the robot cannot stand up "
                              "here (is it lying down, or held?)")
         self._origin = tuple(float(v) for v in link.call("ALMotion", "getRobotPosition", True))
@@ -288,7 +288,7 @@ class NaoqiBackend(Backend):
             if not call.done:
                 return
             self._posture_call = None
-            if not refused(call.value(0.0)):
+            if not posture_refused(call.value(0.0)):
                 robot.state = (pose, head, target)
                 self.emit("posture", posture=target)
                 return
@@ -417,8 +417,8 @@ class NaoqiBackend(Backend):
         link = self.link
         link.call("ALMotion", "stopMove")
         self._sent_walk = (0.0, 0.0, 0.0)
-        if refused(link.call("ALRobotPosture", "goToPosture", "Sit", float(self.settings["posture_speed"]),
-                             timeout=END_SECONDS)):
+        if posture_refused(link.call("ALRobotPosture", "goToPosture", "Sit", float(self.settings["posture_speed"]),
+                                     timeout=END_SECONDS)):
             self._note("ALRobotPosture.goToPosture('Sit') answered False at the end: the robot did not sit")
         link.call("ALMotion", "rest", timeout=END_SECONDS)
         self._awake = False
