@@ -3,10 +3,45 @@
 from __future__ import annotations
 
 import os
+import signal
 import socket
+import subprocess
+import sys
+import urllib.error
+import urllib.request
 from pathlib import Path
 
 from playful.syntax import ast, dump, parse_text
+
+PLAYFUL = [sys.executable, "-m", "playful.cli.playful"]
+
+
+def fetch(url: str) -> tuple[int, bytes]:
+    """(status, body) of a GET of ``url`` (an HTTP error's too)."""
+    try:
+        with urllib.request.urlopen(url, timeout=10) as response:
+            return response.status, response.read()
+    except urllib.error.HTTPError as exc:
+        return exc.code, exc.read()
+
+
+def serve(args: list[str], cwd: Path):
+    """(the process, the page's address) of ``playful ARGS`` serving a page (``--web 0``, ``view``)."""
+    process = subprocess.Popen(PLAYFUL + args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    url = process.stdout.readline().strip()
+    assert url.startswith("http://127.0.0.1:"), (url, process.stderr.read() if process.poll() is not None else "")
+    return process, url
+
+
+def end(process) -> int:
+    """Stop a process :func:`serve` started (SIGTERM, then killed after 20 s): its exit code."""
+    process.send_signal(signal.SIGTERM)
+    try:
+        return process.wait(20)
+    finally:
+        if process.poll() is None:
+            process.kill()
 
 DATA = Path(__file__).parent / "data"
 PAPER = DATA / "paper"

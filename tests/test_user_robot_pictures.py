@@ -8,13 +8,15 @@ from __future__ import annotations
 
 import io
 import json
+import queue
 import subprocess
+import threading
+import time
 from pathlib import Path
 
 import pytest
 
-from test_web import PLAYFUL, fetch
-from test_web_browser import end, serve
+from helpers import PLAYFUL, end, fetch, serve
 
 np = pytest.importorskip("numpy")
 imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg")
@@ -200,14 +202,31 @@ def camera_and_state(url: str) -> tuple[tuple[int, bytes], dict]:
     return fetch(f"{base}/camera.jpg?token={token}"), json.loads(fetch(f"{base}/state?token={token}")[1])
 
 
-def until_ended(process) -> str:
-    """What the run said on stderr up to the line saying it has ended (its page keeps serving)."""
-    said = []
-    while not said or "the run has ended" not in said[-1]:
-        line = process.stderr.readline()
-        assert line, "".join(said)
+def until_ended(process, timeout: float = 60.0) -> str:
+    """What the run said on stderr up to the line saying it has ended (its page keeps serving);
+    read in a thread of its own, so that a run that never says so fails the test in ``timeout``
+    seconds instead of hanging the suite. The rest of stderr is left to read."""
+    lines: queue.Queue[str | None] = queue.Queue()
+
+    def read() -> None:
+        for line in process.stderr:
+            lines.put(line)
+            if "the run has ended" in line:
+                break
+        lines.put(None)
+
+    threading.Thread(target=read, daemon=True).start()
+    deadline = time.monotonic() + timeout
+    said: list[str] = []
+    while True:
+        try:
+            line = lines.get(timeout=max(0.0, deadline - time.monotonic()))
+        except queue.Empty:
+            raise AssertionError(f"the run did not say it ended in {timeout} s: {''.join(said)}") from None
+        if line is None:
+            break
         said.append(line)
-    assert "the run has ended (exit code 0)" in said[-1]
+    assert said and "the run has ended (exit code 0)" in said[-1], "".join(said)
     return "".join(said)
 
 

@@ -8,35 +8,23 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import threading
 import time
-import urllib.error
-import urllib.request
 from pathlib import Path
 
 import pytest
 
 from playful.web.server import AddressError, is_loopback, parse_address
 
-from helpers import script_with_vocab
+from helpers import PLAYFUL, fetch, script_with_vocab
 
 REPO = Path(__file__).parent.parent
 HELLO = REPO / "examples" / "hello.play"
-PLAYFUL = [sys.executable, "-m", "playful.cli.playful"]
 
 SCRIPT = ('import "memo.py"\n'
           "writer | update=0.5, gone=100\n"
           "targeting ball: watcher\n"
           "idle, priority of 0.5\n")
-
-
-def fetch(url: str) -> tuple[int, bytes]:
-    try:
-        with urllib.request.urlopen(url, timeout=10) as response:
-            return response.status, response.read()
-    except urllib.error.HTTPError as exc:
-        return exc.code, exc.read()
 
 
 def wait_for(predicate, timeout: float = 20.0, what: str = "condition"):

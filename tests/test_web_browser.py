@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import time
@@ -18,14 +17,13 @@ from pathlib import Path
 
 import pytest
 
-from helpers import DATA
+from helpers import DATA, PLAYFUL, end, serve
 
 pytestmark = pytest.mark.slow
 
 REPO = Path(__file__).parent.parent
 HELLO = REPO / "examples" / "hello.play"
 MEMO = DATA / "vocab" / "memo.py"
-PLAYFUL = [sys.executable, "-m", "playful.cli.playful"]
 CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
 ARTIFACTS = Path(os.environ.get("PLAYFUL_ARTIFACTS", REPO / "tmp" / "artifacts" / "web"))
 
@@ -83,23 +81,6 @@ def statuses(driver) -> dict[str, str]:
     return driver.execute_script(
         "const out = {}; for (const g of document.querySelectorAll('#tree g.node[data-path]'))"
         " out[g.dataset.path] = g.dataset.status; return out;")
-
-
-def serve(args: list[str], cwd: Path):
-    process = subprocess.Popen(PLAYFUL + args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               env={**os.environ, "PYTHONUNBUFFERED": "1"})
-    url = process.stdout.readline().strip()
-    assert url.startswith("http://127.0.0.1:"), (url, process.stderr.read() if process.poll() is not None else "")
-    return process, url
-
-
-def end(process) -> int:
-    process.send_signal(signal.SIGTERM)
-    try:
-        return process.wait(20)
-    finally:
-        if process.poll() is None:
-            process.kill()
 
 
 def seek(driver, t: float) -> None:
