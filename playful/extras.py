@@ -5,7 +5,8 @@ and ``playful graph``. The rest comes with an extra:
 
 - ``sim``: the MuJoCo simulations (``--robot nao``, ``--robot apollo``, ``--record``, ``--viewer``):
   mujoco, numpy, imageio-ffmpeg, pillow;
-- ``web``: the web view (``playful run --web``, ``playful view``): aiohttp;
+- ``web``: the web view (``playful run --web``, ``playful view``): aiohttp, pillow (the head
+  camera's picture);
 - ``zenoh``: memory shared over Zenoh (``--memory zenoh``, ``playful memory``,
   :mod:`playful.remote`): eclipse-zenoh;
 - ``lsp``: ``playc lsp``, the language server: pygls, lsprotocol;

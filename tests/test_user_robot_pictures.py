@@ -10,9 +10,12 @@ import io
 import json
 import queue
 import subprocess
+import sys
 import threading
 import time
+import tomllib
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 
@@ -89,6 +92,26 @@ Floats = type("Floats", (Toy,), {"frame": lambda self, width, height, marks=(): 
 Grey = type("Grey", (Toy,), {"frame": lambda self, width, height, marks=(): np.zeros((height, width), np.uint8)})
 Words = type("Words", (Toy,), {"frame": lambda self, width, height, marks=(): "a picture"})
 BadCamera = type("BadCamera", (Toy,), {"head_camera": lambda self, width, height: np.zeros((height, width, 3))})
+
+
+class CameraBreaks(Toy):
+    """A Toy whose head camera gives its first picture, then raises."""
+
+    pictures = 0
+
+    def head_camera(self, width, height):
+        self.pictures += 1
+        return super().head_camera(width, height) if self.pictures == 1 else lens_cap(width, height)
+
+
+class CameraLate(Toy):
+    """A Toy whose head camera is not ready at first (None), then gives pictures."""
+
+    asked = 0
+
+    def head_camera(self, width, height):
+        self.asked += 1
+        return super().head_camera(width, height) if self.asked > 1 else None
 '''
 
 NODES = '''
@@ -192,8 +215,9 @@ def test_a_frame_that_goes_wrong_during_the_run_stops_the_video_and_not_the_run(
     assert np.allclose([square_left(frame) for frame in frames], [0, 5, 10, 15, 20], atol=1)
 
 
-def served(folder: Path, robot: str):
-    return serve(["run", "drive.play", "--robot", f"toy.py:{robot}", "--fast", "--duration", "1",
+def served(folder: Path, robot: str, *pace: str):
+    """A run serving its page: ``--fast`` for 1 s, or as ``pace`` says."""
+    return serve(["run", "drive.play", "--robot", f"toy.py:{robot}", *(pace or ("--fast", "--duration", "1")),
                   "--trace", "t.jsonl", "--web", "0"], folder)
 
 
@@ -262,3 +286,52 @@ def test_a_robot_without_a_head_camera_leaves_the_page_without_a_picture(folder,
     assert said in told and told.count("head camera") == (1 if said else 0)  # said once, or not at all
     assert "Traceback" not in told
     assert trace_end(folder) == {"t": 1.0, "ev": "stop", "path": "drive"}
+
+
+def test_a_head_camera_that_breaks_takes_its_picture_off_the_page(folder):
+    # At the wall clock's pace: the camera is asked every 0.5 s, so it gives a picture, then raises.
+    process, url = served(folder, "CameraBreaks", "--duration", "1.5")
+    try:
+        told = until_ended(process)
+        (status, body), state = camera_and_state(url)
+    finally:
+        assert end(process) == 0
+    told += process.stderr.read()
+    assert (status, body) == (404, b"no camera picture\n") and state["camera"] is None  # not the old picture
+    said = ("playful: the web view shows no head camera: the robot's head_camera() raised ValueError: "
+            "the lens cap is on")
+    assert said in told and told.count("head camera") == 1
+    assert trace_end(folder) == {"t": 1.5, "ev": "stop", "path": "drive"}
+
+
+def test_a_head_camera_not_ready_at_first_is_asked_again(folder):
+    process, url = served(folder, "CameraLate", "--duration", "1.5")
+    try:
+        told = until_ended(process)
+        (status, body), state = camera_and_state(url)
+    finally:
+        assert end(process) == 0
+    told += process.stderr.read()
+    assert status == 200 and state["camera"] is not None, told
+    assert "head camera" not in told
+
+
+class Seeing:
+    """A robot's head camera, in-process: a black picture."""
+
+    def head_camera(self, width, height):
+        return np.zeros((height, width, 3), np.uint8)
+
+
+def test_a_page_without_pillow_names_the_extra_that_brings_it(monkeypatch):
+    from playful.web.live import Camera
+
+    monkeypatch.setitem(sys.modules, "PIL", None)  # not installed: its import fails
+    engine, stderr = SimpleNamespace(after_tick=[]), io.StringIO()
+    camera = Camera(engine, Seeing(), stderr=stderr)
+    camera.after_tick(engine)
+    assert stderr.getvalue() == ("playful: the web view shows no head camera: it needs Pillow "
+                                 "(pip install 'playful-toolchain[web]')\n")
+    assert camera.failed and camera.jpeg is None
+    extras = tomllib.loads((Path(__file__).parent.parent / "pyproject.toml").read_text())["project"]["optional-dependencies"]
+    assert any(requirement.startswith("pillow") for requirement in extras["web"])

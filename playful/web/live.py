@@ -305,15 +305,17 @@ def replayed(event: dict[str, Any]) -> dict[str, Any]:
 class Camera:
     """The head camera's picture (JPEG bytes) at a low rate, from the engine's thread.
 
-    A robot whose ``head_camera()`` raises or gives something that is not a picture leaves the
-    page without one from then on, said once on ``stderr``; the run goes on."""
+    A ``head_camera()`` that gives None has no picture this time (one not ready yet): the page
+    shows none and the camera is asked again. One that raises or gives something that is not a
+    picture leaves the page without one from then on (the picture it had is dropped, so none
+    stays on the page looking live), said once on ``stderr``; the run goes on."""
 
     def __init__(self, engine, backend, stderr=None) -> None:
         self.backend = backend
         self.stderr = stderr or sys.stderr
         self.jpeg: bytes | None = None
         self.name: str | None = None   # the camera the picture is from (a robot with several)
-        self.version = 0
+        self.version = 0               # changes with each picture, and when the picture goes
         self._next = 0.0
         self.failed = False
         engine.after_tick.append(self.after_tick)
@@ -326,24 +328,33 @@ class Camera:
         try:
             image = robot_picture(self.backend.head_camera, "head_camera()", *CAMERA_SIZE)
         except PictureError as exc:
-            self.failed = True
-            print(f"playful: the web view shows no head camera: {exc}", file=self.stderr)
+            self._stop(str(exc))
             return
         if image is None:
-            self.failed = True
+            self._show(None)
             return
         try:
             from PIL import Image
         except ImportError:
-            self.failed = True
-            print(f"playful: the web view shows no head camera: it needs Pillow ({install_hint('sim')})",
-                  file=self.stderr)
+            self._stop(f"it needs Pillow ({install_hint('web')})")
             return
         out = io.BytesIO()
         Image.fromarray(image).save(out, format="JPEG", quality=80)
-        self.jpeg = out.getvalue()
-        self.name = self._camera_name()
+        self._show(out.getvalue())
+
+    def _show(self, jpeg: bytes | None) -> None:
+        """The page's picture from now on (None: none)."""
+        if jpeg is None and self.jpeg is None:
+            return
+        self.jpeg = jpeg
+        self.name = self._camera_name() if jpeg is not None else None
         self.version += 1
+
+    def _stop(self, why: str) -> None:
+        """No picture from now on, said once."""
+        self.failed = True
+        self._show(None)
+        print(f"playful: the web view shows no head camera: {why}", file=self.stderr)
 
     def _camera_name(self) -> str | None:
         """Which camera the picture is from, as the robot says (its own code: text, or nothing)."""
