@@ -123,7 +123,7 @@ class _Plan:
             what = "--record" if request.record else "--viewer" if request.viewer else "--robot-option"
             raise LaunchError(f"{what} needs a robot: add --robot nao or --robot apollo")
         self._check_outputs()
-        recorder, viewer = self._recorder_and_viewer(backend)
+        recorder, viewer = self._recorder_and_viewer(backend, choice.spec)
         return self._assemble(prepared, backend, recorder, viewer, memory, imports, choice)
 
     # -- the steps
@@ -214,7 +214,9 @@ class _Plan:
             except OutputError as exc:
                 raise LaunchError(f"cannot write {request.coverage_path}: {exc}", EXIT_USAGE) from None
 
-    def _recorder_and_viewer(self, backend):
+    def _recorder_and_viewer(self, backend, robot_name: str | None):
+        """The run's recorder and viewer (each None when not asked for); ``robot_name``: the robot
+        as the command line or [tool.playful] named it."""
         request = self.request
         recorder = viewer = None
         if backend is None:
@@ -230,7 +232,7 @@ class _Plan:
             except PictureError as exc:  # no OpenGL, a picture larger than the scene renders, a robot's bug
                 raise LaunchError(f"--record {request.record}: {exc}") from None
             if drawn is None:
-                self.say(f"--record {request.record}: the robot {request.robot or backend.name!r} "
+                self.say(f"--record {request.record}: the robot {robot_name!r} "
                          "draws no pictures (its frame() gives none); nothing recorded")
             else:
                 try:

@@ -94,6 +94,16 @@ Words = type("Words", (Toy,), {"frame": lambda self, width, height, marks=(): "a
 BadCamera = type("BadCamera", (Toy,), {"head_camera": lambda self, width, height: np.zeros((height, width, 3))})
 
 
+class Once(Toy):
+    """A Toy whose frame() draws only its first picture (the one checked before the run)."""
+
+    drawn = 0
+
+    def frame(self, width, height, marks=()):
+        self.drawn += 1
+        return super().frame(width, height, marks) if self.drawn == 1 else lens_cap(width, height)
+
+
 class CameraBreaks(Toy):
     """A Toy whose head camera gives its first picture, then raises."""
 
@@ -191,6 +201,7 @@ def test_a_robot_that_draws_nothing_records_nothing_and_says_so(folder, robot):
     ("Floats", "the robot's frame() gave a 240 x 320 x 3 float64 array, not H x W x 3 uint8"),
     ("Grey", "the robot's frame() gave a 240 x 320 uint8 array, not H x W x 3 uint8"),
     ("Words", "the robot's frame() gave a str, not an H x W x 3 uint8 array"),
+    ("BadCamera", "the robot's head_camera() gave a 60 x 80 x 3 float64 array, not H x W x 3 uint8"),  # the inset
 ])
 def test_a_first_frame_that_goes_wrong_is_refused_before_the_run(folder, robot, said):
     done = record(folder, robot)
@@ -213,6 +224,23 @@ def test_a_frame_that_goes_wrong_during_the_run_stops_the_video_and_not_the_run(
     meta, frames = video(folder / "out.mp4")  # the frames before it, a video that plays
     assert len(frames) == 5 and "out.mp4 (0.5 s of video)" in done.stderr
     assert np.allclose([square_left(frame) for frame in frames], [0, 5, 10, 15, 20], atol=1)
+
+
+def test_a_video_that_gets_no_frame_leaves_no_file(folder):
+    done = record(folder, "Once")
+    assert done.returncode == 0, done.stderr
+    said = "playful: recording to out.mp4 stopped at t = 0.00 s: the robot's frame() raised ValueError: the lens cap is on"
+    assert said in done.stderr and "out.mp4" not in done.stderr.replace(said, "")  # not listed as written
+    assert not (folder / "out.mp4").exists()
+    assert trace_end(folder) == {"t": 1.0, "ev": "stop", "path": "drive"}
+
+
+def test_a_robot_named_in_the_project_is_named_so_when_it_draws_nothing(folder):
+    (folder / "pyproject.toml").write_text('[tool.playful]\nrobot = "toy.py:NoFrame"\n')
+    done = subprocess.run(PLAYFUL + ["run", "drive.play", "--fast", "--duration", "1", "--record", "out.mp4"],
+                          cwd=folder, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert "--record out.mp4: the robot 'toy.py:NoFrame' draws no pictures" in done.stderr
 
 
 def served(folder: Path, robot: str, *pace: str):

@@ -187,9 +187,18 @@ def video_size(size: tuple[int, int]) -> tuple[int, int]:
 
 def first_frame(backend, size: tuple[int, int]) -> Any:
     """The robot's picture of the video's first frame, or None when it draws none; a
-    :class:`~playful.robots.pictures.PictureError` says what was wrong with it."""
+    :class:`~playful.robots.pictures.PictureError` says what was wrong with it, or with the head
+    camera's inset drawn on it."""
     width, height = video_size(size)
-    return _checked_frame(backend, width, height, ())
+    frame = _checked_frame(backend, width, height, ())
+    if frame is not None:
+        _inset(backend, width, height)
+    return frame
+
+
+def _inset(backend, width: int, height: int) -> Any:
+    """The head camera's picture for a video of ``width`` x ``height`` (None: no inset)."""
+    return robot_picture(backend.head_camera, "head_camera()", width // 4, height // 4)
 
 
 def _checked_frame(backend, width: int, height: int, marks) -> Any:
@@ -254,7 +263,7 @@ class Recorder:
             if frame is None:
                 return
             if final or self._inset is None or self.frames % self.inset_every == 0:
-                self._inset = robot_picture(backend.head_camera, "head_camera()", self.width // 4, self.height // 4)
+                self._inset = _inset(backend, self.width, self.height)
         except PictureError as exc:
             self.stopped = True
             print(f"playful: recording to {self.path} stopped at t = {t:.2f} s: {exc}", file=self.stderr)
@@ -323,13 +332,16 @@ class Recorder:
         print(f"playful: recording to {self.path} {what} ({reason})", file=self.stderr)
 
     def close(self) -> None:
-        """Finish the file. A failure is reported (one line on ``stderr``), never raised."""
+        """Finish the file; one that got no frame is removed (a header plays as nothing). A
+        failure is reported (one line on ``stderr``), never raised."""
         if self._writer is not None:
             writer, self._writer = self._writer, None
             try:
                 writer.close()
             except Exception as exc:  # noqa: BLE001 - ffmpeg failed at the end (disk full)
                 self._fail("failed: the video encoder failed", exc)
+            if self.frames == 0:
+                self._remove_empty()
         elif self._gif:
             frames, self._gif = self._gif, []
             duration = int(round(1000 * self.gif_every / self.fps))
@@ -338,6 +350,14 @@ class Recorder:
                                loop=0, optimize=False)
             except OSError as exc:
                 self._fail("failed", exc)
+
+    def _remove_empty(self) -> None:
+        """Remove the MP4 made for the frames that never came (a device, ``/dev/null``, is left)."""
+        try:
+            if stat.S_ISREG(os.stat(self.path).st_mode):
+                os.unlink(self.path)
+        except OSError:  # gone already, or not ours to remove: nothing worth saying
+            pass
 
     @property
     def seconds(self) -> float:
