@@ -104,6 +104,17 @@ class Once(Toy):
         return super().frame(width, height, marks) if self.drawn == 1 else lens_cap(width, height)
 
 
+class Interrupted(Toy):
+    """A Toy whose first frame() is interrupted (Ctrl-C while it renders)."""
+
+    def frame(self, width, height, marks=()):
+        import os
+        import signal
+
+        os.kill(os.getpid(), signal.SIGINT)
+        return super().frame(width, height, marks)
+
+
 class CameraBreaks(Toy):
     """A Toy whose head camera gives its first picture, then raises."""
 
@@ -243,6 +254,13 @@ def test_a_robot_named_in_the_project_is_named_so_when_it_draws_nothing(folder):
     assert "--record out.mp4: the robot 'toy.py:NoFrame' draws no pictures" in done.stderr
 
 
+def test_ctrl_c_while_the_first_frame_renders_ends_the_command_as_ctrl_c(folder):
+    done = record(folder, "Interrupted")
+    assert done.returncode == 130, done.stderr  # as Ctrl-C before the run (docs/language.md#stopping)
+    assert "raised" not in done.stderr and "Traceback" not in done.stderr
+    assert not (folder / "out.mp4").exists() and not (folder / "t.jsonl").exists()
+
+
 def served(folder: Path, robot: str, *pace: str):
     """A run serving its page: ``--fast`` for 1 s, or as ``pace`` says."""
     return serve(["run", "drive.play", "--robot", f"toy.py:{robot}", *(pace or ("--fast", "--duration", "1")),
@@ -363,3 +381,32 @@ def test_a_page_without_pillow_names_the_extra_that_brings_it(monkeypatch):
     assert camera.failed and camera.jpeg is None
     extras = tomllib.loads((Path(__file__).parent.parent / "pyproject.toml").read_text())["project"]["optional-dependencies"]
     assert any(requirement.startswith("pillow") for requirement in extras["web"])
+
+
+class Interrupting:
+    """A robot's camera under Ctrl-C: the signal lands in its head_camera() or head_camera_name()."""
+
+    def __init__(self, where: str) -> None:
+        self.where = where
+
+    def head_camera(self, width, height):
+        if self.where == "head_camera":
+            raise KeyboardInterrupt
+        return np.zeros((height, width, 3), np.uint8)
+
+    def head_camera_name(self):
+        if self.where == "head_camera_name":
+            raise KeyboardInterrupt
+        return "top"
+
+
+@pytest.mark.parametrize("where", ["head_camera", "head_camera_name"])
+def test_ctrl_c_while_the_page_asks_for_the_camera_is_not_the_robots_fault(where):
+    pytest.importorskip("PIL")
+    from playful.web.live import Camera
+
+    engine, stderr = SimpleNamespace(after_tick=[]), io.StringIO()
+    camera = Camera(engine, Interrupting(where), stderr=stderr)
+    with pytest.raises(KeyboardInterrupt):
+        camera.after_tick(engine)
+    assert stderr.getvalue() == "" and not camera.failed

@@ -36,6 +36,8 @@ def robot_picture(draw: Callable[..., Any], what: str, *args: Any, **kwargs: Any
         image = draw(*args, **kwargs)
     except RobotError as exc:  # said for the user already (no OpenGL, a picture too large)
         raise PictureError(str(exc)) from None
+    except KeyboardInterrupt:  # Ctrl-C (or a signal that stops the run) is not the robot's fault
+        raise
     except BaseException as exc:  # noqa: B036 - the robot is user code: whatever it raises
         raise PictureError(f"the robot's {what} raised {error_text(exc)}") from None
     if image is None:

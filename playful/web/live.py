@@ -361,6 +361,8 @@ class Camera:
         named = getattr(self.backend, "head_camera_name", None)
         try:
             name = named() if named is not None else None
+        except KeyboardInterrupt:  # Ctrl-C stops the run, wherever it lands
+            raise
         except BaseException:  # noqa: B036 - the robot is user code; the picture goes unnamed
             return None
         return name if isinstance(name, str) else None
