@@ -300,15 +300,22 @@ def until_ended(process, timeout: float = 60.0) -> str:
     return "".join(said)
 
 
+def camera_at_the_end(folder, robot, *args):
+    """Serve ``robot``'s run, wait for its end: ((status, body) of /camera.jpg, the page's state,
+    everything the run said on stderr)."""
+    process, url = served(folder, robot, *args)
+    try:
+        told = until_ended(process)
+        answer, state = camera_and_state(url)
+    finally:
+        assert end(process) == 0
+    return answer, state, told + process.stderr.read()
+
+
 def test_the_page_serves_the_robots_head_camera(folder):
     from PIL import Image
 
-    process, url = served(folder, "Toy")
-    try:
-        until_ended(process)
-        (status, body), state = camera_and_state(url)
-    finally:
-        assert end(process) == 0
+    (status, body), state, _ = camera_at_the_end(folder, "Toy")
     assert status == 200 and state["camera"] is not None and state["finished"]
     picture = np.asarray(Image.open(io.BytesIO(body)).convert("RGB"))
     assert picture.shape == (240, 320, 3)
@@ -321,13 +328,7 @@ def test_the_page_serves_the_robots_head_camera(folder):
                   "240 x 320 x 3 float64 array, not H x W x 3 uint8"),
 ])
 def test_a_robot_without_a_head_camera_leaves_the_page_without_a_picture(folder, robot, said):
-    process, url = served(folder, robot)
-    try:
-        told = until_ended(process)
-        (status, body), state = camera_and_state(url)
-    finally:
-        assert end(process) == 0
-    told += process.stderr.read()
+    (status, body), state, told = camera_at_the_end(folder, robot)
     assert (status, body) == (404, b"no camera picture\n") and state["camera"] is None
     assert said in told and told.count("head camera") == (1 if said else 0)  # said once, or not at all
     assert "Traceback" not in told
@@ -336,13 +337,7 @@ def test_a_robot_without_a_head_camera_leaves_the_page_without_a_picture(folder,
 
 def test_a_head_camera_that_breaks_takes_its_picture_off_the_page(folder):
     # At the wall clock's pace: the camera is asked every 0.5 s, so it gives a picture, then raises.
-    process, url = served(folder, "CameraBreaks", "--duration", "1.5")
-    try:
-        told = until_ended(process)
-        (status, body), state = camera_and_state(url)
-    finally:
-        assert end(process) == 0
-    told += process.stderr.read()
+    (status, body), state, told = camera_at_the_end(folder, "CameraBreaks", "--duration", "1.5")
     assert (status, body) == (404, b"no camera picture\n") and state["camera"] is None  # not the old picture
     said = ("playful: the web view shows no head camera: the robot's head_camera() raised ValueError: "
             "the lens cap is on")
@@ -351,13 +346,7 @@ def test_a_head_camera_that_breaks_takes_its_picture_off_the_page(folder):
 
 
 def test_a_head_camera_not_ready_at_first_is_asked_again(folder):
-    process, url = served(folder, "CameraLate", "--duration", "1.5")
-    try:
-        told = until_ended(process)
-        (status, body), state = camera_and_state(url)
-    finally:
-        assert end(process) == 0
-    told += process.stderr.read()
+    (status, body), state, told = camera_at_the_end(folder, "CameraLate", "--duration", "1.5")
     assert status == 200 and state["camera"] is not None, told
     assert "head camera" not in told
 
