@@ -232,6 +232,34 @@ def test_a_forced_condition_changes_the_run_and_its_release_gives_it_back(script
     assert not [e for e in events if e["ev"] == "fault"]
 
 
+SHARED_BODY = '''import "debugging.py"
+
+a
+b
+
+a:
+  gate
+
+b:
+  gate
+
+gate:
+  noop, whenever between | start=0.0, end=0.6
+'''
+
+
+def test_releasing_a_force_in_a_definition_used_twice_gives_the_clause_back(tmp_path):
+    shared = script_with_vocab(tmp_path, SHARED_BODY, vocab="debugging.py")
+    events = _replayed(shared, [
+        {"t": 0.1, "command": "force", "path": "a/gate/noop", "clause": "whenever", "value": False},
+        {"t": 0.3, "command": "release", "path": "a/gate/noop", "clause": "whenever"}])
+    assert [(e["t"], e["ev"], e["path"]) for e in events if e["ev"] in ("start", "stop")] == [
+        (0.0, "start", "a/gate/noop"), (0.0, "start", "b/gate/noop"),
+        (0.1, "stop", "a/gate/noop"),    # forced: only the instance the force names
+        (0.3, "start", "a/gate/noop"),   # released: its own condition again
+        (0.6, "stop", "a/gate/noop"), (0.6, "stop", "b/gate/noop")]
+
+
 def test_forces_are_checked_against_the_program(script):
     engine = _engine(script, 0.1)
     control = LiveControl(engine)

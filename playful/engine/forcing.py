@@ -189,6 +189,8 @@ class Forcing:
 
     def _force_clauses(self, forces: list[tuple[re.Pattern[str], Force]]) -> None:
         for _, statement in statement_paths(self.engine.root.body):
+            if id(statement) in self._clauses:  # a definition's body, met again where it is used again
+                continue
             mine = [(regex, f) for regex, f in forces if _closure(statement, f.clause, True) is not _MISSING]
             if not mine:
                 continue
