@@ -397,6 +397,7 @@ class Replayer:
         memory = {k: tick for k, tick in self._by_tick.items() if tick.pushes or tick.deletes}
         options = RunOptions(frequency=frequency, duration=len(ticks) / frequency, fast=True,
                              keep_trace=False, trace=stream, watchdog=0, stderr=io.StringIO(),
+                             fault_backoff=BACKOFF_SECONDS,
                              metadata=dict(self._identity))
         engine = self._engine = Engine(self.program, options, bindings=self._bindings, robot=_NoRobot())
         running: list[set[str]] = []

@@ -17,7 +17,7 @@ from __future__ import annotations
 import itertools
 from collections import deque
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Iterator
 
 from ..ir import model as ir
 from . import cnf
@@ -249,50 +249,35 @@ def reach(model: Model, enc: TickEncoding, assumptions: list[int], pending: dict
           ) -> list[tuple[list[str], Lit]]:
     """The pending goals one tick from this state reaches, in groups that one tick reaches
     together: (their names, the literal of all of them)."""
-    c = enc.c
-    lits = {}
-    for name, goal in pending.items():
-        lit = goal(enc)
-        if lit != FALSE:
-            lits[name] = lit
-    out = []
-    c.backend.prefer([lit for lit in lits.values() if lit not in (TRUE, FALSE)])
-    while lits:
-        guard = c.var()
-        c.clause([-guard, *lits.values()])
-        sat = model.solve(enc, assumptions + [guard])
-        hit = [name for name, lit in lits.items() if c.value(lit)]
-        c.clause([-guard])
-        if not sat:
-            break
-        out.append((hit, c.and_([lits[name] for name in hit])))
-        for name in hit:
-            del lits[name]
-    return out
+    lits = {name: goal(enc) for name, goal in pending.items()}
+    return [(list(hit), enc.c.and_(list(hit.values()))) for hit in _covering(model, enc, assumptions, lits)]
 
 
 def runnable(model: Model, state: State, assumptions: list[int], known: frozenset[Place]) -> set[Place]:
     """The leaves not in ``known`` that run in some tick from this state (found together:
     one solve collects every leaf its tick runs, the solver told to try them running)."""
     enc = model.encoding(state.counts)
-    c = enc.c
     lits = {(leaf.template, leaf.keys): enc.run[leaf.index] for leaf in model.kept(state)
             if (leaf.template, leaf.keys) not in known}
-    lits = {place: lit for place, lit in lits.items() if lit != FALSE}
+    return {place for hit in _covering(model, enc, assumptions, lits) for place in hit}
+
+
+def _covering(model: Model, enc: TickEncoding, assumptions: list[int], lits: dict) -> Iterator[dict]:
+    """Groups of ``lits`` (key -> literal) that one tick makes true together, each ``{key:
+    literal}`` yielded as its solve finds it, until no tick makes another true: one solve per
+    group, the solver told to try them true."""
+    c = enc.c
+    lits = {key: lit for key, lit in lits.items() if lit != FALSE}
     c.backend.prefer([lit for lit in lits.values() if lit != TRUE])
-    out = set()
     while lits:
         guard = c.var()
         c.clause([-guard, *lits.values()])
         sat = model.solve(enc, assumptions + [guard])
-        hit = [place for place, lit in lits.items() if c.value(lit)]
+        hit = [key for key, lit in lits.items() if c.value(lit)]
         c.clause([-guard])
         if not sat:
-            break
-        out.update(hit)
-        for place in hit:
-            del lits[place]
-    return out
+            return
+        yield {key: lits.pop(key) for key in hit}
 
 
 def kept_leaves(tree: Tree, tracked: set[int]) -> list:

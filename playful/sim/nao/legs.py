@@ -37,6 +37,7 @@ from .binding import NaoBinding
 from .joints import clamp, limited
 from .leg_ik import FOOT_HEIGHT, leg_angles
 from .preview import PreviewAxis, preview_gains
+from .scene import STAND_HEIGHT
 from .walking import ACCEL, ACCEL_YAW, Velocity, WalkCommand
 
 # The gait (values chosen for the simulator, NAOqi-like).
@@ -56,7 +57,7 @@ PREVIEW = 1.0              # s the CoM's planner looks ahead
 SOLE_X, SOLE_Y = 0.022, 0.006  # the sole's centre from the ankle (m; y outward)
 
 # Heights of the torso's origin above the floor.
-STAND_Z = 0.3199            # the planar base's StandInit height: the head cameras where NAOqi puts them
+STAND_Z = STAND_HEIGHT      # the planar base's StandInit height: the head cameras where NAOqi puts them
 SIT_Z = 0.235              # the crouch: knees near their limit, the feet flat
 SETTLED_IN = 0.0005         # m the soles start into the floor (in contact from the first step)
 HEIGHT_SPEED = 0.2         # m/s the torso goes down or up

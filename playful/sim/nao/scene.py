@@ -57,7 +57,6 @@ BALL_RADIUS = 0.04
 BALL_MASS = 0.05
 
 STAND_HEIGHT = 0.3199    # torso origin above the floor in StandInit
-LEGS_STAND_HEIGHT = STAND_HEIGHT  # the same on legs (the walking controller's stance)
 GAITS = ("legs", "planar")
 ARENA_HALF = 3.0         # walls at +-3 m (6 x 6 m inside)
 
@@ -240,7 +239,7 @@ def _leg(torso: mujoco.MjsBody, side: str, cls: _Classes) -> None:
 
 def _torso(spec: mujoco.MjSpec, cls: _Classes, gait: str) -> mujoco.MjsBody:
     if gait == "legs":
-        torso = spec.worldbody.add_body(name="torso", pos=[0, 0, LEGS_STAND_HEIGHT])
+        torso = spec.worldbody.add_body(name="torso", pos=[0, 0, STAND_HEIGHT])  # the walking controller's stance too
         torso.add_freejoint(name="root")
     else:
         torso = spec.worldbody.add_body(name="torso", pos=[0, 0, STAND_HEIGHT], gravcomp=1.0)
