@@ -38,7 +38,7 @@ from .joints import clamp, limited
 from .leg_ik import FOOT_HEIGHT, leg_angles
 from .preview import PreviewAxis, preview_gains
 from .scene import STAND_HEIGHT
-from .walking import ACCEL, ACCEL_YAW, Velocity, WalkCommand
+from .walking import Velocity, WalkCommand
 
 # The gait (values chosen for the simulator, NAOqi-like).
 SINGLE_SUPPORT = 0.30      # s a foot swings
@@ -427,7 +427,7 @@ class LeggedBase(WalkCommand):
             if self._on_fall is not None:
                 self._on_fall()
             return
-        self._ramp(dt, allowed)
+        self.ramp(dt, allowed)
         ax, ay = self._gains(dt)
         gait = self.gait
         gait.advance(dt, self.velocity, not allowed)
@@ -444,12 +444,6 @@ class LeggedBase(WalkCommand):
         ctrl = self._ctrl
         ctrl[LEFT_LEG] = angles[:6]
         ctrl[RIGHT_LEG] = angles[6:]
-
-    def _ramp(self, dt: float, allowed: bool) -> None:
-        wx, wy, wz_ = self.command if allowed else (0.0, 0.0, 0.0)
-        lim, lim_yaw = ACCEL * dt, ACCEL_YAW * dt
-        vx, vy, wz = self.velocity
-        self.velocity = (vx + limited(wx - vx, lim), vy + limited(wy - vy, lim), wz + limited(wz_ - wz, lim_yaw))
 
     def _feet_now(self):
         """The soles' poses now ({side: pose}), their lifts ((left, right), m) and the torso's bob."""

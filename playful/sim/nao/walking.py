@@ -32,6 +32,16 @@ class WalkCommand:
     def stop(self) -> None:
         self.command = (0.0, 0.0, 0.0)
 
+    def ramp(self, period: float, allowed: bool) -> Velocity:
+        """Step path: ``velocity`` one period on toward the command (toward rest when walking
+        is not ``allowed``), within the acceleration limits; the velocity now."""
+        wx, wy, wz_ = self.command if allowed else (0.0, 0.0, 0.0)
+        lim, lim_yaw = ACCEL * period, ACCEL_YAW * period
+        vx, vy, wz = self.velocity
+        self.velocity = velocity = (vx + limited(wx - vx, lim), vy + limited(wy - vy, lim),
+                                    wz + limited(wz_ - wz, lim_yaw))
+        return velocity
+
 
 class WalkingBase(WalkCommand):
     """The planar base's walk: ``command``, the velocity asked for (clipped to the limits), and
@@ -58,13 +68,7 @@ class WalkingBase(WalkCommand):
     def step(self, period: float, allowed: bool) -> Velocity:
         """Step path: the velocity one period on toward the command (toward rest when walking is
         not ``allowed``), rotated body -> world into the ``walk_*`` actuators; the velocity now."""
-        wx, wy, wz_ = self.command if allowed else (0.0, 0.0, 0.0)
-        lim, lim_yaw = ACCEL * period, ACCEL_YAW * period
-        vx, vy, wz = self.velocity
-        vx += limited(wx - vx, lim)
-        vy += limited(wy - vy, lim)
-        wz += limited(wz_ - wz, lim_yaw)
-        self.velocity = (vx, vy, wz)
+        vx, vy, wz = self.ramp(period, allowed)
         yaw = float(self._qpos[self._yaw])
         c, s = math.cos(yaw), math.sin(yaw)
         ctrl, (ix, iy, iyaw) = self._ctrl, self._walk
