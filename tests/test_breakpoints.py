@@ -393,3 +393,10 @@ def test_idle_breakpoints_leave_the_tick_alone(script):
     assert engine.after_tick != hooks[0]
     engine.breakpoints.remove(point)
     assert (list(engine.after_tick), engine.trace.subscribed) == hooks
+    listeners = list(engine.memory._subscribers)
+    key_point = parse_break("ball:*:push")
+    engine.breakpoints.add(key_point)
+    assert len(engine.memory._subscribers) == len(listeners) + 1  # a key breakpoint listens to memory
+    engine.breakpoints.remove(key_point)
+    assert engine.memory._subscribers == listeners   # and stops when it goes
+    assert (list(engine.after_tick), engine.trace.subscribed) == hooks

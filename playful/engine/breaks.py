@@ -24,7 +24,7 @@ from typing import Any, Callable, NamedTuple
 
 from ..ir.paths import any_key_pattern, compile_pattern
 from .compile import CDefinition, CStatement
-from .instances import walk_instances
+from .instances import key_text, walk_instances
 
 ON_PATH = ("start", "stop", "fault", "blocked", "enter")
 ON_KEY = ("push", "delete")
@@ -173,9 +173,12 @@ class Breakpoints:
             engine.trace.unsubscribe(self._heard)
             engine.after_tick.remove(self._after_tick)
             self._listening = False
-        if self._keys and not self._memory_heard:  # a memory cannot forget a listener: it stays, idle
-            engine.memory.subscribe(self._memory)
-            self._memory_heard = True
+        if bool(self._keys) != self._memory_heard:
+            if self._keys:
+                engine.memory.subscribe(self._memory)
+            else:
+                engine.memory.unsubscribe(self._memory)
+            self._memory_heard = bool(self._keys)
 
     # -- hearing
     def _heard(self, record: dict[str, Any]) -> None:
@@ -202,8 +205,6 @@ class Breakpoints:
     def _memory(self, event: str, key, scheme) -> None:
         if not self._keys:
             return
-        from .instances import key_text
-
         text = key_text(key)
         for regex, point in self._keys:
             if point.on == event and regex.match(text):

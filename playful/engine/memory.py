@@ -35,7 +35,11 @@ class Memory:
         """Call ``listener("push", key, scheme)`` after every push (with the scheme as stored) and
         ``listener("delete", key, None)`` after every delete of a live key, in the pushing thread:
         the trace's values, a ROS publisher. A listener must not push or delete itself."""
-        self._subscribers.append(listener)
+        self._subscribers = [*self._subscribers, listener]  # a new list: a push iterating the old goes on
+
+    def unsubscribe(self, listener: Callable[[str, Key, Any], None]) -> None:
+        """Stop calling ``listener`` (nothing happens if it was not subscribed)."""
+        self._subscribers = [known for known in self._subscribers if known != listener]
 
     def push(self, type_name: str, scheme: Any, id: Any = None) -> Key:
         """Store ``scheme`` under ``(type_name, id)``; the first push creates the key. A ``dict``
