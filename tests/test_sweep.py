@@ -144,21 +144,20 @@ def test_a_seed_is_ascii_digits_from_0_to_2_to_the_32(bad):
 
 @pytest.mark.parametrize("args, says", [
     (["--dask", "garbage"], "--dask garbage: not a Dask scheduler address"),
-    (["--dask", "inproc://x"], "inproc://x"),
+    (["--dask", "inproc://x"], "--dask inproc://x: not a Dask scheduler address"),
     (["--duration", "1e30"], "ticks, more than 1e+12"),
     (["--seeds", "-1"], "not a seed"),
 ])
-def test_sweep_options_out_of_reach_are_clear_errors(tmp_path, args, says):
+def test_sweep_options_out_of_reach_are_usage_errors(tmp_path, args, says):
+    if args[0] == "--dask":
+        pytest.importorskip("distributed")
     script = tmp_path / "s.play"
     script.write_text("import console\nsay | text=\"hi\"\n")
-    options = {"--seeds": "1-2", "--duration": "1"}
-    for name, value in zip(args[::2], args[1::2]):
-        options[name] = value
-    flat = [part for pair in options.items() for part in pair if pair[0] in ("--seeds", "--duration")]
-    extra = [part for pair in zip(args[::2], args[1::2]) if pair[0] not in ("--seeds", "--duration") for part in pair]
-    result = CliRunner().invoke(playful.main, ["sweep", str(script), "--robot", "none", *flat, *extra])
-    assert result.exit_code in (1, 2) and says in result.output, result.output
-    assert "internal error" not in result.output
+    # the last of a repeated option wins: the defaults first, then the case's
+    result = CliRunner().invoke(playful.main, ["sweep", str(script), "--robot", "none",
+                                               "--seeds", "1-2", "--duration", "1", *args])
+    assert result.exit_code == 2 and says in result.output, result.output
+    assert "internal error" not in result.output and "bug in Playful" not in result.output
 
 
 @pytest.mark.parametrize("command", [["run"], ["sim", "model"]])
@@ -251,15 +250,6 @@ def test_a_dask_cluster_that_loses_its_workers_then_its_scheduler_is_reported_no
             if proc.poll() is None:
                 proc.kill()
             proc.wait()
-
-
-def test_a_dask_address_that_is_no_address_is_a_usage_error():
-    pytest.importorskip("distributed")
-    result = CliRunner().invoke(playful.main, ["sweep", str(ALGORITHM2), "--sim", "nao", "--seeds", "1",
-                                               "--duration", "1", "--dask", "not-an-address"])
-    assert result.exit_code == 2, result.output
-    assert "--dask not-an-address: not a Dask scheduler address" in result.output
-    assert "bug in Playful" not in result.output
 
 
 @pytest.mark.slow
