@@ -44,7 +44,7 @@ def _complete_from_trace(request: GraphRequest) -> int | None:
     """Take what the request leaves out from the trace's ``run`` event: the script (when no FILE
     is given) and the vocabularies the run's script saw; an exit code when that cannot be done."""
     from playful.traces.lines import TraceError
-    from playful.traces.origin import first_run_event, imports_of, script_of
+    from playful.traces.origin import first_run_event, imports_of, no_script_reason, script_of
 
     try:
         run = first_run_event(request.trace)
@@ -55,9 +55,7 @@ def _complete_from_trace(request: GraphRequest) -> int | None:
     if request.file is None:
         found = script_of(run, request.trace)
         if found is None:
-            named = run.get("script") if run else None
-            return _fail(f"{request.trace}: " + (f"its script {named} is not found" if named else
-                                                 "names no script") + "; give it: playful graph FILE --trace ...",
+            return _fail(no_script_reason(run, request.trace) + "; give it: playful graph FILE --trace ...",
                          EXIT_FAILED)
         request.file, request.display = found, str(found)
     if request.file.suffix != ".json":

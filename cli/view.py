@@ -48,7 +48,7 @@ def serve_trace(trace: Path, script: str | None, imports: tuple[str, ...], web: 
     from playful.traces.lines import TraceError
     from playful.ir.identity import ir_sha256
     from playful.pipeline import LoadError, load
-    from playful.traces.origin import first_run_event, imports_of, script_of
+    from playful.traces.origin import first_run_event, imports_of, no_script_reason, script_of
     from playful.web.history import History, index_file
     from playful.web.server import AddressError, WebServer, parse_address
 
@@ -67,9 +67,7 @@ def serve_trace(trace: Path, script: str | None, imports: tuple[str, ...], web: 
         return _fail(str(exc), EXIT_FAILED)
     path = Path(script) if script else script_of(run, trace)
     if path is None:
-        named = run.get("script") if run else None
-        return _fail(f"{trace}: " + (f"its script {named} is not found" if named else "names no script")
-                     + "; give it with --script FILE", EXIT_FAILED)
+        return _fail(no_script_reason(run, trace) + "; give it with --script FILE", EXIT_FAILED)
     imports = imports_of(run, imports)  # what the run's script saw (its robot's vocabulary too)
     try:
         loaded = load(path, str(path), imports)

@@ -41,6 +41,13 @@ def script_of(run: dict[str, Any] | None, trace: Path) -> Path | None:
     return next((candidate for candidate in candidates if candidate.is_file()), None)
 
 
+def no_script_reason(run: dict[str, Any] | None, trace: Path) -> str:
+    """Why :func:`script_of` found no script for ``trace``, in words (a command adds how to
+    give it)."""
+    named = run.get("script") if run else None
+    return f"{trace}: " + (f"its script {named} is not found" if named else "names no script")
+
+
 def imports_of(run: dict[str, Any] | None, given: tuple[str, ...] = ()) -> tuple[str, ...]:
     """``given`` and the vocabularies the run's script saw besides its own imports (the
     ``imports`` the run event records; for a trace that records none, the robot's name, which
@@ -56,4 +63,4 @@ def imports_of(run: dict[str, Any] | None, given: tuple[str, ...] = ()) -> tuple
     return given
 
 
-__all__ = ["first_run_event", "script_of", "imports_of"]
+__all__ = ["first_run_event", "script_of", "no_script_reason", "imports_of"]
