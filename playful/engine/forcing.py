@@ -76,7 +76,8 @@ def checked_force(program_root, bindings, *, path: Any = "**", evaluation: Any =
         raise ForceError("force: name an evaluation or a clause (whenever, priority#N, switch#N), one of them")
     if fault is not None and (not isinstance(fault, str) or len(fault) > 1000):
         raise ForceError("force: a fault is a message (text, at most 1000 characters)")
-    statements = [s for p, s in statement_paths(program_root) if any_key_pattern(path).match(p)]
+    pattern = any_key_pattern(path)
+    statements = [s for p, s in statement_paths(program_root) if pattern.match(p)]
     if not statements:
         raise ForceError(f"force: {path!r} matches no statement of the program")
     if evaluation is not None:
