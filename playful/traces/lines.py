@@ -11,12 +11,12 @@ as a shape it does not expect.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
 from .. import fs
+from .. import untrusted
 from ..untrusted import InputError, loads
 
 MAX_TIME = 1e12            # engine seconds: no run is longer (a run refuses over 10^12 ticks)
@@ -38,13 +38,12 @@ def _text_or_none(value: Any) -> bool:
 
 
 def _number(value: Any) -> bool:
-    """A JSON number a float holds, finite (never a bool)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        return False
+    """A JSON number a float holds, finite (never a bool): what :func:`untrusted.number` takes."""
     try:
-        return math.isfinite(float(value))
-    except OverflowError:  # an integer of 400 digits
+        untrusted.number(value, "a value")
+    except InputError:
         return False
+    return True
 
 
 def _frequency(value: Any) -> bool:
